@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.20)
+project(ohmdem VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+option(OHMDEM_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
+option(OHMDEM_TESTS "Build the Catch2 tests" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(MPI REQUIRED COMPONENTS CXX)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LUA REQUIRED IMPORTED_TARGET lua5.4)
+
+# One core library: everything but main(). The executable, the tests and the
+# benchmarks link it.
+file(GLOB_RECURSE OHMDEM_CORE_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/src/*.cpp)
+list(FILTER OHMDEM_CORE_SOURCES EXCLUDE REGEX "/src/app/")
+add_library(ohmdem_core STATIC ${OHMDEM_CORE_SOURCES})
+target_include_directories(ohmdem_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${HDF5_INCLUDE_DIRS})
+target_link_libraries(ohmdem_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX MPI::MPI_CXX
+  PkgConfig::LUA ${HDF5_C_LIBRARIES})
+target_compile_definitions(ohmdem_core PUBLIC
+  OHMDEM_VERSION="${PROJECT_VERSION}"
+  OHMDEM_CASES_DIR="${CMAKE_SOURCE_DIR}/lua/cases"
+  ${HDF5_DEFINITIONS})
+target_compile_options(ohmdem_core PUBLIC -Wall -Wextra -Wpedantic)
+if(OHMDEM_NATIVE)
+  target_compile_options(ohmdem_core PUBLIC -march=native)
+endif()
+
+add_executable(ohmdem src/app/main.cpp)
+target_link_libraries(ohmdem PRIVATE ohmdem_core)
+set_target_properties(ohmdem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+if(OHMDEM_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+add_subdirectory(benchmarks)

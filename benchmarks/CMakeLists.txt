@@ -1,0 +1,4 @@
+# Benchmarks: timing and scaling runs, never pass/fail tests. Build with the
+# project; run by hand (see benchmarks/README.md).
+add_executable(bench_bonds bench_bonds.cpp)
+target_link_libraries(bench_bonds PRIVATE ohmdem_core)

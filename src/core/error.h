@@ -1,0 +1,21 @@
+#pragma once
+// Errors that reach the user. Every one names what was wrong and where it came
+// from; the Lua layer adds the script's file:line in front.
+#include <stdexcept>
+#include <string>
+
+namespace ohm {
+
+// Bad input: a wrong value, an impossible request. The user can fix it.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A file that cannot be read or written, or that is damaged.
+class FileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace ohm

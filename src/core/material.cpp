@@ -1,0 +1,38 @@
+#include "core/material.h"
+
+#include <cmath>
+
+#include "core/error.h"
+
+namespace ohm {
+
+namespace {
+void check_positive(const Material& m, double value, const char* property) {
+  if (std::isnan(value)) return;  // not set
+  if (!std::isfinite(value) || value <= 0.0)
+    throw InputError("material '" + m.name + "': " + property +
+                     " must be positive and finite, got " + std::to_string(value));
+}
+}  // namespace
+
+void Material::validate() const {
+  check_positive(*this, density, "density");
+  check_positive(*this, young, "young");
+  check_positive(*this, resistivity, "resistivity");
+  check_positive(*this, specific_heat, "specific_heat");
+  check_positive(*this, conductivity, "conductivity");
+  if (!std::isnan(poisson) && !(poisson > -1.0 && poisson < 0.5))
+    throw InputError("material '" + name + "': poisson must lie in (-1, 0.5), got " +
+                     std::to_string(poisson));
+}
+
+double Material::require(double Material::*property, const char* property_name,
+                         const char* needed_by) const {
+  const double value = this->*property;
+  if (std::isnan(value))
+    throw InputError("material '" + name + "' has no " + property_name + ", which " +
+                     needed_by + " needs");
+  return value;
+}
+
+}  // namespace ohm

@@ -1,0 +1,44 @@
+#pragma once
+// A material: the bulk properties the physics models read (SI units).
+// A property that a scene does not give is NaN ("not set"); a model that needs
+// it asks for it through require(), which names the material and the property.
+#include <limits>
+#include <string>
+
+namespace ohm {
+
+struct Material {
+  static constexpr double unset = std::numeric_limits<double>::quiet_NaN();
+
+  std::string name = "material";
+  double density = unset;        // kg/m^3
+  double young = unset;          // Pa
+  double poisson = unset;        // -
+  double resistivity = unset;    // ohm m
+  double specific_heat = unset;  // J/(kg K)
+  double conductivity = unset;   // W/(m K), thermal
+
+  // Throws InputError naming the property if any set value is out of range
+  // (non-finite, non-positive, or Poisson's ratio outside (-1, 0.5)).
+  void validate() const;
+  // The value of a property a model needs; throws if it is not set.
+  double require(double Material::*property, const char* property_name,
+                 const char* needed_by) const;
+};
+
+// The properties by their script and file names, in DESIGN 2.2 order: the
+// Lua binding and the state files both walk this one table.
+struct MaterialProperty {
+  const char* key;
+  double Material::*member;
+};
+inline constexpr MaterialProperty material_properties[] = {
+    {"density", &Material::density},
+    {"young", &Material::young},
+    {"poisson", &Material::poisson},
+    {"resistivity", &Material::resistivity},
+    {"specific_heat", &Material::specific_heat},
+    {"conductivity", &Material::conductivity},
+};
+
+}  // namespace ohm

@@ -1,0 +1,44 @@
+#pragma once
+// Constructive solid geometry on signed distances: union = min, intersection
+// = max, difference a - b = max(a, -b). Volumes come from the quadrature of
+// shape.h; bounds are those of the boolean combination of boxes.
+#include <vector>
+
+#include "geometry/shape.h"
+
+namespace ohm {
+
+class Union final : public Shape {
+ public:
+  explicit Union(std::vector<ShapePtr> parts);
+  double distance(const Vec3& p) const override;
+  Aabb bounds() const override;
+  std::string describe() const override;
+
+ private:
+  std::vector<ShapePtr> parts_;
+};
+
+class Intersection final : public Shape {
+ public:
+  explicit Intersection(std::vector<ShapePtr> parts);
+  double distance(const Vec3& p) const override;
+  Aabb bounds() const override;
+  std::string describe() const override;
+
+ private:
+  std::vector<ShapePtr> parts_;
+};
+
+class Difference final : public Shape {
+ public:
+  Difference(ShapePtr kept, ShapePtr removed);
+  double distance(const Vec3& p) const override;
+  Aabb bounds() const override { return kept_->bounds(); }
+  std::string describe() const override;
+
+ private:
+  ShapePtr kept_, removed_;
+};
+
+}  // namespace ohm

@@ -1,0 +1,44 @@
+#pragma once
+// Signed-distance solids (metres). distance() is negative inside, zero on the
+// surface, positive outside. For the primitives it is the exact Euclidean
+// distance; for CSG combinations it has the exact sign and a magnitude that
+// never exceeds the true distance (min/max of exact distances), which is all
+// that inside tests, wall contacts and the volume quadrature below rely on.
+#include <memory>
+#include <string>
+
+#include "core/vec3.h"
+
+namespace ohm {
+
+struct Aabb {
+  Vec3 min = Vec3::Zero();
+  Vec3 max = Vec3::Zero();
+  Vec3 extent() const { return max - min; }
+  bool empty() const { return (max.array() <= min.array()).any(); }
+};
+
+class Shape {
+ public:
+  virtual ~Shape() = default;
+  virtual double distance(const Vec3& p) const = 0;
+  virtual Aabb bounds() const = 0;
+  virtual std::string describe() const = 0;
+  // Volume in m^3. Primitives give the closed form; the default integrates
+  // the inside indicator (see integrate_volume).
+  virtual double volume() const;
+
+  bool contains(const Vec3& p) const { return distance(p) <= 0.0; }
+};
+
+using ShapePtr = std::shared_ptr<const Shape>;
+
+// Volume of {distance <= 0} by an adaptive octree over the bounding box: a cell
+// whose centre lies deeper than its half-diagonal is wholly inside (or
+// outside), which is safe because |distance| never exceeds the true distance;
+// undecided cells are split `depth` times and then counted by their centre.
+// With depth 6 on a 16-cell base grid the resolution is 1/1024 of the longest
+// side and the relative error is below 1e-4 for the shapes in the tests.
+double integrate_volume(const Shape& shape, int depth = 6);
+
+}  // namespace ohm

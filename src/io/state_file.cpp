@@ -1,0 +1,154 @@
+#include "io/state_file.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.h"
+#include "io/atomic_file.h"
+#include "io/hdf5_file.h"
+#include "io/xdmf.h"
+
+namespace ohm {
+
+namespace {
+void write_domain(h5::File& f, const Domain& d) {
+  const std::size_t n = d.count(), m = d.bond_count();
+  std::vector<double> position(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    position[3 * i] = d.x[i];
+    position[3 * i + 1] = d.y[i];
+    position[3 * i + 2] = d.z[i];
+  }
+  std::vector<std::int32_t> neighbors(n);
+  for (std::size_t i = 0; i < n; ++i) neighbors[i] = d.bonds.degree(static_cast<index_t>(i));
+  std::vector<std::int64_t> pairs(2 * m);
+  for (std::size_t b = 0; b < m; ++b) {
+    pairs[2 * b] = d.bonds.first[b];
+    pairs[2 * b + 1] = d.bonds.second[b];
+  }
+  f.write("/elements/position", position, {n, 3});
+  f.write("/elements/radius", d.radius, {n});
+  f.write("/elements/material", d.material, {n});
+  f.write("/elements/neighbors", neighbors, {n});
+  f.write("/bonds/pairs", pairs, {m, 2});
+  f.write("/bonds/length", d.bonds.length, {m});
+  for (std::size_t k = 0; k < d.materials.size(); ++k) {
+    const std::string group = "/materials/" + std::to_string(k);
+    f.write(group + "/id", std::vector<std::int32_t>{static_cast<std::int32_t>(k)}, {1});
+    f.attribute(group, "name", d.materials[k].name);
+    for (const auto& field : material_properties) f.attribute(group, field.key, d.materials[k].*field.member);
+  }
+  f.attribute("/", "format", std::string(state_format));
+  f.attribute("/", "format_version", state_format_version);
+  f.attribute("/", "ohmdem_version", std::string(OHMDEM_VERSION));
+  f.attribute("/", "time", 0.0);
+  f.attribute("/", "bond_tolerance", d.bond_tolerance);
+  const Aabb& b = d.container_bounds;
+  f.attribute("/", "container_min", std::vector<double>{b.min.x(), b.min.y(), b.min.z()});
+  f.attribute("/", "container_max", std::vector<double>{b.max.x(), b.max.y(), b.max.z()});
+  f.attribute("/", "container_volume", d.container_volume);
+}
+
+XdmfGrid domain_grid(const Domain& d) {
+  XdmfGrid g;
+  g.element_count = d.count();
+  g.bond_count = d.bond_count();
+  g.element_fields = {{"radius", "/elements/radius"},
+                      {"material", "/elements/material", true, 4},
+                      {"neighbors", "/elements/neighbors", true, 4}};
+  g.bond_fields = {{"length", "/bonds/length"}};
+  return g;
+}
+
+[[noreturn]] void damaged(const std::string& path, const std::string& what) {
+  throw FileError(path + ": not a valid ohmdem state file: " + what);
+}
+
+Vec3 vec3_attribute(const h5::File& f, const char* name) {
+  const auto v = f.read_attribute_doubles("/", name);
+  if (v.size() != 3) damaged(f.path(), std::string("attribute ") + name + " must hold 3 numbers");
+  return {v[0], v[1], v[2]};
+}
+}  // namespace
+
+std::string xdmf_path_for(const std::string& h5_path) {
+  return std::filesystem::path(h5_path).replace_extension(".xmf").string();
+}
+
+void save_domain(const Domain& d, const std::string& path) {
+  AtomicOutput h5_out(path);
+  AtomicOutput xdmf_out(xdmf_path_for(path));
+  {
+    h5::File f = h5::File::create(h5_out.temporary());
+    write_domain(f, d);
+    f.close();
+  }
+  {
+    std::ofstream x(xdmf_out.temporary());
+    x << xdmf_document(std::filesystem::path(path).filename().string(), domain_grid(d));
+    x.close();
+    if (!x) throw FileError("cannot write '" + xdmf_out.temporary() + "'");
+  }
+  h5_out.commit();
+  xdmf_out.commit();
+}
+
+Domain load_domain(const std::string& path) {
+  const h5::File f = h5::File::open_read(path);
+  if (!f.has_attribute("/", "format") || f.read_attribute_string("/", "format") != state_format)
+    damaged(path, "it has no attribute format = \"ohmdem-state\" (an HDF5 file from another program?)");
+  if (f.read_attribute_double("/", "format_version") > state_format_version)
+    damaged(path, "it was written by a newer ohmdem (format version " +
+                      std::to_string(f.read_attribute_double("/", "format_version")) + ")");
+  Domain d;
+  std::vector<hsize_t> dims;
+  const std::vector<double> position = f.read_double("/elements/position", dims);
+  if (dims.size() != 2 || dims[1] != 3) damaged(path, "/elements/position must be [N,3]");
+  const std::size_t n = dims[0];
+  d.x.resize(n);
+  d.y.resize(n);
+  d.z.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    d.x[i] = position[3 * i];
+    d.y[i] = position[3 * i + 1];
+    d.z[i] = position[3 * i + 2];
+  }
+  d.radius = f.read_double("/elements/radius", dims);
+  if (dims.size() != 1 || dims[0] != n) damaged(path, "/elements/radius must be [N]");
+  const std::vector<std::int64_t> material = f.read_int("/elements/material", dims);
+  if (dims.size() != 1 || dims[0] != n) damaged(path, "/elements/material must be [N]");
+  d.material.assign(material.begin(), material.end());
+
+  const std::vector<std::int64_t> pairs = f.read_int("/bonds/pairs", dims);
+  if (dims.size() != 2 || dims[1] != 2) damaged(path, "/bonds/pairs must be [M,2]");
+  const std::size_t m = dims[0];
+  d.bonds.length = f.read_double("/bonds/length", dims);
+  if (dims.size() != 1 || dims[0] != m) damaged(path, "/bonds/length must be [M]");
+  d.bonds.first.resize(m);
+  d.bonds.second.resize(m);
+  for (std::size_t b = 0; b < m; ++b) {
+    d.bonds.first[b] = static_cast<index_t>(pairs[2 * b]);
+    d.bonds.second[b] = static_cast<index_t>(pairs[2 * b + 1]);
+  }
+
+  for (std::size_t k = 0; f.exists("/materials/" + std::to_string(k)); ++k) {
+    const std::string group = "/materials/" + std::to_string(k);
+    Material mat;
+    mat.name = f.read_attribute_string(group, "name");
+    for (const auto& field : material_properties) mat.*field.member = f.read_attribute_double(group, field.key);
+    d.materials.push_back(mat);
+  }
+  d.bond_tolerance = f.read_attribute_double("/", "bond_tolerance");
+  d.container_bounds = {vec3_attribute(f, "container_min"), vec3_attribute(f, "container_max")};
+  d.container_volume = f.read_attribute_double("/", "container_volume");
+  try {
+    d.check_consistent();
+    for (const Material& mat : d.materials) mat.validate();
+    d.bonds.build_adjacency(n);
+  } catch (const InputError& e) {
+    damaged(path, e.what());
+  }
+  return d;
+}
+
+}  // namespace ohm

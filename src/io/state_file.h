@@ -1,0 +1,32 @@
+#pragma once
+// State files: the HDF5 layout of DESIGN 2.3 (0-based indices, SI units)
+// with an XDMF file beside it (same name, extension .xmf).
+//
+//   /elements/position float64 [N,3]   /elements/radius float64 [N]
+//   /elements/material int32 [N]       /elements/neighbors int32 [N]
+//   /bonds/pairs int64 [M,2]           /bonds/length float64 [M]
+//   /materials/<k>  attributes name, density, young, poisson, resistivity,
+//                   specific_heat, conductivity (NaN = not set)
+//   / attributes: format = "ohmdem-state", format_version, ohmdem_version,
+//     time, bond_tolerance, container_min[3], container_max[3], container_volume
+//
+// Both files are written to temporaries and renamed into place, so a failed
+// save never replaces a good file.
+#include <string>
+
+#include "core/domain.h"
+
+namespace ohm {
+
+inline constexpr const char* state_format = "ohmdem-state";
+inline constexpr double state_format_version = 1;
+
+void save_domain(const Domain& d, const std::string& path);
+// Throws FileError naming the file and what is wrong with it (not HDF5, not
+// an ohmdem state, missing or inconsistent data, failed checksum).
+Domain load_domain(const std::string& path);
+
+// "dir/name.h5" -> "dir/name.xmf"
+std::string xdmf_path_for(const std::string& h5_path);
+
+}  // namespace ohm

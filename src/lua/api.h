@@ -1,0 +1,65 @@
+#pragma once
+// The functions behind the `ohm` table, one per script keyword; each lives in
+// the file of its area. They translate arguments and call the library: no
+// physics here.
+#include <lua.hpp>
+
+#include <memory>
+
+#include "core/domain.h"
+#include "core/element_set.h"
+#include "core/material.h"
+#include "geometry/shape.h"
+#include "lua/binding.h"
+
+namespace ohm::lua {
+
+// materials.cpp
+int material(lua_State* L);
+void register_material_type(lua_State* L);
+std::shared_ptr<const Material> check_material(lua_State* L, int index, const std::string& what);
+
+// shapes.cpp
+int box(lua_State* L);
+int cylinder(lua_State* L);
+int sphere(lua_State* L);
+int torus(lua_State* L);
+int shape_union(lua_State* L);
+int shape_intersection(lua_State* L);
+int shape_difference(lua_State* L);
+void register_shape_type(lua_State* L);
+ShapePtr check_shape(lua_State* L, int index, const std::string& what);
+
+// domains.cpp
+int lattice(lua_State* L);
+void register_domain_types(lua_State* L);
+void push_domain(lua_State* L, Domain domain);
+std::shared_ptr<Domain> check_domain(lua_State* L, int index, const std::string& what);
+
+// files.cpp
+int save(lua_State* L);
+int load(lua_State* L);
+
+// module.cpp: creates the `ohm` table and every metatable.
+void open_ohm(lua_State* L);
+
+}  // namespace ohm::lua
+
+namespace ohm::lua {
+template <>
+struct TypeName<const Material> {
+  static constexpr const char* value = "ohm.material";
+};
+template <>
+struct TypeName<const Shape> {
+  static constexpr const char* value = "ohm.shape";
+};
+template <>
+struct TypeName<Domain> {
+  static constexpr const char* value = "ohm.domain";
+};
+template <>
+struct TypeName<const ElementSet> {
+  static constexpr const char* value = "ohm.element_set";
+};
+}  // namespace ohm::lua

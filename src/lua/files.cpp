@@ -1,0 +1,20 @@
+#include "io/state_file.h"
+#include "lua/api.h"
+
+namespace ohm::lua {
+
+// ohm.save(domain, path): HDF5 state + XDMF beside it (io/state_file.h).
+int save(lua_State* L) {
+  const auto d = check_domain(L, 1, "ohm.save: argument 1");
+  const std::string path = check_string(L, 2, "ohm.save: path");
+  save_domain(*d, path);
+  return 0;
+}
+
+// ohm.load(path) -> domain
+int load(lua_State* L) {
+  push_domain(L, load_domain(check_string(L, 1, "ohm.load: path")));
+  return 1;
+}
+
+}  // namespace ohm::lua

@@ -1,0 +1,38 @@
+#include "lua/api.h"
+
+namespace ohm::lua {
+
+namespace {
+// The script keywords: one row each.
+const luaL_Reg ohm_functions[] = {
+    {"material", guarded<material>},
+    {"box", guarded<box>},
+    {"cylinder", guarded<cylinder>},
+    {"sphere", guarded<sphere>},
+    {"torus", guarded<torus>},
+    {"union", guarded<shape_union>},
+    {"intersection", guarded<shape_intersection>},
+    {"difference", guarded<shape_difference>},
+    {"lattice", guarded<lattice>},
+    {"save", guarded<save>},
+    {"load", guarded<load>},
+    {nullptr, nullptr},
+};
+}  // namespace
+
+void open_ohm(lua_State* L) {
+  register_material_type(L);
+  register_shape_type(L);
+  register_domain_types(L);
+  luaL_newlib(L, ohm_functions);
+  lua_pushstring(L, OHMDEM_VERSION);
+  lua_setfield(L, -2, "version");
+  lua_pushvalue(L, -1);
+  lua_setglobal(L, "ohm");
+  luaL_getsubtable(L, LUA_REGISTRYINDEX, LUA_LOADED_TABLE);
+  lua_pushvalue(L, -2);
+  lua_setfield(L, -2, "ohm");
+  lua_pop(L, 2);
+}
+
+}  // namespace ohm::lua

@@ -1,0 +1,36 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+file(GLOB OHMDEM_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(unit_tests ${OHMDEM_UNIT_TESTS})
+target_link_libraries(unit_tests PRIVATE ohmdem_core Catch2::Catch2)
+target_compile_definitions(unit_tests PRIVATE OHMDEM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+catch_discover_tests(unit_tests PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
+
+# Script-level tests: run the real executable on a script and check its exit
+# code and what it prints (tests/run_script.cmake).
+function(ohmdem_script_test name script expect_exit pattern)
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DOHMDEM=$<TARGET_FILE:ohmdem> -DSCRIPT=${script}
+            -DEXPECT_EXIT=${expect_exit} -DPATTERN=${pattern} -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}
+            -DARGS=${ARGN} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_script.cmake)
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
+endfunction()
+
+set(S ${CMAKE_CURRENT_SOURCE_DIR}/scripts)
+ohmdem_script_test(script_syntax_error   ${S}/syntax_error.lua   fail "syntax_error.lua:4:")
+ohmdem_script_test(script_runtime_error  ${S}/runtime_error.lua  fail "runtime_error.lua:6: attempt to")
+ohmdem_script_test(script_unknown_key    ${S}/unknown_key.lua    fail "unknown_key.lua:3: ohm.material: unknown key 'resistivty' \\(did you mean 'resistivity'\\?\\)")
+ohmdem_script_test(script_wrong_type     ${S}/wrong_type.lua     fail "wrong_type.lua:4: ohm.cylinder: key 'radius' must be a number, got string")
+ohmdem_script_test(script_negative_radius ${S}/negative_radius.lua fail "negative_radius.lua:3: ohm.sphere: key 'radius' must be positive")
+ohmdem_script_test(script_bad_material   ${S}/bad_material.lua   fail "bad_material.lua:3: ohm.material: material 'x': density must be positive")
+ohmdem_script_test(script_callback_error ${S}/callback_error.lua fail "callback_error.lua:9: domain:select: the function failed at element 0: .*callback_error.lua:7:")
+ohmdem_script_test(script_missing_file   ${S}/does_not_exist.lua fail "cannot open .*does_not_exist.lua")
+ohmdem_script_test(script_lua_api        ${S}/lua_api.lua        pass "lua_api: all checks passed")
+ohmdem_script_test(script_arguments      ${S}/arguments.lua      pass "spacing=0.0002 number, name=bar string" "spacing=2e-4,name=bar")
+ohmdem_script_test(default_case          ""                      pass "analytic resistance rho_e l / A = 1\\.1618[0-9]+e-03 ohm")
+ohmdem_script_test(case_uniform_cylinder_fcc ${CMAKE_SOURCE_DIR}/lua/cases/uniform_cylinder.lua pass
+  "bonds per element:.* 12:[0-9]+" "arrangement=fcc,spacing=2e-4")
+ohmdem_script_test(cli_version           "--version"             pass "ohmdem [0-9]+\\.[0-9]+\\.[0-9]+")
+ohmdem_script_test(cli_help              "--help"                pass "usage: ohmdem")
+ohmdem_script_test(cli_bad_option        "--frobnicate"          fail "unknown option '--frobnicate'")
