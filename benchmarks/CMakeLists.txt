@@ -2,3 +2,5 @@
 # project; run by hand (see benchmarks/README.md).
 add_executable(bench_bonds bench_bonds.cpp)
 target_link_libraries(bench_bonds PRIVATE ohmdem_core)
+add_executable(bench_packing bench_packing.cpp)
+target_link_libraries(bench_packing PRIVATE ohmdem_core)

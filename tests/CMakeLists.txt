@@ -5,7 +5,9 @@ file(GLOB OHMDEM_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*
 add_executable(unit_tests ${OHMDEM_UNIT_TESTS})
 target_link_libraries(unit_tests PRIVATE ohmdem_core Catch2::Catch2)
 target_compile_definitions(unit_tests PRIVATE OHMDEM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-catch_discover_tests(unit_tests PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
+# Unit tests run two OpenMP threads: PROCESSORS 2 keeps ctest -j from
+# oversubscribing the cores (spinning OpenMP barriers then crawl).
+catch_discover_tests(unit_tests PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" PROCESSORS 2)
 
 # Script-level tests: run the real executable on a script and check its exit
 # code and what it prints (tests/run_script.cmake).
@@ -14,7 +16,7 @@ function(ohmdem_script_test name script expect_exit pattern)
     COMMAND ${CMAKE_COMMAND} -DOHMDEM=$<TARGET_FILE:ohmdem> -DSCRIPT=${script}
             -DEXPECT_EXIT=${expect_exit} -DPATTERN=${pattern} -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}
             -DARGS=${ARGN} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_script.cmake)
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" PROCESSORS 2)
 endfunction()
 
 set(S ${CMAKE_CURRENT_SOURCE_DIR}/scripts)
@@ -34,3 +36,6 @@ ohmdem_script_test(case_uniform_cylinder_fcc ${CMAKE_SOURCE_DIR}/lua/cases/unifo
 ohmdem_script_test(cli_version           "--version"             pass "ohmdem [0-9]+\\.[0-9]+\\.[0-9]+")
 ohmdem_script_test(cli_help              "--help"                pass "usage: ohmdem")
 ohmdem_script_test(cli_bad_option        "--frobnicate"          fail "unknown option '--frobnicate'")
+ohmdem_script_test(case_pack_notched ${CMAKE_SOURCE_DIR}/lua/cases/pack_cylinder.lua pass
+  "interior_packing_fraction +0\\.[56][0-9]*.*mean radius [0-9.]+ um" "count=500,notched=1")
+ohmdem_script_test(script_pack_bad_key ${S}/pack_bad_key.lua fail "pack_bad_key.lua:4: ohm.pack: unknown key 'cout' \\(did you mean 'count'\\?\\)")

@@ -2,6 +2,7 @@
 // A continuous DEM domain: the elements as a structure of arrays, the
 // materials they are made of, their bond graph, and the container they fill.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/bond_graph.h"
@@ -27,6 +28,10 @@ struct Domain {
   Aabb container_bounds;
   double container_volume = 0.0;
   ShapePtr container;
+
+  // Figures measured when the domain was generated (packing quality), kept
+  // with it in state files: (name, value) in a fixed order.
+  std::vector<std::pair<std::string, double>> figures;
 
   std::size_t count() const { return x.size(); }
   std::size_t bond_count() const { return bonds.bond_count(); }

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "dem/cell_list.h"
+#include "dem/csr_rows.h"
 
 namespace ohm {
 
@@ -36,38 +37,23 @@ void detect_bonds(Domain& d) {
     std::sort(out.begin(), out.end());
   };
 
-  std::vector<std::int64_t> start(n + 1, 0);
-#pragma omp parallel
-  {
-    std::vector<index_t> buffer;
-#pragma omp for schedule(dynamic, 256)
-    for (std::size_t i = 0; i < n; ++i) {
-      partners(i, buffer);
-      start[i + 1] = static_cast<std::int64_t>(buffer.size());
-    }
-  }
-  for (std::size_t i = 0; i < n; ++i) start[i + 1] += start[i];
+  std::vector<std::int64_t> start;
+  std::vector<index_t> partner;
+  build_rows(n, partners, start, partner);
   const std::int64_t m = start[n];
   if (m > std::numeric_limits<index_t>::max()) throw InputError("more than 2^31 bonds on one rank");
   g.first.resize(m);
   g.second.resize(m);
   g.length.resize(m);
-#pragma omp parallel
-  {
-    std::vector<index_t> buffer;
-#pragma omp for schedule(dynamic, 256)
-    for (std::size_t i = 0; i < n; ++i) {
-      partners(i, buffer);
-      for (std::size_t k = 0; k < buffer.size(); ++k) {
-        const std::int64_t b = start[i] + static_cast<std::int64_t>(k);
-        const index_t j = buffer[k];
-        g.first[b] = static_cast<index_t>(i);
-        g.second[b] = j;
-        g.length[b] = std::sqrt((d.x[j] - d.x[i]) * (d.x[j] - d.x[i]) + (d.y[j] - d.y[i]) * (d.y[j] - d.y[i]) +
-                                (d.z[j] - d.z[i]) * (d.z[j] - d.z[i]));
-      }
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::int64_t b = start[i]; b < start[i + 1]; ++b) {
+      const index_t j = partner[b];
+      g.first[b] = static_cast<index_t>(i);
+      g.second[b] = j;
+      g.length[b] = std::sqrt((d.x[j] - d.x[i]) * (d.x[j] - d.x[i]) + (d.y[j] - d.y[i]) * (d.y[j] - d.y[i]) +
+                              (d.z[j] - d.z[i]) * (d.z[j] - d.z[i]));
     }
-  }
   g.build_adjacency(n);
 }
 

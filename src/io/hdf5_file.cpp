@@ -56,6 +56,12 @@ bool File::exists(const std::string& object) const {
   return true;
 }
 
+void File::create_group(const std::string& path) {
+  const Handle lcpl = link_creation_with_parents();
+  Handle g(H5Gcreate2(id(), path.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+  if (!g.valid()) fail("cannot create group " + path);
+}
+
 void File::write_raw(const std::string& name, hid_t type, const void* data, const std::vector<hsize_t>& dims) {
   Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
   Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);

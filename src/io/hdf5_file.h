@@ -52,6 +52,7 @@ class File {
   void close();  // flushes; throws FileError if that fails
 
   bool exists(const std::string& object) const;  // group or dataset, absolute path
+  void create_group(const std::string& path);    // with its parents
 
   void write(const std::string& name, const std::vector<double>& data, std::vector<hsize_t> dims);
   void write(const std::string& name, const std::vector<std::int32_t>& data, std::vector<hsize_t> dims);

@@ -1,5 +1,6 @@
 #include "io/state_file.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -37,6 +38,15 @@ void write_domain(h5::File& f, const Domain& d) {
     f.write(group + "/id", std::vector<std::int32_t>{static_cast<std::int32_t>(k)}, {1});
     f.attribute(group, "name", d.materials[k].name);
     for (const auto& field : material_properties) f.attribute(group, field.key, d.materials[k].*field.member);
+  }
+  if (!d.figures.empty()) {
+    // Generation figures (packing quality) as attributes of /packing, with
+    // their names in order in the attribute `figures`.
+    std::string names;
+    for (const auto& [name, value] : d.figures) names += (names.empty() ? "" : ",") + name;
+    f.create_group("/packing");
+    f.attribute("/packing", "figures", names);
+    for (const auto& [name, value] : d.figures) f.attribute("/packing", name, value);
   }
   f.attribute("/", "format", std::string(state_format));
   f.attribute("/", "format_version", state_format_version);
@@ -137,6 +147,16 @@ Domain load_domain(const std::string& path) {
     mat.name = f.read_attribute_string(group, "name");
     for (const auto& field : material_properties) mat.*field.member = f.read_attribute_double(group, field.key);
     d.materials.push_back(mat);
+  }
+  if (f.exists("/packing")) {
+    const std::string names = f.read_attribute_string("/packing", "figures");
+    std::size_t pos = 0;
+    while (pos < names.size()) {
+      const std::size_t comma = std::min(names.find(',', pos), names.size());
+      const std::string name = names.substr(pos, comma - pos);
+      d.figures.emplace_back(name, f.read_attribute_double("/packing", name));
+      pos = comma + 1;
+    }
   }
   d.bond_tolerance = f.read_attribute_double("/", "bond_tolerance");
   d.container_bounds = {vec3_attribute(f, "container_min"), vec3_attribute(f, "container_max")};

@@ -7,6 +7,8 @@
 //   /bonds/pairs int64 [M,2]           /bonds/length float64 [M]
 //   /materials/<k>  attributes name, density, young, poisson, resistivity,
 //                   specific_heat, conductivity (NaN = not set)
+//   /packing   attributes: the generation figures of a packed domain
+//              (packing_quality.h), their names in order in `figures`
 //   / attributes: format = "ohmdem-state", format_version, ohmdem_version,
 //     time, bond_tolerance, container_min[3], container_max[3], container_volume
 //

@@ -32,6 +32,7 @@ ShapePtr check_shape(lua_State* L, int index, const std::string& what);
 
 // domains.cpp
 int lattice(lua_State* L);
+int pack(lua_State* L);
 void register_domain_types(lua_State* L);
 void push_domain(lua_State* L, Domain domain);
 std::shared_ptr<Domain> check_domain(lua_State* L, int index, const std::string& what);

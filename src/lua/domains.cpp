@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "lua/api.h"
+#include "packing/compaction.h"
 #include "packing/lattice.h"
 
 namespace ohm::lua {
@@ -14,6 +15,16 @@ std::shared_ptr<const ElementSet> check_set(lua_State* L, int index, const std::
 index_t check_element(lua_State* L, int index, const Domain& d, const char* what) {
   return static_cast<index_t>(check_integer(L, index, std::string(what) + ": element index (0-based)", 0,
                                             static_cast<long long>(d.count()) - 1));
+}
+
+// The `shape` and `material` keys every domain generator takes.
+void read_shape_and_material(lua_State* L, TableReader& t, ShapePtr& shape, Material& material) {
+  t.push("shape");
+  shape = check_shape(L, -1, t.context("shape"));
+  lua_pop(L, 1);
+  t.push("material");
+  material = *check_material(L, -1, t.context("material"));
+  lua_pop(L, 1);
 }
 
 int domain_count(lua_State* L) {
@@ -124,6 +135,7 @@ int domain_report(lua_State* L) {
   for (std::size_t n = 0; n < h.size(); ++n)
     if (h[n]) std::printf(" %zu:%lld", n, static_cast<long long>(h[n]));
   std::printf("\n");
+  for (const auto& [name, value] : d->figures) std::printf("  %-26s %.6g\n", name.c_str(), value);
   std::fflush(stdout);
   return 0;
 }
@@ -169,12 +181,7 @@ int set_tostring(lua_State* L) {
 int lattice(lua_State* L) {
   TableReader t(L, 1, "ohm.lattice");
   LatticeParameters p;
-  t.push("shape");
-  p.shape = check_shape(L, -1, t.context("shape"));
-  lua_pop(L, 1);
-  t.push("material");
-  p.material = *check_material(L, -1, t.context("material"));
-  lua_pop(L, 1);
+  read_shape_and_material(L, t, p.shape, p.material);
   p.spacing = t.required_positive("spacing");
   p.arrangement = parse_arrangement(t.string("arrangement", "cubic"));
   p.bond_tolerance = t.number("bond_tolerance", p.bond_tolerance);
@@ -182,6 +189,39 @@ int lattice(lua_State* L) {
     throw InputError("ohm.lattice: bond_tolerance must lie in [0, 0.5)");
   t.finish();
   push_domain(L, make_lattice(p));
+  return 1;
+}
+
+int pack(lua_State* L) {
+  TableReader t(L, 1, "ohm.pack");
+  PackParameters p;
+  read_shape_and_material(L, t, p.shape, p.material);
+  const bool has_count = t.has("count"), has_radius = t.has("mean_radius");
+  if (has_count) {
+    t.push("count");
+    p.count = static_cast<std::size_t>(check_integer(L, -1, t.context("count"), 1, 2'000'000'000));
+    lua_pop(L, 1);
+  }
+  p.mean_radius = t.positive("mean_radius", 0.0);
+  t.push("seed");
+  if (!lua_isnil(L, -1)) p.seed = static_cast<std::uint64_t>(check_integer(L, -1, t.context("seed"), 0, 1LL << 53));
+  lua_pop(L, 1);
+  p.radius_spread = t.number("radius_spread", p.radius_spread);
+  p.bond_tolerance = t.number("bond_tolerance", p.bond_tolerance);
+  p.target_overlap = t.number("target_overlap", p.target_overlap);
+  t.push("max_steps");
+  if (!lua_isnil(L, -1)) p.max_steps = static_cast<std::size_t>(check_integer(L, -1, t.context("max_steps"), 1, 1LL << 40));
+  lua_pop(L, 1);
+  t.push("progress");
+  if (!lua_isnil(L, -1)) p.progress = lua_toboolean(L, -1);
+  lua_pop(L, 1);
+  t.finish();
+  if (has_count == has_radius) throw InputError("ohm.pack: give either count or mean_radius");
+  PackResult r = ohm::pack(p);
+  if (p.progress)
+    std::fprintf(stderr, "ohm.pack: %zu elements, %zu bonds, packing fraction %.4f, %zu steps, %.2f s\n",
+                 r.domain.count(), r.domain.bond_count(), r.domain.packing_fraction(), r.steps, r.seconds);
+  push_domain(L, std::move(r.domain));
   return 1;
 }
 

@@ -14,6 +14,7 @@ const luaL_Reg ohm_functions[] = {
     {"intersection", guarded<shape_intersection>},
     {"difference", guarded<shape_difference>},
     {"lattice", guarded<lattice>},
+    {"pack", guarded<pack>},
     {"save", guarded<save>},
     {"load", guarded<load>},
     {nullptr, nullptr},

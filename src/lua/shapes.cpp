@@ -77,13 +77,14 @@ int cylinder(lua_State* L) {
   const double radius = t.required_positive("radius"), length = t.required_positive("length");
   const Axis axis = parse_axis(t.string("axis", "z"), "ohm.cylinder");
   const bool has_origin = t.has("origin"), has_center = t.has("center");
-  if (has_origin && has_center) throw InputError("ohm.cylinder: give origin or center, not both");
   Vec3 origin = t.vec3("origin", Vec3::Zero());
+  const Vec3 center = t.vec3("center", Vec3::Zero());
+  t.finish();
+  if (has_origin && has_center) throw InputError("ohm.cylinder: give origin or center, not both");
   if (has_center) {
-    origin = t.vec3("center", Vec3::Zero());
+    origin = center;
     origin[axis] -= 0.5 * length;
   }
-  t.finish();
   push_shape(L, std::make_shared<Cylinder>(origin, axis, radius, length));
   return 1;
 }

@@ -1,0 +1,76 @@
+#pragma once
+// The DEM loop: spheres under contact forces between themselves and against
+// the walls of a container shape, integrated with velocity Verlet.
+//
+//   step():  half_kick -> drift -> refresh_neighbors -> compute_forces -> half_kick
+//
+// Elements are a structure of arrays; forces are summed per element over its
+// Verlet list (no atomics, fixed order), so a run is bit-for-bit the same for
+// any number of OpenMP threads.
+#include <vector>
+
+#include "core/bond_graph.h"
+#include "core/vec3.h"
+#include "dem/contact_law.h"
+#include "dem/neighbor_list.h"
+#include "geometry/shape.h"
+
+namespace ohm {
+
+struct DemParameters {
+  LinearContact contact;        // sphere-sphere
+  LinearContact wall;           // sphere-container
+  double global_damping = 0.0;  // viscous drag on velocities, 1/s: F = -gamma m v
+  double time_step = 0.0;       // s
+  double skin = 0.0;            // Verlet skin, m
+};
+
+// Contact figures of the last force computation.
+struct ContactStatistics {
+  std::size_t contacts = 0;       // overlapping pairs
+  double mean_overlap = 0.0;      // mean of overlap / mean radius of the pair
+  double max_overlap = 0.0;       // largest of those
+  double max_wall_overlap = 0.0;  // largest (r + distance to wall) / r
+  double kinetic_energy = 0.0;    // J (or reduced)
+};
+
+class DemSystem {
+ public:
+  // The container's signed distance is taken in units of `length_unit`
+  // metres, so that the loop can run in reduced units.
+  DemSystem(const Shape* container, double length_unit);
+
+  std::vector<double> x, y, z, vx, vy, vz, fx, fy, fz, radius, mass;
+
+  void set_parameters(const DemParameters& p) { parameters_ = p; }
+  const DemParameters& parameters() const { return parameters_; }
+  std::size_t count() const { return x.size(); }
+
+  // Largest step for which velocity Verlet stays stable on the stiffest,
+  // lightest contact: dt_c = 2 sqrt(m_min / k_max) (undamped oscillator),
+  // times a safety factor.
+  double stable_time_step(double safety = 0.1) const;
+
+  void step();
+  // Forces only (after positions or radii change outside step()).
+  void compute_forces();
+  const ContactStatistics& statistics() const { return stats_; }
+  std::size_t neighbor_builds() const { return neighbors_.builds; }
+
+ private:
+  void half_kick();
+  void drift();
+  void refresh_neighbors();
+  Vec3 wall_normal(const Vec3& p) const;  // outward unit gradient of the distance
+  double wall_distance(const Vec3& p) const;
+
+  const Shape* container_;
+  double length_unit_;
+  DemParameters parameters_;
+  NeighborList neighbors_;
+  ContactStatistics stats_;
+  std::vector<double> overlap_sum_, overlap_max_, wall_overlap_;
+  std::vector<index_t> contact_count_;
+};
+
+}  // namespace ohm

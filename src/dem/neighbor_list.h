@@ -1,0 +1,31 @@
+#pragma once
+// Verlet neighbour list: for each element, every other element whose centre
+// lay within (r_i + r_j) + skin when the list was built, in both directions
+// (i lists j and j lists i), so each element sums its own forces with no
+// atomics and in a fixed order: results do not depend on the thread count.
+// The list stays valid while no two elements can have closed the skin:
+// 2 max|displacement| + radius growth < skin. Built from a cell list: O(N).
+#include <vector>
+
+#include "core/bond_graph.h"
+
+namespace ohm {
+
+class NeighborList {
+ public:
+  void build(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z,
+             const std::vector<double>& radius, double skin);
+  // True when the elements moved or grew too much since build().
+  bool stale(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z,
+             const std::vector<double>& radius) const;
+
+  std::vector<std::int64_t> offset;  // CSR, size N + 1
+  std::vector<index_t> neighbor;
+  std::size_t builds = 0;
+
+ private:
+  double skin_ = 0;
+  std::vector<double> x0_, y0_, z0_, r0_;
+};
+
+}  // namespace ohm

@@ -1,0 +1,139 @@
+// ohm.pack: the quality targets of issue 3 on a 2000-element cylinder,
+// determinism across thread counts, walls of a non-convex shape, bond
+// symmetry, save/load, and refusal of impossible requests.
+#include <omp.h>
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "core/error.h"
+#include "geometry/box.h"
+#include "geometry/csg.h"
+#include "geometry/cylinder.h"
+#include "geometry/sphere.h"
+#include "geometry/torus.h"
+#include "io/state_file.h"
+#include "packing/compaction.h"
+
+using namespace ohm;
+
+namespace {
+std::map<std::string, double> figures(const Domain& d) { return {d.figures.begin(), d.figures.end()}; }
+
+PackParameters cylinder(std::size_t count, std::uint64_t seed = 1) {
+  PackParameters p;
+  p.shape = std::make_shared<Cylinder>(Vec3::Zero(), 2, 1e-3, 5e-3);
+  p.count = count;
+  p.seed = seed;
+  p.material.resistivity = 0.73e-6;
+  p.progress = false;
+  return p;
+}
+
+// Shared by the tests below: one 2000-element cylinder, packed once.
+const Domain& paper_cylinder() {
+  static const Domain d = pack(cylinder(2000)).domain;
+  return d;
+}
+}  // namespace
+
+TEST_CASE("2000-element cylinder meets the packing quality targets") {
+  const Domain& d = paper_cylinder();
+  auto f = figures(d);
+  INFO("interior fraction " << f["interior_packing_fraction"] << ", coordination " << f["mean_coordination"]
+                            << ", fabric ratio " << f["fabric_ratio"] << ", mean overlap " << f["mean_overlap"]
+                            << ", max outside " << f["max_outside"]);
+  CHECK(d.count() == 2000);
+  // Random close packing away from walls (Scott & Kilgour: 0.64 monodisperse).
+  CHECK(f["interior_packing_fraction"] >= 0.61);
+  CHECK(f["interior_packing_fraction"] <= 0.65);
+  CHECK(f["mean_coordination"] >= 5.8);
+  CHECK(f["mean_coordination"] <= 6.6);
+  CHECK(f["fabric_ratio"] <= 1.15);
+  CHECK(f["mean_overlap"] < 0.01);
+  CHECK(f["max_outside"] <= 0.01);
+  CHECK(f["outside_count"] == 0);
+  // Mean radius near the paper's 106 um for 2000 elements in this cylinder.
+  CHECK(f["mean_radius"] == Approx(106e-6).epsilon(0.05));
+}
+
+TEST_CASE("bonds are symmetric, unique and within the bond tolerance") {
+  const Domain& d = paper_cylinder();
+  std::set<std::pair<index_t, index_t>> seen;
+  for (std::size_t b = 0; b < d.bond_count(); ++b) {
+    const index_t i = d.bonds.first[b], j = d.bonds.second[b];
+    CHECK(i < j);
+    CHECK(seen.emplace(i, j).second);
+    CHECK(d.bonds.length[b] <= (d.radius[i] + d.radius[j]) * (1 + d.bond_tolerance));
+  }
+  std::int64_t row_entries = 0;
+  for (std::size_t i = 0; i < d.count(); ++i) row_entries += d.bonds.degree(static_cast<index_t>(i));
+  CHECK(row_entries == static_cast<std::int64_t>(2 * d.bond_count()));
+}
+
+TEST_CASE("the same seed gives the same domain bit for bit, for 1 and 2 threads") {
+  PackParameters p = cylinder(400, 5);
+  omp_set_num_threads(1);
+  const Domain one = pack(p).domain;
+  omp_set_num_threads(2);
+  const Domain two = pack(p).domain;
+  CHECK(one.x == two.x);
+  CHECK(one.y == two.y);
+  CHECK(one.z == two.z);
+  CHECK(one.radius == two.radius);
+  CHECK(one.bonds.first == two.bonds.first);
+  CHECK(one.bonds.second == two.bonds.second);
+  p.seed = 6;
+  const Domain other = pack(p).domain;
+  CHECK(other.x != one.x);
+}
+
+TEST_CASE("walls are respected in a non-convex shape: the notched cylinder") {
+  PackParameters p = cylinder(1500);
+  auto bar = std::make_shared<Cylinder>(Vec3::Zero(), 2, 1e-3, 5e-3);
+  auto ring = std::make_shared<Torus>(Vec3(0, 0, 2.5e-3), 2, 1e-3, 0.5e-3);
+  p.shape = std::make_shared<Difference>(bar, ring);
+  const Domain d = pack(p).domain;
+  auto f = figures(d);
+  CHECK(f["max_outside"] <= 0.01);
+  for (std::size_t i = 0; i < d.count(); ++i) CHECK(p.shape->distance(d.position(i)) <= 0.01 * d.radius[i]);
+  // Some elements fill the neck (radius 0.5 mm at mid-length).
+  int in_neck = 0;
+  for (std::size_t i = 0; i < d.count(); ++i) in_neck += std::abs(d.z[i] - 2.5e-3) < 1e-4;
+  CHECK(in_neck > 10);
+}
+
+TEST_CASE("a packed domain saved and reloaded is identical, figures included") {
+  const Domain& d = paper_cylinder();
+  const std::string path = (std::filesystem::temp_directory_path() / "ohmdem_test_pack.h5").string();
+  save_domain(d, path);
+  const Domain e = load_domain(path);
+  std::filesystem::remove(path);
+  std::filesystem::remove(xdmf_path_for(path));
+  CHECK(e.x == d.x);
+  CHECK(e.radius == d.radius);
+  CHECK(e.bonds.first == d.bonds.first);
+  CHECK(e.bonds.length == d.bonds.length);
+  CHECK(e.figures == d.figures);
+}
+
+TEST_CASE("impossible packings are refused with a message") {
+  PackParameters p = cylinder(2000);
+  p.radius_spread = -0.1;
+  CHECK_THROWS_WITH(pack(p), Catch::Contains("radius_spread must lie in [0, 1)"));
+  p = cylinder(3);
+  CHECK_THROWS_WITH(pack(p), Catch::Contains("too few to fill"));
+  p = cylinder(0);
+  p.mean_radius = 1e-9;
+  CHECK_THROWS_WITH(pack(p), Catch::Contains("more than this machine can hold"));
+  p = cylinder(100);
+  auto a = std::make_shared<Sphere>(Vec3::Zero(), 1e-3);
+  auto b = std::make_shared<Sphere>(Vec3(5e-3, 0, 0), 1e-3);
+  p.shape = std::make_shared<Intersection>(std::vector<ShapePtr>{a, b});
+  CHECK_THROWS_WITH(pack(p), Catch::Contains("has no volume"));
+  p = cylinder(300);
+  p.max_steps = 500;
+  CHECK_THROWS_WITH(pack(p), Catch::Contains("did not converge within 500 steps"));
+}
