@@ -30,12 +30,13 @@ ohmdem_script_test(script_callback_error ${S}/callback_error.lua fail "callback_
 ohmdem_script_test(script_missing_file   ${S}/does_not_exist.lua fail "cannot open .*does_not_exist.lua")
 ohmdem_script_test(script_lua_api        ${S}/lua_api.lua        pass "lua_api: all checks passed")
 ohmdem_script_test(script_arguments      ${S}/arguments.lua      pass "spacing=0.0002 number, name=bar string" "spacing=2e-4,name=bar")
-ohmdem_script_test(default_case          ""                      pass "analytic resistance rho_e l / A = 1\\.1618[0-9]+e-03 ohm")
-ohmdem_script_test(case_uniform_cylinder_fcc ${CMAKE_SOURCE_DIR}/lua/cases/uniform_cylinder.lua pass
-  "bonds per element:.* 12:[0-9]+" "arrangement=fcc,spacing=2e-4")
+ohmdem_script_test(default_case          ""                      pass "analytic resistance rho_e l / A = 1\\.1618[0-9]+e-03 ohm.*DEM resistance +R = 1\\.[0-9]+e-03 ohm")
+ohmdem_script_test(case_uniform_cylinder_lattice ${CMAKE_SOURCE_DIR}/lua/cases/uniform_cylinder.lua pass
+  "bonds per element:.* 6:[0-9]+.*solver ldlt.*DEM resistance" "domain=lattice,spacing=2e-4,solver=ldlt")
 ohmdem_script_test(cli_version           "--version"             pass "ohmdem [0-9]+\\.[0-9]+\\.[0-9]+")
 ohmdem_script_test(cli_help              "--help"                pass "usage: ohmdem")
 ohmdem_script_test(cli_bad_option        "--frobnicate"          fail "unknown option '--frobnicate'")
 ohmdem_script_test(case_pack_notched ${CMAKE_SOURCE_DIR}/lua/cases/pack_cylinder.lua pass
   "interior_packing_fraction +0\\.[56][0-9]*.*mean radius [0-9.]+ um" "count=500,notched=1")
 ohmdem_script_test(script_pack_bad_key ${S}/pack_bad_key.lua fail "pack_bad_key.lua:4: ohm.pack: unknown key 'cout' \\(did you mean 'count'\\?\\)")
+ohmdem_script_test(script_scene_api ${S}/scene_api.lua pass "scene_api: all checks passed")

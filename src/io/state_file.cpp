@@ -8,6 +8,7 @@
 #include "io/atomic_file.h"
 #include "io/hdf5_file.h"
 #include "io/xdmf.h"
+#include "scene/scene.h"
 
 namespace ohm {
 
@@ -85,22 +86,62 @@ std::string xdmf_path_for(const std::string& h5_path) {
   return std::filesystem::path(h5_path).replace_extension(".xmf").string();
 }
 
-void save_domain(const Domain& d, const std::string& path) {
+namespace {
+// Writes the state through temporaries: extra(f, grid) adds a model's fields.
+template <class Extra>
+void save_state(const Domain& d, const std::string& path, Extra&& extra) {
   AtomicOutput h5_out(path);
   AtomicOutput xdmf_out(xdmf_path_for(path));
+  XdmfGrid grid = domain_grid(d);
   {
     h5::File f = h5::File::create(h5_out.temporary());
     write_domain(f, d);
+    extra(f, grid);
     f.close();
   }
   {
     std::ofstream x(xdmf_out.temporary());
-    x << xdmf_document(std::filesystem::path(path).filename().string(), domain_grid(d));
+    x << xdmf_document(std::filesystem::path(path).filename().string(), grid);
     x.close();
     if (!x) throw FileError("cannot write '" + xdmf_out.temporary() + "'");
   }
   h5_out.commit();
   xdmf_out.commit();
+}
+}  // namespace
+
+void save_domain(const Domain& d, const std::string& path) {
+  save_state(d, path, [](h5::File&, XdmfGrid&) {});
+}
+
+void save_scene(const Scene& s, const std::string& path) {
+  save_state(*s.domain, path, [&](h5::File& f, XdmfGrid& grid) {
+    if (!s.electric || !s.electric->network) return;
+    const std::size_t n = s.domain->count(), m = s.domain->bond_count();
+    const ElectricalNetwork& net = *s.electric->network;
+    f.write("/elements/surface", net.surface, {n});
+    f.write("/elements/volume_fraction", net.volume_fraction, {n});
+    f.write("/bonds/surface", net.bond_surface, {m});
+    f.write("/bonds/conductance", net.conductance, {m});
+    grid.element_fields.push_back({"surface", "/elements/surface"});
+    grid.element_fields.push_back({"volume_fraction", "/elements/volume_fraction"});
+    grid.bond_fields.push_back({"conductance", "/bonds/conductance"});
+    if (!s.electric->solution) return;
+    const ElectricSolution& r = *s.electric->solution;
+    f.write("/elements/potential", r.potential, {n});
+    f.write("/bonds/current", r.current, {m});
+    grid.element_fields.push_back({"potential", "/elements/potential"});
+    grid.bond_fields.push_back({"current", "/bonds/current"});
+    const auto& potentials = s.electric->conditions.potentials;
+    for (std::size_t k = 0; k < potentials.size(); ++k) {
+      const std::string group = "/electrodes/" + potentials[k].name;
+      f.write(group + "/elements", std::vector<std::int64_t>(potentials[k].elements.begin(), potentials[k].elements.end()),
+              {potentials[k].elements.size()});
+      f.attribute(group, "potential", potentials[k].value);
+      f.attribute(group, "current", r.electrode_current[k]);
+    }
+    f.attribute("/", "resistance", r.resistance);
+  });
 }
 
 Domain load_domain(const std::string& path) {

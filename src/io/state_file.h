@@ -24,6 +24,13 @@ inline constexpr const char* state_format = "ohmdem-state";
 inline constexpr double state_format_version = 1;
 
 void save_domain(const Domain& d, const std::string& path);
+
+// A scene adds what its models computed: /elements/surface,
+// /elements/volume_fraction, /elements/potential, /bonds/surface,
+// /bonds/conductance, /bonds/current, /electrodes/<name>/elements with
+// attributes potential and current, and the root attribute resistance.
+struct Scene;
+void save_scene(const Scene& s, const std::string& path);
 // Throws FileError naming the file and what is wrong with it (not HDF5, not
 // an ohmdem state, missing or inconsistent data, failed checksum).
 Domain load_domain(const std::string& path);

@@ -11,6 +11,7 @@
 #include "core/material.h"
 #include "geometry/shape.h"
 #include "lua/binding.h"
+#include "scene/scene.h"
 
 namespace ohm::lua {
 
@@ -37,6 +38,11 @@ void register_domain_types(lua_State* L);
 void push_domain(lua_State* L, Domain domain);
 std::shared_ptr<Domain> check_domain(lua_State* L, int index, const std::string& what);
 
+// scenes.cpp
+int scene(lua_State* L);
+void register_scene_type(lua_State* L);
+std::shared_ptr<Scene> to_scene(lua_State* L, int index);  // null if not a scene
+
 // files.cpp
 int save(lua_State* L);
 int load(lua_State* L);
@@ -58,6 +64,10 @@ struct TypeName<const Shape> {
 template <>
 struct TypeName<Domain> {
   static constexpr const char* value = "ohm.domain";
+};
+template <>
+struct TypeName<Scene> {
+  static constexpr const char* value = "ohm.scene";
 };
 template <>
 struct TypeName<const ElementSet> {

@@ -3,11 +3,14 @@
 
 namespace ohm::lua {
 
-// ohm.save(domain, path): HDF5 state + XDMF beside it (io/state_file.h).
+// ohm.save(domain or scene, path): HDF5 state + XDMF beside it (io/state_file.h).
 int save(lua_State* L) {
-  const auto d = check_domain(L, 1, "ohm.save: argument 1");
   const std::string path = check_string(L, 2, "ohm.save: path");
-  save_domain(*d, path);
+  if (const auto s = to_scene(L, 1)) {
+    save_scene(*s, path);
+    return 0;
+  }
+  save_domain(*check_domain(L, 1, "ohm.save: argument 1 (a domain or a scene)"), path);
   return 0;
 }
 

@@ -15,6 +15,7 @@ const luaL_Reg ohm_functions[] = {
     {"difference", guarded<shape_difference>},
     {"lattice", guarded<lattice>},
     {"pack", guarded<pack>},
+    {"scene", guarded<scene>},
     {"save", guarded<save>},
     {"load", guarded<load>},
     {nullptr, nullptr},
@@ -25,6 +26,7 @@ void open_ohm(lua_State* L) {
   register_material_type(L);
   register_shape_type(L);
   register_domain_types(L);
+  register_scene_type(L);
   luaL_newlib(L, ohm_functions);
   lua_pushstring(L, OHMDEM_VERSION);
   lua_setfield(L, -2, "version");

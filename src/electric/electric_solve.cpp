@@ -1,0 +1,178 @@
+#include "electric/electric_solve.h"
+
+#include <cmath>
+
+#include "core/error.h"
+#include "electric/components.h"
+
+namespace ohm {
+
+FloatingPolicy parse_floating_policy(const std::string& name) {
+  if (name == "drop") return FloatingPolicy::drop;
+  if (name == "error") return FloatingPolicy::error;
+  throw InputError("floating must be \"drop\" or \"error\", got \"" + name + "\"");
+}
+
+namespace {
+enum Role : char { free_element = 1, fixed_element = 2, floating_element = 0 };
+
+void check_elements(const std::vector<index_t>& elements, std::size_t n, const std::string& what) {
+  if (elements.empty()) throw InputError(what + ": the element set is empty");
+  for (index_t i : elements)
+    if (i < 0 || static_cast<std::size_t>(i) >= n)
+      throw InputError(what + ": element " + std::to_string(i) + " does not exist (the domain has " +
+                       std::to_string(n) + ")");
+}
+
+// 1. Which elements carry an imposed potential, which are free, which float.
+std::vector<char> classify(const Domain& d, const ElectricalConditions& bc, const ElectricSettings& settings,
+                           std::vector<double>& u, ElectricSolution& out) {
+  const std::size_t n = d.count();
+  std::vector<char> role(n, free_element);
+  std::vector<double> imposed(n, std::numeric_limits<double>::quiet_NaN());
+  for (const PotentialCondition& p : bc.potentials) {
+    check_elements(p.elements, n, "potential '" + p.name + "'");
+    if (!std::isfinite(p.value)) throw InputError("potential '" + p.name + "': value must be finite");
+    for (index_t i : p.elements) {
+      if (role[i] == fixed_element && imposed[i] != p.value)
+        throw InputError("element " + std::to_string(i) + " has two imposed potentials (" + std::to_string(imposed[i]) +
+                         " and " + std::to_string(p.value) + " V, set '" + p.name + "')");
+      role[i] = fixed_element;
+      imposed[i] = p.value;
+    }
+  }
+  // Components without an imposed potential float.
+  const Components comp = connected_components(d.bonds, n);
+  std::vector<char> anchored(comp.count, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (role[i] == fixed_element) anchored[comp.id[i]] = 1;
+  std::vector<std::size_t> size(comp.count, 0);
+  for (std::size_t i = 0; i < n; ++i) ++size[comp.id[i]];
+  for (std::size_t c = 0; c < comp.count; ++c)
+    if (!anchored[c]) {
+      ++out.floating_components;
+      out.floating_elements += size[c];
+    }
+  if (out.floating_components > 0) {
+    out.floating_message = std::to_string(out.floating_components) + " connected component(s) with " +
+                           std::to_string(out.floating_elements) + " element(s) touch no imposed potential";
+    if (settings.floating == FloatingPolicy::error)
+      throw InputError("electric: " + out.floating_message + " (floating = \"error\"; use floating = \"drop\" to "
+                       "leave them out)");
+    for (std::size_t i = 0; i < n; ++i)
+      if (!anchored[comp.id[i]]) {
+        role[i] = floating_element;
+        out.floating_ids.push_back(static_cast<index_t>(i));
+      }
+  }
+  for (const CurrentCondition& c : bc.currents) {
+    check_elements(c.elements, n, "current '" + c.name + "'");
+    for (index_t i : c.elements)
+      if (role[i] == floating_element && c.value != 0)
+        throw InputError("current '" + c.name + "': element " + std::to_string(i) +
+                         " is in a component with no imposed potential, so the current has nowhere to go");
+  }
+  u.assign(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (role[i] == fixed_element) u[i] = imposed[i];
+  return role;
+}
+
+// 2. rhs = A^T C b + I_injected + (fixed neighbours' share of K u).
+std::vector<double> right_hand_side(const Domain& d, const ElectricalNetwork& net, const ElectricalConditions& bc,
+                                    const std::vector<char>& role, const std::vector<double>& u,
+                                    std::vector<double>& emf) {
+  const std::size_t n = d.count();
+  const BondGraph& g = d.bonds;
+  std::vector<double> rhs(n, 0.0);
+  emf.assign(g.bond_count(), 0.0);
+  for (const EmfCondition& e : bc.emfs)
+    for (index_t b : e.bonds) {
+      if (b < 0 || static_cast<std::size_t>(b) >= g.bond_count())
+        throw InputError("emf: bond " + std::to_string(b) + " does not exist (the domain has " +
+                         std::to_string(g.bond_count()) + " bonds)");
+      emf[b] += e.value;
+    }
+  for (const CurrentCondition& c : bc.currents)
+    for (index_t i : c.elements) rhs[i] += c.value / static_cast<double>(c.elements.size());
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (role[i] != free_element) {
+      rhs[i] = 0.0;
+      continue;
+    }
+    double s = rhs[i];
+    for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {
+      const index_t j = g.neighbor[k], b = g.bond[k];
+      const double c = net.conductance[b];
+      // (A^T C b)_i: -c b where i is the bond's first element, +c b where second.
+      s += (g.first[b] == static_cast<index_t>(i) ? -c : c) * emf[b];
+      if (role[j] == fixed_element) s += c * u[j];
+    }
+    rhs[i] = s;
+  }
+  return rhs;
+}
+}  // namespace
+
+ElectricSolution solve_electric(const Domain& d, const ElectricalNetwork& net, const ElectricalConditions& bc,
+                                const ElectricSettings& settings, const std::vector<double>* warm_start) {
+  ElectricSolution out;
+  const std::size_t n = d.count();
+  const BondGraph& g = d.bonds;
+  if (bc.potentials.empty()) throw InputError("electric: no imposed potential (sim:potential{...}): K is singular");
+
+  std::vector<double> u;
+  const std::vector<char> role = classify(d, bc, settings, u, out);
+  std::vector<double> emf;
+  const std::vector<double> rhs = right_hand_side(d, net, bc, role, u, emf);
+
+  std::vector<char> free(n);
+  for (std::size_t i = 0; i < n; ++i) free[i] = role[i] == free_element;
+  const NetworkLaplacian K(g, net.conductance, free);
+  std::vector<double> x(n, 0.0);
+  if (warm_start && warm_start->size() == n)
+    for (std::size_t i = 0; i < n; ++i)
+      if (free[i] && std::isfinite((*warm_start)[i])) x[i] = (*warm_start)[i];
+  out.report = solve_network(K, rhs, x, settings.solver);
+  if (!out.report.converged)
+    throw InputError("electric: solver '" + out.report.solver + "' failed: " + out.report.failure + " (residual " +
+                     std::to_string(out.report.residual) + ", tolerance " + std::to_string(settings.solver.tolerance) +
+                     ")");
+
+  // 3. Potentials and branch currents w = C (b - A u), from first to second.
+  out.potential.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    out.potential[i] = role[i] == free_element    ? x[i]
+                       : role[i] == fixed_element ? u[i]
+                                                  : std::numeric_limits<double>::quiet_NaN();
+  out.current.assign(g.bond_count(), 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < g.bond_count(); ++b) {
+    const index_t i = g.first[b], j = g.second[b];
+    if (role[i] == floating_element) continue;
+    out.current[b] = net.conductance[b] * (out.potential[i] - out.potential[j] + emf[b]);
+  }
+
+  // 4. Electrode currents (bonds inside the set cancel) and the resistance.
+  auto leaving = [&](const std::vector<index_t>& elements) {
+    double total = 0.0;
+    for (index_t i : elements)
+      for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {
+        const index_t b = g.bond[k];
+        total += g.first[b] == i ? out.current[b] : -out.current[b];
+      }
+    return total;
+  };
+  for (const PotentialCondition& p : bc.potentials) out.electrode_current.push_back(leaving(p.elements));
+  for (const CurrentCondition& c : bc.currents) {
+    double mean = 0.0;
+    for (index_t i : c.elements) mean += out.potential[i];
+    out.injected_potential.push_back(mean / static_cast<double>(c.elements.size()));
+  }
+  if (bc.potentials.size() == 2 && bc.potentials[0].value != bc.potentials[1].value)
+    out.resistance = (bc.potentials[0].value - bc.potentials[1].value) / out.electrode_current[0];
+  return out;
+}
+
+}  // namespace ohm

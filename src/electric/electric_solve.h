@@ -1,0 +1,48 @@
+#pragma once
+// The electrical problem of a scene, solved once (DESIGN 1.3, eq. 3-6):
+// K u = A^T C b - f on the free elements, then branch currents and the
+// electrode currents and resistance.
+//
+//   solve_electric:  classify elements -> right-hand side -> solve K u
+//                    -> branch currents -> electrode currents, resistance
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/domain.h"
+#include "electric/boundary_conditions.h"
+#include "electric/network.h"
+#include "electric/solvers.h"
+
+namespace ohm {
+
+// What to do with connected components that touch no imposed potential
+// (their potentials are undefined). Default: drop them, say so.
+enum class FloatingPolicy { drop, error };
+FloatingPolicy parse_floating_policy(const std::string& name);  // "drop" | "error"
+
+struct ElectricSettings {
+  SolverSettings solver;
+  FloatingPolicy floating = FloatingPolicy::drop;
+};
+
+struct ElectricSolution {
+  std::vector<double> potential;          // V per element; NaN for dropped floating elements
+  std::vector<double> current;            // A per bond, from first to second element
+  std::vector<double> electrode_current;  // per potential condition: A from the electrode into the domain
+  std::vector<double> injected_potential; // per current condition: mean potential of its elements, V
+  // R = (V_a - V_b) / I_a when exactly two imposed potentials differ; NaN otherwise.
+  double resistance = std::numeric_limits<double>::quiet_NaN();
+  SolveReport report;
+  std::size_t floating_components = 0, floating_elements = 0;
+  std::vector<index_t> floating_ids;  // the dropped elements
+  std::string floating_message;  // empty when every component is anchored
+};
+
+// warm_start: potentials to start an iterative solver from (or null).
+// Throws InputError for inconsistent conditions, floating components under
+// the "error" policy, and a solver that did not converge.
+ElectricSolution solve_electric(const Domain& d, const ElectricalNetwork& net, const ElectricalConditions& bc,
+                                const ElectricSettings& settings, const std::vector<double>* warm_start = nullptr);
+
+}  // namespace ohm

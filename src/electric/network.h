@@ -1,0 +1,24 @@
+#pragma once
+// The resistor network of a domain (DESIGN 1.3, eq. 1-2 of the paper): each
+// bond a resistor R_ij = rho_e l_ij / S_ij between the two element centres.
+// A bond between two materials is two half-bonds in series, split at the
+// contact plane (l_i = l r_i / (r_i + r_j)), each with its own resistivity:
+//   R_ij = (rho_i l_i + rho_j l_j) / S_ij.
+#include <vector>
+
+#include "core/domain.h"
+#include "electric/transmission_surface.h"
+
+namespace ohm {
+
+struct ElectricalNetwork {
+  std::vector<double> surface;          // S_i, m^2
+  std::vector<double> volume_fraction;  // f_v,i
+  std::vector<double> bond_surface;     // S_ij = sqrt(S_i S_j), m^2
+  std::vector<double> conductance;      // c_b = 1 / R_b, siemens
+};
+
+// Throws InputError if a material in use has no resistivity.
+ElectricalNetwork build_network(const Domain& d, const SurfaceModel& surfaces);
+
+}  // namespace ohm

@@ -1,0 +1,41 @@
+#pragma once
+// K = A^T C A, the weighted graph Laplacian of the network, restricted to
+// the free elements (imposed potentials eliminated, floating elements
+// dropped), applied straight from the bond graph's CSR adjacency without
+// assembling K:
+//   (K x)_i = sum_{bonds b of i} c_b (x_i - x_j)   for free i, j free,
+// with the fixed neighbours' known potentials moved to the right-hand side.
+// Vectors keep the full element length; entries of elements that are not
+// free stay zero. Each row is summed by one thread in CSR order: no atomics,
+// and the same result for any thread count.
+#include <Eigen/SparseCore>
+#include <cstdint>
+#include <vector>
+
+#include "core/bond_graph.h"
+#include "electric/linear_operator.h"
+
+namespace ohm {
+
+class NetworkLaplacian final : public LinearOperator {
+ public:
+  NetworkLaplacian(const BondGraph& g, const std::vector<double>& conductance, std::vector<char> free);
+  std::size_t size() const override { return free_.size(); }
+  void apply(const std::vector<double>& x, std::vector<double>& y) const override;
+
+  const std::vector<char>& free() const { return free_; }
+  // Row sums of all conductances at each free element (K's diagonal).
+  const std::vector<double>& diagonal() const { return diagonal_; }
+  // K's free-free block as a sparse matrix, rows and columns numbered by
+  // `compact` (compact[i] = row of free element i, -1 otherwise): for the
+  // direct solvers and Eigen's CG.
+  Eigen::SparseMatrix<double> assemble(std::vector<std::int64_t>& compact) const;
+
+ private:
+  const BondGraph& graph_;
+  const std::vector<double>& conductance_;
+  std::vector<char> free_;
+  std::vector<double> diagonal_;
+};
+
+}  // namespace ohm

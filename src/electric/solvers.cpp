@@ -1,0 +1,111 @@
+#include "electric/solvers.h"
+
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseLU>
+#include <chrono>
+#include <cmath>
+
+#include "core/error.h"
+
+namespace ohm {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+
+SolveReport matrix_free_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
+                           const SolverSettings& s) {
+  std::vector<double> inverse_diagonal(K.size(), 0.0);
+  for (std::size_t i = 0; i < K.size(); ++i)
+    if (K.free()[i] && K.diagonal()[i] > 0) inverse_diagonal[i] = 1.0 / K.diagonal()[i];
+  return conjugate_gradient(K, rhs, x, inverse_diagonal, {s.tolerance, s.max_iterations});
+}
+
+// Assemble, solve with an Eigen solver, scatter back, and measure the
+// residual the same way as the CG does.
+template <class EigenSolver>
+SolveReport with_eigen(const char* name, const NetworkLaplacian& K, const std::vector<double>& rhs,
+                       std::vector<double>& x, EigenSolver& solver) {
+  const auto start = Clock::now();
+  SolveReport report;
+  report.solver = name;
+  std::vector<std::int64_t> compact;
+  const Eigen::SparseMatrix<double> A = K.assemble(compact);
+  Eigen::VectorXd b(A.rows());
+  for (std::size_t i = 0; i < compact.size(); ++i)
+    if (compact[i] >= 0) b[compact[i]] = rhs[i];
+  solver.compute(A);
+  Eigen::VectorXd u;
+  if (solver.info() == Eigen::Success) u = solver.solve(b);
+  if (solver.info() != Eigen::Success) {
+    report.failure = std::string(name) + ": factorisation or solve failed (Eigen info " +
+                     std::to_string(static_cast<int>(solver.info())) + ")";
+  } else {
+    report.converged = true;
+  }
+  x.assign(K.size(), 0.0);
+  if (report.converged)
+    for (std::size_t i = 0; i < compact.size(); ++i)
+      if (compact[i] >= 0) x[i] = u[compact[i]];
+  const double b_norm = b.norm();
+  report.residual = report.converged ? (b_norm > 0 ? (b - A * u).norm() / b_norm : 0.0) : NAN;
+  report.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return report;
+}
+
+SolveReport cholesky(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
+                     const SolverSettings&) {
+  Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> solver;
+  return with_eigen("cholesky", K, rhs, x, solver);
+}
+
+SolveReport ldlt(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
+                 const SolverSettings&) {
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
+  return with_eigen("ldlt", K, rhs, x, solver);
+}
+
+SolveReport lu(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
+               const SolverSettings&) {
+  Eigen::SparseLU<Eigen::SparseMatrix<double>> solver;
+  return with_eigen("lu", K, rhs, x, solver);
+}
+
+SolveReport eigen_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
+                     const SolverSettings& s) {
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> solver;
+  solver.setTolerance(s.tolerance);
+  if (s.max_iterations > 0) solver.setMaxIterations(s.max_iterations);
+  SolveReport r = with_eigen("eigen-cg", K, rhs, x, solver);
+  r.iterations = static_cast<int>(solver.iterations());
+  if (!r.converged) r.failure = "eigen-cg: no convergence in " + std::to_string(solver.iterations()) + " iterations";
+  return r;
+}
+
+using SolveFunction = SolveReport (*)(const NetworkLaplacian&, const std::vector<double>&, std::vector<double>&,
+                                      const SolverSettings&);
+struct SolverEntry {
+  const char* name;
+  SolveFunction solve;
+};
+const SolverEntry registry[] = {
+    {"cg", matrix_free_cg}, {"cholesky", cholesky}, {"ldlt", ldlt}, {"lu", lu}, {"eigen-cg", eigen_cg},
+};
+}  // namespace
+
+std::vector<std::string> solver_names() {
+  std::vector<std::string> names;
+  for (const auto& e : registry) names.emplace_back(e.name);
+  return names;
+}
+
+SolveReport solve_network(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
+                          const SolverSettings& settings) {
+  for (const auto& e : registry)
+    if (settings.name == e.name) return e.solve(K, rhs, x, settings);
+  std::string known;
+  for (const auto& e : registry) known += (known.empty() ? "" : ", ") + std::string(e.name);
+  throw InputError("unknown solver '" + settings.name + "' (solvers: " + known + ")");
+}
+
+}  // namespace ohm

@@ -1,0 +1,33 @@
+#pragma once
+// Solvers for K u = rhs on the free elements, chosen by name (one row each
+// in the registry of solvers.cpp):
+//   "cg"        matrix-free Jacobi-preconditioned CG on the bond graph (production)
+//   "cholesky"  Eigen SimplicialLLT on the assembled K
+//   "ldlt"      Eigen SimplicialLDLT
+//   "lu"        Eigen SparseLU
+//   "eigen-cg"  Eigen ConjugateGradient (diagonal preconditioner) on the assembled K
+// The last four assemble K from the same graph, for checking and for the
+// timing comparison of the paper's Table 1.
+#include <string>
+#include <vector>
+
+#include "electric/conjugate_gradient.h"
+#include "electric/network_laplacian.h"
+
+namespace ohm {
+
+struct SolverSettings {
+  std::string name = "cg";
+  double tolerance = 1e-10;  // relative residual, iterative solvers
+  int max_iterations = 0;    // 0: solver default
+};
+
+// x: warm start on entry (iterative solvers), solution on exit; entries of
+// elements that are not free are left at zero. Throws InputError for an
+// unknown solver name (listing the known ones).
+SolveReport solve_network(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
+                          const SolverSettings& settings);
+
+std::vector<std::string> solver_names();
+
+}  // namespace ohm

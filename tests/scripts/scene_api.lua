@@ -1,0 +1,54 @@
+-- The scene API end to end on a 4 x 3 x 6 cubic block between its z faces:
+-- 12 columns of 5 bonds of rho/s each, R = 5 rho / (12 s), by hand.
+local rho, s = 1e-6, 1e-4
+local m = ohm.material{ name = "m", resistivity = rho }
+local d = ohm.lattice{ shape = ohm.box{ min = {0, 0, 0}, max = {4 * s, 3 * s, 6 * s} }, spacing = s, material = m }
+local expected = 5 * rho / (12 * s)
+
+for _, solver in ipairs{ "cg", "cholesky", "ldlt", "lu", "eigen-cg" } do
+  local sim = ohm.scene{ domain = d, electric = { solver = solver, tolerance = 1e-12 } }
+  sim:potential{ elements = d:face("zmin"), value = 2.0, name = "top" }
+  sim:potential{ elements = d:face("zmax"), value = 0.0, name = "bottom" }
+  local r = sim:solve()
+  assert(r.converged and math.abs(r.resistance / expected - 1) < 1e-9,
+    solver .. ": R = " .. tostring(r.resistance) .. ", expected " .. expected)
+  assert(math.abs(r.current - 2.0 / expected) < 1e-9 * r.current, solver .. ": current")
+  local top, bottom = sim:electrode("top"), sim:electrode("bottom")
+  assert(top.count == 12 and math.abs(top.current + bottom.current) < 1e-9 * top.current, "electrodes")
+end
+
+-- Potentials and currents: linear in z, every z bond carries I / 12.
+local sim = ohm.scene{ domain = d, electric = {} }
+sim:potential{ elements = d:face("zmin"), value = 1.0 }
+sim:potential{ elements = d:face("zmax"), value = 0.0 }
+local r = sim:solve()
+for i = 0, d:count() - 1 do
+  local _, _, z = d:position(i)
+  local expected_u = 1 - (z - s / 2) / (5 * s)
+  assert(math.abs(sim:potential_at(i) - expected_u) < 1e-9, "linear potential")
+end
+
+-- Errors name what is wrong.
+local ok, err = pcall(ohm.scene, { domain = d, electric = { solvr = "cg" } })
+assert(not ok and err:match("unknown key 'solvr' %(did you mean 'solver'%?%)"), err)
+ok, err = pcall(ohm.scene, { domain = d, electric = { solver = "magic" } })
+assert(not ok and err:match("unknown solver 'magic'"), err)
+ok, err = pcall(ohm.scene, { domain = d, thermal = { initial = 293 } })
+assert(not ok and err:match("thermal model is not available"), err)
+local bare = ohm.scene{ domain = d }
+ok, err = pcall(bare.solve, bare)
+assert(not ok and err:match("no electric model"), err)
+local empty = ohm.scene{ domain = d, electric = {} }
+ok, err = pcall(empty.solve, empty)
+assert(not ok and err:match("no imposed potential"), err)
+ok, err = pcall(empty.potential, empty, { elements = d:select(function() return false end), value = 1 })
+assert(not ok and err:match("is empty"), err)
+
+-- The saved scene holds the network and the solution.
+local path = os.tmpname() .. ".h5"
+ohm.save(sim, path)
+local e = ohm.load(path)
+assert(e:count() == d:count(), "reload")
+os.remove(path)
+os.remove((path:gsub("%.h5$", ".xmf")))
+print("scene_api: all checks passed")

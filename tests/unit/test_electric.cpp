@@ -1,0 +1,221 @@
+// The electrical network: cases computable by hand (chains, a cubic block,
+// two materials in series, an EMF, an imposed current), conservation of
+// current, agreement of the matrix-free CG with the direct solvers, thread-
+// count independence, and floating components.
+#include <omp.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numbers>
+
+#include "core/error.h"
+#include "electric/components.h"
+#include "electric/electric_solve.h"
+#include "electric/network.h"
+#include "geometry/box.h"
+#include "geometry/csg.h"
+#include "geometry/cylinder.h"
+#include "packing/compaction.h"
+#include "packing/lattice.h"
+
+using namespace ohm;
+using Catch::Matchers::WithinRel;
+
+namespace {
+const TableSurfaces terreros(terreros_table());
+
+Domain block(int nx, int ny, int nz, double s = 1e-4, double rho = 1e-6) {
+  LatticeParameters p;
+  p.spacing = s;
+  p.shape = std::make_shared<Box>(Vec3::Zero(), Vec3(nx * s, ny * s, nz * s));
+  p.material.resistivity = rho;
+  return make_lattice(p);
+}
+
+ElectricalConditions between_faces(const Domain& d, Face a, Face b, double va = 1.0, double vb = 0.0) {
+  ElectricalConditions bc;
+  bc.potentials.push_back({"a", face_elements(d, a).elements, va});
+  bc.potentials.push_back({"b", face_elements(d, b).elements, vb});
+  return bc;
+}
+
+ElectricSettings with_solver(const char* name, double tolerance = 1e-12) {
+  ElectricSettings s;
+  s.solver.name = name;
+  s.solver.tolerance = tolerance;
+  return s;
+}
+}  // namespace
+
+TEST_CASE("surface table: Terreros values at 6, 8, 12 and linear between") {
+  CHECK_THAT(terreros.at(6).alpha, WithinRel(4.0, 1e-15));
+  CHECK_THAT(terreros.at(6).fv, WithinRel(std::numbers::pi / 6, 1e-15));
+  CHECK_THAT(terreros.at(12).alpha, WithinRel(std::sqrt(2.0), 1e-15));
+  CHECK_THAT(terreros.at(12).fv, WithinRel(std::numbers::pi / (3 * std::sqrt(2.0)), 1e-15));
+  CHECK_THAT(terreros.at(8).alpha, WithinRel(2.3094, 1e-4));
+  // Inscribed-sphere relation n alpha = 4 pi / f_v holds at 6, 8 and 12.
+  for (double n : {6.0, 8.0, 12.0}) CHECK_THAT(n * terreros.at(n).alpha, WithinRel(4 * std::numbers::pi / terreros.at(n).fv, 1e-12));
+  CHECK_THAT(terreros.at(10).alpha, WithinRel(0.5 * (terreros.at(8).alpha + std::sqrt(2.0)), 1e-14));
+  CHECK(terreros.at(2).alpha == terreros.at(6).alpha);    // held below 6
+  CHECK(terreros.at(20).alpha == terreros.at(12).alpha);  // and above 12
+  CHECK_THROWS_AS(TableSurfaces({{8, 1, 0.5}, {6, 1, 0.5}}), InputError);
+}
+
+TEST_CASE("a chain of N elements is N-1 equal resistors in series") {
+  // Every chain element has 1 or 2 bonds: alpha held at 4, S = 4 r^2 = s^2,
+  // each bond rho s / s^2.
+  const double s = 1e-4, rho = 2e-6;
+  const Domain d = block(10, 1, 1, s, rho);
+  const ElectricalNetwork net = build_network(d, terreros);
+  const auto r = solve_electric(d, net, between_faces(d, Face::xmin, Face::xmax, 3.0, 1.0), with_solver("cg"));
+  CHECK_THAT(r.resistance, WithinRel(9 * rho / s, 1e-10));
+  // Linear potential along the chain.
+  for (std::size_t i = 0; i < d.count(); ++i) {
+    const double t = (d.x[i] - 0.5 * s) / (9 * s);
+    CHECK_THAT(r.potential[i], WithinRel(3.0 - 2.0 * t, 1e-10));
+  }
+}
+
+TEST_CASE("a cubic block between two faces: columns in parallel, exactly") {
+  // nx ny columns of nz-1 bonds, each rho/s: R = (nz-1) rho / (s nx ny).
+  const double s = 1e-4, rho = 0.73e-6;
+  const Domain d = block(5, 4, 8, s, rho);
+  const ElectricalNetwork net = build_network(d, terreros);
+  const auto bc = between_faces(d, Face::zmin, Face::zmax);
+  for (const char* solver : {"cg", "cholesky", "ldlt", "lu", "eigen-cg"}) {
+    INFO(solver);
+    const auto r = solve_electric(d, net, bc, with_solver(solver));
+    CHECK_THAT(r.resistance, WithinRel(7 * rho / (s * 20), 1e-9));
+    // Current conservation: what leaves one electrode enters the other.
+    CHECK_THAT(-r.electrode_current[1], WithinRel(r.electrode_current[0], 1e-9));
+  }
+}
+
+TEST_CASE("two materials in series: half-bonds split at the contact plane") {
+  // Two stacked blocks, rho1 below z = 4 s and rho2 above, with a bond
+  // across the interface made of two half-bonds: R per column =
+  // 3 rho1/s + (rho1 + rho2)/(2 s) + 3 rho2/s.
+  const double s = 1e-4, rho1 = 1e-6, rho2 = 5e-6;
+  Domain d = block(3, 3, 8, s, rho1);
+  Material other = d.materials[0];
+  other.resistivity = rho2;
+  d.materials.push_back(other);
+  for (std::size_t i = 0; i < d.count(); ++i) d.material[i] = d.z[i] > 4 * s ? 1 : 0;
+  const ElectricalNetwork net = build_network(d, terreros);
+  const auto r = solve_electric(d, net, between_faces(d, Face::zmin, Face::zmax), with_solver("cg"));
+  const double column = 3 * rho1 / s + 0.5 * (rho1 + rho2) / s + 3 * rho2 / s;
+  CHECK_THAT(r.resistance, WithinRel(column / 9, 1e-10));
+}
+
+TEST_CASE("an EMF in an open chain raises the potential by its value, with no current") {
+  const Domain d = block(6, 1, 1);
+  const ElectricalNetwork net = build_network(d, terreros);
+  ElectricalConditions bc;
+  bc.potentials.push_back({"ground", face_elements(d, Face::xmin).elements, 0.0});
+  bc.emfs.push_back({{2}, 0.25});
+  const auto r = solve_electric(d, net, bc, with_solver("cg"));
+  const index_t i = d.bonds.first[2], j = d.bonds.second[2];
+  CHECK(r.potential[j] - r.potential[i] == Approx(0.25).epsilon(1e-10));
+  for (double w : r.current) CHECK(std::abs(w) < 1e-9 * 0.25 * net.conductance[0]);
+}
+
+TEST_CASE("an imposed current gives V = I R against the grounded face") {
+  const double s = 1e-4, rho = 1e-6;
+  const Domain d = block(4, 4, 6, s, rho);
+  const ElectricalNetwork net = build_network(d, terreros);
+  const auto two = solve_electric(d, net, between_faces(d, Face::zmin, Face::zmax), with_solver("cg"));
+  // Injecting I spread equally over the top face is not the same as an
+  // equipotential top; on this block the columns are identical, so it is.
+  ElectricalConditions bc;
+  bc.potentials.push_back({"ground", face_elements(d, Face::zmax).elements, 0.0});
+  bc.currents.push_back({"in", face_elements(d, Face::zmin).elements, 2.0});
+  const auto r = solve_electric(d, net, bc, with_solver("cg"));
+  CHECK_THAT(r.injected_potential[0], WithinRel(2.0 * two.resistance, 1e-9));
+  CHECK_THAT(-r.electrode_current[0], WithinRel(2.0, 1e-9));  // all of it reaches the ground
+}
+
+TEST_CASE("random packing: CG agrees with the direct solvers and is independent of the thread count") {
+  PackParameters p;
+  p.shape = std::make_shared<Cylinder>(Vec3::Zero(), 2, 1e-3, 5e-3);
+  p.count = 600;
+  p.material.resistivity = 0.73e-6;
+  p.progress = false;
+  const Domain d = pack(p).domain;
+  const ElectricalNetwork net = build_network(d, terreros);
+  const auto bc = between_faces(d, Face::zmin, Face::zmax);
+  const auto lu = solve_electric(d, net, bc, with_solver("lu"));
+  omp_set_num_threads(1);
+  const auto cg1 = solve_electric(d, net, bc, with_solver("cg"));
+  omp_set_num_threads(2);
+  const auto cg2 = solve_electric(d, net, bc, with_solver("cg"));
+  CHECK(cg1.potential == cg2.potential);  // bit for bit
+  CHECK(cg1.report.iterations == cg2.report.iterations);
+  CHECK_THAT(cg1.resistance, WithinRel(lu.resistance, 1e-9));
+  for (std::size_t i = 0; i < d.count(); ++i)
+    if (std::isfinite(lu.potential[i])) CHECK(std::abs(cg1.potential[i] - lu.potential[i]) < 1e-9);
+  // Kirchhoff's current law at every free element: bond currents sum to zero.
+  std::vector<char> fixed(d.count(), 0);
+  for (const auto& c : bc.potentials)
+    for (index_t i : c.elements) fixed[i] = 1;
+  const double scale = std::abs(cg1.electrode_current[0]);
+  for (std::size_t i = 0; i < d.count(); ++i) {
+    if (fixed[i] || !std::isfinite(cg1.potential[i])) continue;
+    double sum = 0;
+    for (std::int64_t k = d.bonds.offset[i]; k < d.bonds.offset[i + 1]; ++k) {
+      const index_t b = d.bonds.bond[k];
+      sum += d.bonds.first[b] == static_cast<index_t>(i) ? cg1.current[b] : -cg1.current[b];
+    }
+    CHECK(std::abs(sum) < 1e-8 * scale);
+  }
+  // Joule heat equals V I (Tellegen): sum of w^2 / c over bonds.
+  double heat = 0;
+  for (std::size_t b = 0; b < d.bond_count(); ++b) heat += cg1.current[b] * cg1.current[b] / net.conductance[b];
+  CHECK_THAT(heat, WithinRel(1.0 * cg1.electrode_current[0], 1e-8));
+  // A warm start from the solution converges at once.
+  ElectricSettings warm = with_solver("cg");
+  const auto again = solve_electric(d, net, bc, warm, &cg1.potential);
+  CHECK(again.report.iterations <= 1);
+}
+
+TEST_CASE("floating components are detected, dropped by default or refused") {
+  // Two blocks side by side with a gap: only the first touches the electrodes.
+  LatticeParameters p;
+  p.spacing = 1e-4;
+  p.material.resistivity = 1e-6;
+  auto left = std::make_shared<Box>(Vec3(0, 0, 0), Vec3(4e-4, 4e-4, 8e-4));
+  auto right = std::make_shared<Box>(Vec3(6e-4, 0, 2e-4), Vec3(10e-4, 4e-4, 6e-4));
+  p.shape = std::make_shared<Union>(std::vector<ShapePtr>{left, right});
+  const Domain d = make_lattice(p);
+  CHECK(connected_components(d.bonds, d.count()).count == 2);
+  const ElectricalNetwork net = build_network(d, terreros);
+  const auto bc = between_faces(d, Face::zmin, Face::zmax);
+  const auto r = solve_electric(d, net, bc, with_solver("cg"));
+  CHECK(r.floating_components == 1);
+  CHECK(r.floating_elements == 4 * 4 * 4);
+  CHECK(std::isnan(r.potential[r.floating_ids[0]]));
+  CHECK_THAT(r.resistance, WithinRel(7 * 1e-6 / (1e-4 * 16), 1e-9));
+  ElectricSettings strict = with_solver("cg");
+  strict.floating = FloatingPolicy::error;
+  CHECK_THROWS_WITH(solve_electric(d, net, bc, strict), Catch::Contains("1 connected component(s) with 64 element(s)"));
+}
+
+TEST_CASE("bad electrical input is refused with a message") {
+  const Domain d = block(3, 3, 3);
+  const ElectricalNetwork net = build_network(d, terreros);
+  ElectricalConditions none;
+  CHECK_THROWS_WITH(solve_electric(d, net, none, with_solver("cg")), Catch::Contains("no imposed potential"));
+  auto clash = between_faces(d, Face::zmin, Face::zmax);
+  clash.potentials.push_back({"c", face_elements(d, Face::xmin).elements, 0.5});
+  CHECK_THROWS_WITH(solve_electric(d, net, clash, with_solver("cg")), Catch::Contains("two imposed potentials"));
+  CHECK_THROWS_WITH(solve_electric(d, net, between_faces(d, Face::zmin, Face::zmax), with_solver("qr")),
+                    Catch::Contains("unknown solver 'qr'"));
+  ElectricSettings short_cg = with_solver("cg");
+  short_cg.solver.max_iterations = 1;
+  const Domain big = block(6, 6, 6);
+  const ElectricalNetwork big_net = build_network(big, terreros);
+  CHECK_THROWS_WITH(solve_electric(big, big_net, between_faces(big, Face::zmin, Face::zmax), short_cg),
+                    Catch::Contains("no convergence in 1 iterations"));
+  Domain no_rho = d;
+  no_rho.materials[0].resistivity = Material::unset;
+  CHECK_THROWS_WITH(build_network(no_rho, terreros), Catch::Contains("has no resistivity"));
+}
