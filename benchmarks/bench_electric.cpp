@@ -1,19 +1,30 @@
-// The paper's electrical tables, reproduced.
+// The paper's electrical tables, measured here.
 //
-// Run:    OMP_NUM_THREADS=2 ./build/benchmarks/bench_electric [max_count] [seeds] [csv_prefix]
-//         (defaults 20000, 3, benchmarks/results/electric)
-// Prints: Table 3: for the cylinder r = 1 mm, l = 5 mm at 1000 .. max_count
-//         elements and each seed, R from the matrix-free CG against
-//         rho_e l / A, with the element count and the solve time.
-//         Table 1: on the 5000-element cylinder, the time of each solver
-//         (best of 5) with 1 thread, and the matrix-free CG with 2 threads,
-//         as ratios to the matrix-free CG on 1 thread, all in this run.
+// Run:    ./build/benchmarks/bench_electric accuracy [max_count] [seeds]   (OMP_NUM_THREADS=2)
+//         ./build/benchmarks/bench_electric solvers [max_elements]         (threads set inside)
+// Prints: accuracy: Table 3 of the paper beside ours: for the cylinder
+//         r = 1 mm, l = 5 mm at 1000 .. max_count elements (default 20000)
+//         and 3 seeds, the mean radius, the error of R against rho_e l / A
+//         for each seed and their mean, and the wall time of the packing and
+//         of the solve. CSV: benchmarks/results/electric_accuracy.csv.
+//         solvers: Table 1: on the 5000-element packed cylinder and on cubic
+//         lattices of ~10^5 and ~10^6 elements, with 1 thread: our
+//         matrix-free CG, eigen-cg, cholesky (LLT) and lu (factorisation and
+//         solve timed apart), to the relative residual 1e-10, plus our CG with
+//         2 threads; time, iterations, ratio to our CG on 1 thread, and the CG
+//         time per iteration against the memory-bandwidth bound (bytes one
+//         iteration moves / measured triad bandwidth).
+//         CSV: benchmarks/results/electric_solvers.csv.
 #include <omp.h>
 
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseLU>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -23,11 +34,17 @@
 #include "electric/electric_solve.h"
 #include "geometry/cylinder.h"
 #include "packing/compaction.h"
+#include "packing/lattice.h"
 
 namespace {
-ohm::Domain cylinder(std::size_t count, std::uint64_t seed) {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+ohm::ShapePtr paper_cylinder() { return std::make_shared<ohm::Cylinder>(ohm::Vec3::Zero(), 2, 1e-3, 5e-3); }
+
+ohm::Domain packed(std::size_t count, std::uint64_t seed) {
   ohm::PackParameters p;
-  p.shape = std::make_shared<ohm::Cylinder>(ohm::Vec3::Zero(), 2, 1e-3, 5e-3);
+  p.shape = paper_cylinder();
   p.count = count;
   p.seed = seed;
   p.material.resistivity = 0.73e-6;
@@ -35,85 +52,220 @@ ohm::Domain cylinder(std::size_t count, std::uint64_t seed) {
   return ohm::pack(p).domain;
 }
 
-ohm::ElectricalConditions faces(const ohm::Domain& d) {
+ohm::ElectricalConditions end_faces(const ohm::Domain& d) {
   ohm::ElectricalConditions bc;
   bc.potentials.push_back({"top", ohm::face_elements(d, ohm::Face::zmin).elements, 1.0});
   bc.potentials.push_back({"bottom", ohm::face_elements(d, ohm::Face::zmax).elements, 0.0});
   return bc;
 }
-}  // namespace
 
-int main(int argc, char** argv) {
-  const double max_count = argc > 1 ? std::atof(argv[1]) : 20000;
-  const int seeds = argc > 2 ? std::atoi(argv[2]) : 3;
-  const std::string prefix = argc > 3 ? argv[3] : "benchmarks/results/electric";
-  std::filesystem::create_directories(std::filesystem::path(prefix).parent_path());
+const double r_th = 0.73e-6 * 5e-3 / (std::numbers::pi * 1e-6);
+
+void accuracy(double max_count, int seeds) {
   const ohm::TableSurfaces surfaces(ohm::terreros_table());
-  const double r_th = 0.73e-6 * 5e-3 / (std::numbers::pi * 1e-6);
   ohm::ElectricSettings cg;
   cg.solver.tolerance = 1e-10;
-
-  std::ofstream t3(prefix + "_uniform_cylinder.csv");
-  t3 << "elements,seed,mean_radius_um,bonds,resistance,analytic,error_percent,iterations,solve_seconds\n";
-  std::printf("Table 3: uniform cylinder, R against rho_e l / A = %.6e ohm (OMP_NUM_THREADS=%d)\n", r_th,
+  struct PaperRow {
+    std::size_t n;
+    double radius, e1, e2, e3;
+  };
+  const PaperRow paper[] = {{1000, 133, 6.08, 10.51, 9.19},
+                            {2000, 106, 12.28, 12.57, 15.56},
+                            {5000, 78, 4.11, 5.80, 4.04},
+                            {10000, 62, 4.41, 3.60, 3.31},
+                            {20000, 49, 2.60, 2.92, 3.04}};
+  std::filesystem::create_directories("benchmarks/results");
+  std::ofstream csv("benchmarks/results/electric_accuracy.csv");
+  csv << "elements,seed,mean_radius_um,bonds,resistance,analytic,error_percent,iterations,pack_seconds,solve_seconds,"
+         "paper_radius_um,paper_error_percent\n";
+  std::printf("Table 3, uniform cylinder: error of R against rho_e l / A = %.6e ohm; OMP_NUM_THREADS=%d\n", r_th,
               omp_get_max_threads());
-  std::printf("%8s %5s %8s %8s %14s %9s %6s %9s\n", "elements", "seed", "r_mean", "bonds", "R ohm", "error %",
-              "iter", "solve s");
-  for (std::size_t count : {1000, 2000, 5000, 10000, 20000}) {
-    if (static_cast<double>(count) > max_count) break;
+  std::printf("%8s | %6s %24s %7s | %6s %24s %7s | %8s %8s\n", "elements", "r um", "errors % (seeds 1..3)", "mean",
+              "paper", "paper errors %", "mean", "pack s", "solve s");
+  for (const PaperRow& row : paper) {
+    if (static_cast<double>(row.n) > max_count) break;
+    double errors[3] = {0, 0, 0}, radius = 0, pack_s = 0, solve_s = 0;
     for (int seed = 1; seed <= seeds; ++seed) {
-      const ohm::Domain d = cylinder(count, static_cast<std::uint64_t>(seed));
-      const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
-      const auto r = ohm::solve_electric(d, net, faces(d), cg);
+      const auto t0 = Clock::now();
+      const ohm::Domain d = packed(row.n, static_cast<std::uint64_t>(seed));
+      const double tp = since(t0);
+      const auto t1 = Clock::now();
+      const auto r = ohm::solve_electric(d, ohm::build_network(d, surfaces), end_faces(d), cg);
+      const double ts = since(t1);
       double mean_radius = 0;
       for (double x : d.radius) mean_radius += x;
       mean_radius /= static_cast<double>(d.count());
-      const double error = 100 * (r.resistance - r_th) / r_th;
-      std::printf("%8zu %5d %8.1f %8zu %14.6e %+9.2f %6d %9.4f\n", d.count(), seed, 1e6 * mean_radius,
-                  d.bond_count(), r.resistance, error, r.report.iterations, r.report.seconds);
-      std::fflush(stdout);
-      t3 << d.count() << "," << seed << "," << 1e6 * mean_radius << "," << d.bond_count() << "," << r.resistance
-         << "," << r_th << "," << error << "," << r.report.iterations << "," << r.report.seconds << "\n";
+      const double paper_error = seed == 1 ? row.e1 : seed == 2 ? row.e2 : row.e3;
+      errors[std::min(seed, 3) - 1] = 100 * (r.resistance - r_th) / r_th;
+      radius += mean_radius / seeds;
+      pack_s += tp / seeds;
+      solve_s += ts / seeds;
+      csv << d.count() << "," << seed << "," << 1e6 * mean_radius << "," << d.bond_count() << "," << r.resistance
+          << "," << r_th << "," << errors[std::min(seed, 3) - 1] << "," << r.report.iterations << "," << tp << ","
+          << ts << "," << row.radius << "," << paper_error << "\n";
     }
+    double mean = 0;
+    for (int s = 0; s < std::min(seeds, 3); ++s) mean += errors[s] / std::min(seeds, 3);
+    std::printf("%8zu | %6.1f %+7.2f %+7.2f %+7.2f %+7.2f | %6.0f %7.2f %7.2f %7.2f %7.2f | %8.2f %8.4f\n", row.n,
+                1e6 * radius, errors[0], errors[1], errors[2], mean, row.radius, row.e1, row.e2, row.e3,
+                (row.e1 + row.e2 + row.e3) / 3, pack_s, solve_s);
+    std::fflush(stdout);
   }
+  std::printf("(mean pack and solve times per seed; CSV in benchmarks/results/electric_accuracy.csv)\n");
+}
 
-  // Table 1: solver times on one 5000-element domain, same conditions.
-  const ohm::Domain d = cylinder(5000, 1);
-  const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
-  const auto bc = faces(d);
-  auto best_of_5 = [&](const char* solver, int threads, double& resistance) {
-    omp_set_num_threads(threads);
-    ohm::ElectricSettings s = cg;
-    s.solver.name = solver;
-    double best = 1e300;
-    for (int k = 0; k < 5; ++k) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const auto r = ohm::solve_electric(d, net, bc, s);
-      best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-      resistance = r.resistance;
-    }
-    return best;
-  };
-  std::ofstream t1(prefix + "_solvers.csv");
-  t1 << "solver,threads,seconds,ratio_to_cg_1thread,resistance\n";
-  double r_cg = 0;
-  const double base = best_of_5("cg", 1, r_cg);
-  std::printf("\nTable 1: solvers on %zu elements, %zu bonds (whole solve_electric call, best of 5)\n", d.count(),
-              d.bond_count());
-  std::printf("%10s %8s %10s %8s %16s   paper (i7-4980HQ, 1 core)\n", "solver", "threads", "ms", "ratio",
-              "R ohm");
-  const struct {
-    const char* solver;
-    int threads;
-    const char* paper;
-  } rows[] = {{"cg", 1, "CG 24 ms"},     {"cg", 2, ""},       {"eigen-cg", 1, ""},
-              {"cholesky", 1, "33 ms"}, {"ldlt", 1, ""},     {"lu", 1, "114 ms"}};
-  for (const auto& row : rows) {
-    double resistance = 0;
-    const double t = (row.solver == std::string("cg") && row.threads == 1) ? base : best_of_5(row.solver, row.threads, resistance);
-    if (row.solver == std::string("cg") && row.threads == 1) resistance = r_cg;
-    std::printf("%10s %8d %10.2f %8.2f %16.9e   %s\n", row.solver, row.threads, 1e3 * t, t / base, resistance, row.paper);
-    t1 << row.solver << "," << row.threads << "," << t << "," << t / base << "," << resistance << "\n";
+// STREAM triad a = b + s c on arrays far larger than the caches, GB/s.
+double triad_bandwidth(int threads) {
+  omp_set_num_threads(threads);
+  const std::size_t n = 1 << 25;  // 3 x 256 MiB
+  std::vector<double> a(n, 0.0), b(n, 1.0), c(n, 2.0);
+  double best = 1e300;
+  for (int k = 0; k < 5; ++k) {
+    const auto t0 = Clock::now();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) a[i] = b[i] + 3.0 * c[i];
+    best = std::min(best, since(t0));
   }
-  std::printf("wrote %s_uniform_cylinder.csv and %s_solvers.csv\n", prefix.c_str(), prefix.c_str());
+  return 3.0 * 8.0 * static_cast<double>(n) / best / 1e9;
+}
+
+template <class F>
+double best_of(int repeats, F&& f) {
+  double best = 1e300;
+  for (int k = 0; k < repeats; ++k) {
+    const auto t0 = Clock::now();
+    f();
+    best = std::min(best, since(t0));
+  }
+  return best;
+}
+
+void solvers(double max_elements) {
+  const ohm::TableSurfaces surfaces(ohm::terreros_table());
+  const double bandwidth = triad_bandwidth(1);
+  std::filesystem::create_directories("benchmarks/results");
+  std::ofstream csv("benchmarks/results/electric_solvers.csv");
+  csv << "domain,elements,bonds,solver,threads,setup_seconds,solve_seconds,total_seconds,iterations,ratio_to_cg\n";
+  std::printf("Table 1 on this machine: triad bandwidth %.1f GB/s (1 thread), relative residual 1e-10\n", bandwidth);
+  struct Case {
+    const char* name;
+    double spacing;  // 0: the packed 5000-element cylinder; else it divides the length
+  };
+  for (const Case& c : {Case{"packed cylinder", 0.0}, Case{"cubic lattice", 5e-3 / 93}, Case{"cubic lattice", 5e-3 / 200}}) {
+    ohm::Domain d;
+    if (c.spacing == 0) {
+      d = packed(5000, 1);
+    } else {
+      const double estimate = std::numbers::pi * 1e-6 * 5e-3 / std::pow(c.spacing, 3);
+      if (estimate > max_elements * 1.2) break;
+      ohm::LatticeParameters p;
+      p.shape = paper_cylinder();
+      p.spacing = c.spacing;
+      p.material.resistivity = 0.73e-6;
+      d = ohm::make_lattice(p);
+    }
+    const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
+    const auto bc = end_faces(d);
+    const std::size_t n = d.count(), m = d.bond_count();
+    std::printf("\n%s: %zu elements, %zu bonds\n", c.name, n, m);
+    std::printf("%10s %7s %12s %12s %12s %6s %8s\n", "solver", "threads", "setup ms", "solve ms", "total ms", "iter",
+                "ratio");
+    ohm::ElectricSettings s;
+    s.solver.tolerance = 1e-10;
+    // Our CG, 1 and 2 threads: the whole solve_electric call.
+    // Setup: components, right-hand side and operator; solve: the CG
+    // iterations (its own clock); total: the whole solve_electric call.
+    double cg1 = 0, cg1_solve = 0;
+    int iterations = 0;
+    for (int threads : {1, 2}) {
+      omp_set_num_threads(threads);
+      double solve = 1e300;
+      const double t = best_of(5, [&] {
+        const auto r = ohm::solve_electric(d, net, bc, s);
+        iterations = r.report.iterations;
+        solve = std::min(solve, r.report.seconds);
+      });
+      if (threads == 1) cg1 = t, cg1_solve = solve;
+      std::printf("%10s %7d %12.3f %12.3f %12.3f %6d %8.2f\n", "cg", threads, 1e3 * (t - solve), 1e3 * solve, 1e3 * t,
+                  iterations, t / cg1);
+      csv << c.name << "," << n << "," << m << ",cg," << threads << "," << t - solve << "," << solve << "," << t << ","
+          << iterations << "," << t / cg1 << "\n";
+    }
+    // Bandwidth bound of one CG iteration (1 thread): the operator reads the
+    // row offset, diagonal, free mask and x_i and writes y (33 B/row), and per
+    // CSR entry (2 per bond) the neighbour index, coupling and x_j (20 B, x_j
+    // counted as if never cached); the vector passes move
+    // 11 doubles per row (p.q; x, r, p, q, D^-1 in the fused update with x
+    // and r written back; D^-1, r, p read and p written for the new p).
+    const double bytes = static_cast<double>(n) * (8 + 8 + 1 + 8 + 8 + 11 * 8) +
+                         2.0 * static_cast<double>(m) * (4 + 8 + 8);
+    const double per_iteration = cg1_solve / iterations;
+    std::printf("  cg per iteration %.3f ms; bandwidth bound %.3f ms (%.1f MB moved): %.0f %% of the bound\n",
+                1e3 * per_iteration, 1e3 * bytes / (bandwidth * 1e9), bytes / 1e6,
+                100 * (bytes / (bandwidth * 1e9)) / per_iteration);
+
+    // Eigen on the assembled K (1 thread), factorisation and solve apart.
+    omp_set_num_threads(1);
+    std::vector<char> free(n, 1);
+    for (const auto& p : bc.potentials)
+      for (ohm::index_t i : p.elements) free[i] = 0;
+    // Drop floating elements as solve_electric does: keep only elements whose
+    // component holds an electrode (the packed domain has a few rattlers).
+    const auto run = ohm::solve_electric(d, net, bc, s);
+    for (std::size_t i = 0; i < n; ++i)
+      if (std::isnan(run.potential[i])) free[i] = 0;
+    const ohm::NetworkLaplacian K(d.bonds, net.conductance, free);
+    std::vector<std::int64_t> compact;
+    const auto t_assemble = Clock::now();
+    const Eigen::SparseMatrix<double> A = K.assemble(compact);
+    const double assemble = since(t_assemble);
+    // The same right-hand side as the CG solves: the electrodes' share of K u.
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(A.rows());
+    std::vector<double> imposed(n, 0.0);
+    for (ohm::index_t i : bc.potentials[0].elements) imposed[i] = bc.potentials[0].value;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!free[i]) continue;
+      for (std::int64_t k = d.bonds.offset[i]; k < d.bonds.offset[i + 1]; ++k)
+        if (!free[d.bonds.neighbor[k]]) b[compact[i]] += net.conductance[d.bonds.bond[k]] * imposed[d.bonds.neighbor[k]];
+    }
+    auto time_direct = [&](const char* name, auto& solver) {
+      if (A.rows() > 200000) {
+        std::printf("%10s %7d %12s   (skipped above 2 x 10^5 unknowns: fill-in)\n", name, 1, "-");
+        return;
+      }
+      const double setup = best_of(3, [&] { solver.compute(A); });
+      Eigen::VectorXd x;
+      const double solve = best_of(3, [&] { x = solver.solve(b); });
+      const double total = assemble + setup + solve;
+      std::printf("%10s %7d %12.3f %12.3f %12.3f %6s %8.2f\n", name, 1, 1e3 * (assemble + setup), 1e3 * solve,
+                  1e3 * total, "-", total / cg1);
+      csv << c.name << "," << n << "," << m << "," << name << ",1," << assemble + setup << "," << solve << ","
+          << total << ",0," << total / cg1 << "\n";
+    };
+    Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> llt;
+    time_direct("cholesky", llt);
+    Eigen::SparseLU<Eigen::SparseMatrix<double>> lu;
+    time_direct("lu", lu);
+    Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> ecg;
+    ecg.setTolerance(1e-10);
+    ecg.compute(A);
+    Eigen::VectorXd x;
+    const double solve = best_of(3, [&] { x = ecg.solve(b); });
+    std::printf("%10s %7d %12.3f %12.3f %12.3f %6ld %8.2f\n", "eigen-cg", 1, 1e3 * assemble, 1e3 * solve,
+                1e3 * (assemble + solve), static_cast<long>(ecg.iterations()), (assemble + solve) / cg1);
+    csv << c.name << "," << n << "," << m << ",eigen-cg,1," << assemble << "," << solve << "," << assemble + solve
+        << "," << ecg.iterations() << "," << (assemble + solve) / cg1 << "\n";
+  }
+  std::printf("\npaper (5000 elements, i7-4980HQ, 1 core): CG 24 ms, Cholesky 33 ms, LU 114 ms\n");
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string what = argc > 1 ? argv[1] : "accuracy";
+  if (what == "accuracy") accuracy(argc > 2 ? std::atof(argv[2]) : 20000, argc > 3 ? std::atoi(argv[3]) : 3);
+  else if (what == "solvers") solvers(argc > 2 ? std::atof(argv[2]) : 1e6);
+  else {
+    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] | solvers [max_elements]\n");
+    return 2;
+  }
 }

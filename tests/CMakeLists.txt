@@ -31,7 +31,7 @@ ohmdem_script_test(script_missing_file   ${S}/does_not_exist.lua fail "cannot op
 ohmdem_script_test(script_lua_api        ${S}/lua_api.lua        pass "lua_api: all checks passed")
 ohmdem_script_test(script_arguments      ${S}/arguments.lua      pass "spacing=0.0002 number, name=bar string" "spacing=2e-4,name=bar")
 ohmdem_script_test(default_case          ""                      pass "analytic resistance rho_e l / A = 1\\.1618[0-9]+e-03 ohm.*DEM resistance +R = 1\\.[0-9]+e-03 ohm")
-ohmdem_script_test(case_uniform_cylinder_lattice ${CMAKE_SOURCE_DIR}/lua/cases/uniform_cylinder.lua pass
+ohmdem_script_test(case_cylinder_uniform_lattice ${CMAKE_SOURCE_DIR}/lua/cases/cylinder_uniform.lua pass
   "bonds per element:.* 6:[0-9]+.*solver ldlt.*DEM resistance" "domain=lattice,spacing=2e-4,solver=ldlt")
 ohmdem_script_test(cli_version           "--version"             pass "ohmdem [0-9]+\\.[0-9]+\\.[0-9]+")
 ohmdem_script_test(cli_help              "--help"                pass "usage: ohmdem")

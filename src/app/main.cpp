@@ -15,12 +15,12 @@ const char* const usage =
     "\n"
     "Runs a Lua case script with the `ohm` module; key=value pairs reach the\n"
     "script in the table `arg` (numbers converted). With no script, runs the\n"
-    "default case, lua/cases/uniform_cylinder.lua.\n"
+    "default case, lua/cases/cylinder_uniform.lua.\n"
     "Threads follow OMP_NUM_THREADS; `mpirun -np K ohmdem SCRIPT.lua` runs distributed.\n";
 
 std::string default_case() {
   const char* folder = std::getenv("OHMDEM_CASES");
-  return std::string(folder ? folder : OHMDEM_CASES_DIR) + "/uniform_cylinder.lua";
+  return std::string(folder ? folder : OHMDEM_CASES_DIR) + "/cylinder_uniform.lua";
 }
 
 }  // namespace

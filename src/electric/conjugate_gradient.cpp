@@ -1,15 +1,39 @@
 #include "electric/conjugate_gradient.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
-
-#include "dem/deterministic_sum.h"
 
 namespace ohm {
 
 namespace {
-double dot(const std::vector<double>& a, const std::vector<double>& b) {
-  return deterministic_sum(a.size(), [&](std::size_t i) { return a[i] * b[i]; });
+// Fixed blocks: partial sums per block, added in order, so that every
+// reduction (and so every iterate) is the same for any thread count.
+constexpr std::size_t block = 4096;
+
+struct BlockSums {
+  explicit BlockSums(std::size_t n) : n(n), blocks((n + block - 1) / block), a(blocks), b(blocks) {}
+  std::size_t n, blocks;
+  std::vector<double> a, b;
+  static double total(const std::vector<double>& v) {
+    double s = 0.0;
+    for (double x : v) s += x;
+    return s;
+  }
+};
+
+double dot(BlockSums& sums, const std::vector<double>& xv, const std::vector<double>& yv) {
+  const double* x = xv.data();
+  const double* y = yv.data();
+  const std::size_t n = sums.n;
+  double* partial = sums.a.data();
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < sums.blocks; ++k) {
+    double s = 0.0;
+    for (std::size_t i = k * block; i < std::min(n, (k + 1) * block); ++i) s += x[i] * y[i];
+    partial[k] = s;
+  }
+  return BlockSums::total(sums.a);
 }
 }  // namespace
 
@@ -21,11 +45,12 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
   report.solver = "cg";
   const int max_iterations = settings.max_iterations > 0 ? settings.max_iterations : static_cast<int>(10 * n + 100);
   x.resize(n, 0.0);
-  std::vector<double> r(n), z(n), p(n), q(n);
+  std::vector<double> r(n), p(n), q(n);
+  BlockSums sums(n);
   A.apply(x, q);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) r[i] = b[i] - q[i];
-  const double b_norm = std::sqrt(dot(b, b));
+  const double b_norm = std::sqrt(dot(sums, b, b));
   auto finish = [&](double r_norm) {
     report.residual = b_norm > 0 ? r_norm / b_norm : r_norm;
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -36,41 +61,52 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
     report.converged = true;
     return finish(0.0);
   }
-  double r_norm = std::sqrt(dot(r, r));
+  double r_norm = std::sqrt(dot(sums, r, r));
   if (r_norm <= settings.tolerance * b_norm) {
     report.converged = true;
     return finish(r_norm);
   }
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) p[i] = z[i] = inverse_diagonal[i] * r[i];
-  double rz = dot(r, z);
+  for (std::size_t i = 0; i < n; ++i) p[i] = inverse_diagonal[i] * r[i];
+  double rz = dot(sums, r, p);
   for (int k = 1; k <= max_iterations; ++k) {
     A.apply(p, q);
-    const double pq = dot(p, q);
+    const double pq = dot(sums, p, q);
     if (!(pq > 0.0)) {
       report.iterations = k;
       report.failure = "breakdown: p^T K p = " + std::to_string(pq) + " (the system is not positive definite)";
       return finish(r_norm);
     }
     const double alpha = rz / pq;
+    // One pass: x += alpha p, r -= alpha q, and the sums r.r and r.z
+    // (z = D^-1 r, not stored).
+    double *xs = x.data(), *rs = r.data(), *sa = sums.a.data(), *sb = sums.b.data();
+    const double *ps = p.data(), *qs = q.data(), *ds = inverse_diagonal.data();
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      x[i] += alpha * p[i];
-      r[i] -= alpha * q[i];
+    for (std::size_t c = 0; c < sums.blocks; ++c) {
+      double rr = 0.0, rzs = 0.0;
+      for (std::size_t i = c * block; i < std::min(n, (c + 1) * block); ++i) {
+        xs[i] += alpha * ps[i];
+        const double ri = rs[i] - alpha * qs[i];
+        rs[i] = ri;
+        rr += ri * ri;
+        rzs += ri * ri * ds[i];
+      }
+      sa[c] = rr;
+      sb[c] = rzs;
     }
-    r_norm = std::sqrt(dot(r, r));
+    r_norm = std::sqrt(BlockSums::total(sums.a));
     report.iterations = k;
     if (r_norm <= settings.tolerance * b_norm) {
       report.converged = true;
       return finish(r_norm);
     }
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) z[i] = inverse_diagonal[i] * r[i];
-    const double rz_next = dot(r, z);
+    const double rz_next = BlockSums::total(sums.b);
     const double beta = rz_next / rz;
     rz = rz_next;
+    double* pw = p.data();
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) p[i] = z[i] + beta * p[i];
+    for (std::size_t i = 0; i < n; ++i) pw[i] = ds[i] * rs[i] + beta * pw[i];
   }
   report.failure = "no convergence in " + std::to_string(max_iterations) + " iterations";
   return finish(r_norm);

@@ -1,5 +1,6 @@
 #include "electric/electric_solve.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -147,24 +148,42 @@ ElectricSolution solve_electric(const Domain& d, const ElectricalNetwork& net, c
                        : role[i] == fixed_element ? u[i]
                                                   : std::numeric_limits<double>::quiet_NaN();
   out.current.assign(g.bond_count(), 0.0);
+  out.voltage_drop.assign(g.bond_count(), 0.0);
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < g.bond_count(); ++b) {
     const index_t i = g.first[b], j = g.second[b];
     if (role[i] == floating_element) continue;
-    out.current[b] = net.conductance[b] * (out.potential[i] - out.potential[j] + emf[b]);
+    out.voltage_drop[b] = out.potential[i] - out.potential[j];
+    out.current[b] = net.conductance[b] * (out.voltage_drop[b] + emf[b]);
   }
 
   // 4. Electrode currents (bonds inside the set cancel) and the resistance.
+  auto leaving_one = [&](index_t i) {
+    double total = 0.0;
+    for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {
+      const index_t b = g.bond[k];
+      total += g.first[b] == i ? out.current[b] : -out.current[b];
+    }
+    return total;
+  };
   auto leaving = [&](const std::vector<index_t>& elements) {
     double total = 0.0;
-    for (index_t i : elements)
-      for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {
-        const index_t b = g.bond[k];
-        total += g.first[b] == i ? out.current[b] : -out.current[b];
-      }
+    for (index_t i : elements) total += leaving_one(i);
     return total;
   };
   for (const PotentialCondition& p : bc.potentials) out.electrode_current.push_back(leaving(p.elements));
+  // Kirchhoff's current law at the free elements, as solved.
+  std::vector<double> injected(n, 0.0);
+  for (const CurrentCondition& c : bc.currents)
+    for (index_t i : c.elements) injected[i] += c.value / static_cast<double>(c.elements.size());
+  double imbalance = 0.0, scale = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : imbalance)
+  for (std::size_t i = 0; i < n; ++i)
+    if (role[i] == free_element)
+      imbalance = std::max(imbalance, std::abs(leaving_one(static_cast<index_t>(i)) - injected[i]));
+  for (double I : out.electrode_current) scale = std::max(scale, std::abs(I));
+  for (const CurrentCondition& c : bc.currents) scale = std::max(scale, std::abs(c.value));
+  out.kirchhoff_residual = scale > 0 ? imbalance / scale : imbalance;
   for (const CurrentCondition& c : bc.currents) {
     double mean = 0.0;
     for (index_t i : c.elements) mean += out.potential[i];

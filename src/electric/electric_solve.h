@@ -29,10 +29,14 @@ struct ElectricSettings {
 struct ElectricSolution {
   std::vector<double> potential;          // V per element; NaN for dropped floating elements
   std::vector<double> current;            // A per bond, from first to second element
+  std::vector<double> voltage_drop;       // V per bond, u_first - u_second
   std::vector<double> electrode_current;  // per potential condition: A from the electrode into the domain
   std::vector<double> injected_potential; // per current condition: mean potential of its elements, V
   // R = (V_a - V_b) / I_a when exactly two imposed potentials differ; NaN otherwise.
   double resistance = std::numeric_limits<double>::quiet_NaN();
+  // Largest current imbalance at a free element (sum of its bond currents
+  // minus what is injected there), over the largest electrode current.
+  double kirchhoff_residual = 0.0;
   SolveReport report;
   std::size_t floating_components = 0, floating_elements = 0;
   std::vector<index_t> floating_ids;  // the dropped elements

@@ -6,30 +6,37 @@ NetworkLaplacian::NetworkLaplacian(const BondGraph& g, const std::vector<double>
     : graph_(g), conductance_(conductance), free_(std::move(free)) {
   const std::size_t n = free_.size();
   diagonal_.assign(n, 0.0);
+  coupling_.assign(graph_.neighbor.size(), 0.0);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     if (!free_[i]) continue;
     double d = 0.0;
-    for (std::int64_t k = graph_.offset[i]; k < graph_.offset[i + 1]; ++k) d += conductance_[graph_.bond[k]];
+    for (std::int64_t k = graph_.offset[i]; k < graph_.offset[i + 1]; ++k) {
+      const double c = conductance_[graph_.bond[k]];
+      d += c;
+      if (free_[graph_.neighbor[k]]) coupling_[k] = c;
+    }
     diagonal_[i] = d;
   }
 }
 
 void NetworkLaplacian::apply(const std::vector<double>& x, std::vector<double>& y) const {
-  const std::size_t n = free_.size();
-  y.resize(n);
+  const long n = static_cast<long>(free_.size());
+  y.resize(free_.size());
+  // Raw pointers, so the compiler keeps them in registers inside the loop.
+  const std::int64_t* offset = graph_.offset.data();
+  const index_t* neighbor = graph_.neighbor.data();
+  const double* coupling = coupling_.data();
+  const double* diagonal = diagonal_.data();
+  const double* in = x.data();
+  double* out = y.data();
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!free_[i]) {
-      y[i] = 0.0;
-      continue;
-    }
-    double s = diagonal_[i] * x[i];
-    for (std::int64_t k = graph_.offset[i]; k < graph_.offset[i + 1]; ++k) {
-      const index_t j = graph_.neighbor[k];
-      if (free_[j]) s -= conductance_[graph_.bond[k]] * x[j];
-    }
-    y[i] = s;
+  for (long i = 0; i < n; ++i) {
+    // Rows of elements that are not free have a zero diagonal and zero
+    // couplings, so y is zero there whatever x holds.
+    double s = diagonal[i] * in[i];
+    for (std::int64_t k = offset[i]; k < offset[i + 1]; ++k) s -= coupling[k] * in[neighbor[k]];
+    out[i] = s;
   }
 }
 

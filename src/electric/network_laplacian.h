@@ -5,7 +5,8 @@
 // assembling K:
 //   (K x)_i = sum_{bonds b of i} c_b (x_i - x_j)   for free i, j free,
 // with the fixed neighbours' known potentials moved to the right-hand side.
-// Vectors keep the full element length; entries of elements that are not
+// (The conductances are copied along the adjacency once; K's values are
+// never summed into a sparse matrix.) Vectors keep the full element length; entries of elements that are not
 // free stay zero. Each row is summed by one thread in CSR order: no atomics,
 // and the same result for any thread count.
 #include <Eigen/SparseCore>
@@ -36,6 +37,10 @@ class NetworkLaplacian final : public LinearOperator {
   const std::vector<double>& conductance_;
   std::vector<char> free_;
   std::vector<double> diagonal_;
+  // The bond conductances laid out along the adjacency (one per CSR entry),
+  // zero where the neighbour is not free: the hot loop then reads one
+  // contiguous stream instead of gathering c[bond[k]] and testing free[j].
+  std::vector<double> coupling_;
 };
 
 }  // namespace ohm

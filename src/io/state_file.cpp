@@ -130,8 +130,10 @@ void save_scene(const Scene& s, const std::string& path) {
     const ElectricSolution& r = *s.electric->solution;
     f.write("/elements/potential", r.potential, {n});
     f.write("/bonds/current", r.current, {m});
+    f.write("/bonds/voltage", r.voltage_drop, {m});
     grid.element_fields.push_back({"potential", "/elements/potential"});
     grid.bond_fields.push_back({"current", "/bonds/current"});
+    grid.bond_fields.push_back({"voltage", "/bonds/voltage"});
     const auto& potentials = s.electric->conditions.potentials;
     for (std::size_t k = 0; k < potentials.size(); ++k) {
       const std::string group = "/electrodes/" + potentials[k].name;

@@ -27,7 +27,7 @@ void save_domain(const Domain& d, const std::string& path);
 
 // A scene adds what its models computed: /elements/surface,
 // /elements/volume_fraction, /elements/potential, /bonds/surface,
-// /bonds/conductance, /bonds/current, /electrodes/<name>/elements with
+// /bonds/conductance, /bonds/current, /bonds/voltage (u_first - u_second), /electrodes/<name>/elements with
 // attributes potential and current, and the root attribute resistance.
 struct Scene;
 void save_scene(const Scene& s, const std::string& path);

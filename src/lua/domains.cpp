@@ -122,6 +122,29 @@ int domain_neighbors(lua_State* L) {
   return 1;
 }
 
+// d:set_material(elements, material): those elements are made of another
+// material (two-material domains; bonds across become two half-bonds).
+int domain_set_material(lua_State* L) {
+  const auto d = check_domain(L, 1, "domain:set_material");
+  const auto set = check_set(L, 2, "domain:set_material: elements");
+  const auto m = check_material(L, 3, "domain:set_material: material");
+  std::int32_t id = -1;
+  for (std::size_t k = 0; k < d->materials.size(); ++k)
+    if (d->materials[k].name == m->name) id = static_cast<std::int32_t>(k);
+  if (id < 0) {
+    d->materials.push_back(*m);
+    id = static_cast<std::int32_t>(d->materials.size() - 1);
+  } else {
+    d->materials[id] = *m;
+  }
+  for (index_t i : set->elements) {
+    if (static_cast<std::size_t>(i) >= d->count())
+      throw InputError("domain:set_material: element " + std::to_string(i) + " is not in this domain");
+    d->material[i] = id;
+  }
+  return 0;
+}
+
 int domain_report(lua_State* L) {
   const auto d = check_domain(L, 1, "domain:report");
   const auto h = d->coordination_histogram();
@@ -244,6 +267,7 @@ void register_domain_types(lua_State* L) {
       {"radius", guarded<domain_radius>},
       {"neighbors", guarded<domain_neighbors>},
       {"report", guarded<domain_report>},
+      {"set_material", guarded<domain_set_material>},
       {nullptr, nullptr}};
   static const luaL_Reg domain_meta[] = {{"__tostring", guarded<domain_tostring>}, {nullptr, nullptr}};
   register_type<Domain>(L, domain_methods, domain_meta);

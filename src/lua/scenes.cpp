@@ -136,6 +136,8 @@ int scene_solve(lua_State* L) {
   lua_setfield(L, -2, "iterations");
   lua_pushnumber(L, r.report.residual);
   lua_setfield(L, -2, "residual");
+  lua_pushnumber(L, r.kirchhoff_residual);
+  lua_setfield(L, -2, "kirchhoff_residual");
   lua_pushnumber(L, r.report.seconds);
   lua_setfield(L, -2, "seconds");
   lua_pushstring(L, r.report.solver.c_str());

@@ -5,10 +5,12 @@
 #include <omp.h>
 
 #include <catch2/catch.hpp>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
 
 #include "core/error.h"
+#include "dem/bond_detection.h"
 #include "electric/components.h"
 #include "electric/electric_solve.h"
 #include "electric/network.h"
@@ -218,4 +220,107 @@ TEST_CASE("bad electrical input is refused with a message") {
   Domain no_rho = d;
   no_rho.materials[0].resistivity = Material::unset;
   CHECK_THROWS_WITH(build_network(no_rho, terreros), Catch::Contains("has no resistivity"));
+}
+
+namespace {
+Domain packed_cylinder(std::size_t count) {
+  PackParameters p;
+  p.shape = std::make_shared<Cylinder>(Vec3::Zero(), 2, 1e-3, 5e-3);
+  p.count = count;
+  p.material.resistivity = 0.73e-6;
+  p.progress = false;
+  return pack(p).domain;
+}
+
+double resistance(const Domain& d, const ElectricalConditions& bc, const char* solver = "cg") {
+  return solve_electric(d, build_network(d, terreros), bc, with_solver(solver, 1e-13)).resistance;
+}
+}  // namespace
+
+TEST_CASE("two spheres: one resistor rho l / S with S = alpha(1) r^2 = 4 r^2") {
+  Domain d;
+  d.materials.resize(1);
+  d.materials[0].resistivity = 3e-6;
+  const double r = 1e-4;
+  d.add_element(Vec3(0, 0, 0), r, 0);
+  d.add_element(Vec3(2 * r, 0, 0), r, 0);
+  d.container_bounds = {Vec3(-r, -r, -r), Vec3(3 * r, r, r)};
+  detect_bonds(d);
+  REQUIRE(d.bond_count() == 1);
+  ElectricalConditions bc;
+  bc.potentials.push_back({"a", {0}, 1.0});
+  bc.potentials.push_back({"b", {1}, 0.0});
+  CHECK_THAT(resistance(d, bc), WithinRel(3e-6 * 2 * r / (4 * r * r), 1e-14));
+}
+
+TEST_CASE("on a random packing: CG matches cholesky and lu, Kirchhoff holds, R is invariant and scales") {
+  const Domain d = packed_cylinder(500);
+  const auto bc = between_faces(d, Face::zmin, Face::zmax);
+  const ElectricalNetwork net = build_network(d, terreros);
+  const auto cg = solve_electric(d, net, bc, with_solver("cg", 1e-13));
+  CHECK(cg.kirchhoff_residual < 1e-9);
+  for (const char* solver : {"cholesky", "lu"}) {
+    INFO(solver);
+    const auto direct = solve_electric(d, net, bc, with_solver(solver));
+    double worst = 0;
+    for (std::size_t i = 0; i < d.count(); ++i)
+      if (std::isfinite(cg.potential[i])) worst = std::max(worst, std::abs(cg.potential[i] - direct.potential[i]));
+    CHECK(worst < 1e-8);  // relative to the 1 V applied
+    CHECK(direct.kirchhoff_residual < 1e-9);
+  }
+
+  SECTION("renumbering the elements changes nothing") {
+    Domain e = d;
+    std::vector<std::int64_t> order(e.count());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<std::int64_t>((k * 7919) % order.size());
+    permute_elements(e, order);
+    CHECK_THAT(resistance(e, between_faces(e, Face::zmin, Face::zmax)), WithinRel(cg.resistance, 1e-10));
+  }
+  SECTION("rotating the domain changes nothing (same electrode elements)") {
+    Domain e = d;
+    const Eigen::Matrix3d rotation =
+        (Eigen::AngleAxisd(0.7, Vec3::UnitX()) * Eigen::AngleAxisd(-1.3, Vec3(1, 2, 3).normalized())).toRotationMatrix();
+    for (std::size_t i = 0; i < e.count(); ++i) {
+      const Vec3 p = rotation * e.position(i);
+      e.x[i] = p.x(), e.y[i] = p.y(), e.z[i] = p.z();
+    }
+    for (std::size_t b = 0; b < e.bond_count(); ++b)
+      e.bonds.length[b] = (e.position(e.bonds.first[b]) - e.position(e.bonds.second[b])).norm();
+    CHECK_THAT(resistance(e, bc), WithinRel(cg.resistance, 1e-10));
+  }
+  SECTION("R scales as rho_e and as 1 / size") {
+    Domain e = d;
+    e.materials[0].resistivity *= 7.0;
+    CHECK_THAT(resistance(e, bc), WithinRel(7.0 * cg.resistance, 1e-10));
+    Domain big = d;
+    for (std::size_t i = 0; i < big.count(); ++i) {
+      big.x[i] *= 1000, big.y[i] *= 1000, big.z[i] *= 1000, big.radius[i] *= 1000;
+    }
+    for (double& l : big.bonds.length) l *= 1000;
+    CHECK_THAT(resistance(big, bc), WithinRel(cg.resistance / 1000, 1e-10));
+  }
+  SECTION("imposing the electrode's per-element currents reproduces the potentials") {
+    // The potential run tells how much current each top element injects;
+    // imposing those currents (one condition per element) with the bottom
+    // grounded must give back 1 V on every top element.
+    ElectricalConditions by_current;
+    by_current.potentials.push_back(bc.potentials[1]);
+    for (index_t i : bc.potentials[0].elements) {
+      double out = 0;
+      for (std::int64_t k = d.bonds.offset[i]; k < d.bonds.offset[i + 1]; ++k) {
+        const index_t b = d.bonds.bond[k];
+        out += d.bonds.first[b] == i ? cg.current[b] : -cg.current[b];
+      }
+      by_current.currents.push_back({"e" + std::to_string(i), {i}, out});
+    }
+    const auto r = solve_electric(d, net, by_current, with_solver("cg", 1e-13));
+    for (std::size_t k = 0; k < bc.potentials[0].elements.size(); ++k) {
+      const index_t i = bc.potentials[0].elements[k];
+      // Top elements bonded only among themselves carry no current, and
+      // without their imposed potential they float: NaN, by design.
+      if (std::isnan(r.potential[i])) CHECK(std::abs(by_current.currents[k].value) < 1e-15);
+      else CHECK(std::abs(r.potential[i] - 1.0) < 1e-8);
+    }
+    CHECK_THAT(-r.electrode_current[0], WithinRel(cg.electrode_current[0], 1e-9));
+  }
 }

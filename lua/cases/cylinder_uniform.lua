@@ -4,10 +4,10 @@
 --         faces; the equivalent resistance of the DEM resistor network
 --         against the analytic R = rho_e l / A (eq. 12 of the paper).
 -- Run:    ohmdem                                  (this is the default case)
---         ohmdem lua/cases/uniform_cylinder.lua count=5000 seed=2 solver=cholesky
---         ohmdem lua/cases/uniform_cylinder.lua domain=lattice spacing=50e-6
+--         ohmdem lua/cases/cylinder_uniform.lua count=5000 seed=2 solver=cholesky
+--         ohmdem lua/cases/cylinder_uniform.lua domain=lattice spacing=50e-6
 --         (an FCC lattice needs a spacing whose layers, spacing / sqrt 2 apart, reach both ends)
---         ohmdem lua/cases/uniform_cylinder.lua output=cylinder.h5    (state for ParaView)
+--         ohmdem lua/cases/cylinder_uniform.lua output=cylinder.h5    (state for ParaView)
 -- Prints: the domain report, the electrode sizes, the solver's iterations,
 --         residual and time, and R_DEM beside R_th with the relative error.
 --         The paper reports 6-10 % at 1000 elements, 4-6 % at 5000, 2.6-3 % at 20000.
