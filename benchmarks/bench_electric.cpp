@@ -180,7 +180,7 @@ void solvers(double max_elements) {
     for (int threads : {1, 2}) {
       omp_set_num_threads(threads);
       double solve = 1e300;
-      const double t = best_of(5, [&] {
+      const double t = best_of(n > 200000 ? 2 : 5, [&] {
         const auto r = ohm::solve_electric(d, net, bc, s);
         iterations = r.report.iterations;
         solve = std::min(solve, r.report.seconds);
@@ -200,7 +200,8 @@ void solvers(double max_elements) {
     const double bytes = static_cast<double>(n) * (8 + 8 + 1 + 8 + 8 + 11 * 8) +
                          2.0 * static_cast<double>(m) * (4 + 8 + 8);
     const double per_iteration = cg1_solve / iterations;
-    std::printf("  cg per iteration %.3f ms; bandwidth bound %.3f ms (%.1f MB moved): %.0f %% of the bound\n",
+    // Above 100 %: faster than DRAM could feed it, so caches serve part of the traffic.
+    std::printf("  cg per iteration %.3f ms; DRAM-bandwidth bound %.3f ms (%.1f MB moved); speed %.0f %% of the bound's\n",
                 1e3 * per_iteration, 1e3 * bytes / (bandwidth * 1e9), bytes / 1e6,
                 100 * (bytes / (bandwidth * 1e9)) / per_iteration);
 
@@ -233,9 +234,10 @@ void solvers(double max_elements) {
         std::printf("%10s %7d %12s   (skipped above 2 x 10^5 unknowns: fill-in)\n", name, 1, "-");
         return;
       }
-      const double setup = best_of(3, [&] { solver.compute(A); });
+      const int repeats = A.rows() > 20000 ? 1 : 3;  // a 10^5 factorisation takes a minute
+      const double setup = best_of(repeats, [&] { solver.compute(A); });
       Eigen::VectorXd x;
-      const double solve = best_of(3, [&] { x = solver.solve(b); });
+      const double solve = best_of(repeats, [&] { x = solver.solve(b); });
       const double total = assemble + setup + solve;
       std::printf("%10s %7d %12.3f %12.3f %12.3f %6s %8.2f\n", name, 1, 1e3 * (assemble + setup), 1e3 * solve,
                   1e3 * total, "-", total / cg1);

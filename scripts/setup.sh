@@ -15,6 +15,7 @@ packages=(
   libhdf5-dev                        # state files (C API)
   catch2                             # unit tests (Debian ships 2.13)
   ngspice                            # independent check of small networks
+  gnuplot-nox                        # benchmark plots (benchmarks/*.gp)
 )
 
 missing=()
