@@ -17,7 +17,7 @@ struct ElectricModel {
   ElectricSettings settings;
   std::shared_ptr<const SurfaceModel> surfaces;
   ElectricalConditions conditions;
-  std::optional<ElectricalNetwork> network;  // built on first solve
+  std::optional<ElectricalNetwork> network;  // of the last solve
   std::optional<ElectricSolution> solution;  // the last one
 };
 
@@ -25,8 +25,8 @@ struct Scene {
   std::shared_ptr<Domain> domain;
   std::optional<ElectricModel> electric;
 
-  // Builds the network if it is not built yet and solves, warm-started from
-  // the last potentials. Throws InputError if the scene has no electric model.
+  // Builds the network from the domain as it is now and solves, warm-started
+  // from the last potentials. Throws InputError if the scene has no electric model.
   const ElectricSolution& solve_electric();
 };
 

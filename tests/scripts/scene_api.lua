@@ -28,6 +28,13 @@ for i = 0, d:count() - 1 do
   assert(math.abs(sim:potential_at(i) - expected_u) < 1e-9, "linear potential")
 end
 
+-- Two materials: the upper half 3 times as resistive. Columns: 2 bonds in
+-- rho, 1 bond across (half-bonds: 2 rho / s), 2 bonds in 3 rho, per column
+-- (2 + 2 + 6) rho / s, 12 columns in parallel.
+d:set_material(d:select(function(x, y, z, r) return z > 3 * s end), ohm.material{ name = "resistive", resistivity = 3 * rho })
+r = sim:solve()
+assert(math.abs(r.resistance / ((2 + 2 + 6) * rho / s / 12) - 1) < 1e-9, "two materials: R = " .. r.resistance)
+
 -- Errors name what is wrong.
 local ok, err = pcall(ohm.scene, { domain = d, electric = { solvr = "cg" } })
 assert(not ok and err:match("unknown key 'solvr' %(did you mean 'solver'%?%)"), err)
