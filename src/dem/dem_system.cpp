@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "dem/deterministic_sum.h"
 
 namespace ohm {
 
@@ -71,9 +70,8 @@ void DemSystem::compute_forces() {
   refresh_neighbors();
   const std::size_t n = count();
   overlap_sum_.assign(n, 0.0);
-  overlap_max_.assign(n, 0.0);
-  wall_overlap_.assign(n, 0.0);
   contact_count_.assign(n, 0);
+  if (sums_.size() != n) sums_.resize(n);
   const LinearContact& contact = parameters_.contact;
   const LinearContact& wall = parameters_.wall;
   const double gamma = parameters_.global_damping;
@@ -93,7 +91,6 @@ void DemSystem::compute_forces() {
       if (static_cast<std::size_t>(j) > i) {  // count each contact once
         const double relative = overlap / (0.5 * (radius[i] + radius[j]));
         overlap_sum_[i] += relative;
-        overlap_max_[i] = std::max(overlap_max_[i], relative);
         ++contact_count_[i];
       }
     }
@@ -106,19 +103,16 @@ void DemSystem::compute_forces() {
       const double approach = vx[i] * outward.x() + vy[i] * outward.y() + vz[i] * outward.z();
       const double magnitude = wall.normal_force(overlap, approach);
       for (int a = 0; a < 3; ++a) f[a] -= magnitude * outward[a];
-      wall_overlap_[i] = overlap / radius[i];
     }
     fx[i] = f[0] - gamma * mass[i] * vx[i];
     fy[i] = f[1] - gamma * mass[i] * vy[i];
     fz[i] = f[2] - gamma * mass[i] * vz[i];
   }
-  stats_.contacts = static_cast<std::size_t>(deterministic_sum(n, [&](std::size_t i) { return contact_count_[i]; }));
-  const double overlap_total = deterministic_sum(n, [&](std::size_t i) { return overlap_sum_[i]; });
+  stats_.contacts = static_cast<std::size_t>(sums_.sum([&](std::size_t i) { return contact_count_[i]; }));
+  const double overlap_total = sums_.sum([&](std::size_t i) { return overlap_sum_[i]; });
   stats_.mean_overlap = stats_.contacts ? overlap_total / static_cast<double>(stats_.contacts) : 0.0;
-  stats_.max_overlap = n ? *std::max_element(overlap_max_.begin(), overlap_max_.end()) : 0.0;
-  stats_.max_wall_overlap = n ? *std::max_element(wall_overlap_.begin(), wall_overlap_.end()) : 0.0;
-  stats_.kinetic_energy = deterministic_sum(
-      n, [&](std::size_t i) { return 0.5 * mass[i] * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]); });
+  stats_.kinetic_energy =
+      sums_.sum([&](std::size_t i) { return 0.5 * mass[i] * (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i]); });
 }
 
 }  // namespace ohm

@@ -9,6 +9,7 @@
 // any number of OpenMP threads.
 #include <vector>
 
+#include "core/block_sums.h"
 #include "core/bond_graph.h"
 #include "core/vec3.h"
 #include "dem/contact_law.h"
@@ -29,8 +30,6 @@ struct DemParameters {
 struct ContactStatistics {
   std::size_t contacts = 0;       // overlapping pairs
   double mean_overlap = 0.0;      // mean of overlap / mean radius of the pair
-  double max_overlap = 0.0;       // largest of those
-  double max_wall_overlap = 0.0;  // largest (r + distance to wall) / r
   double kinetic_energy = 0.0;    // J (or reduced)
 };
 
@@ -55,7 +54,6 @@ class DemSystem {
   // Forces only (after positions or radii change outside step()).
   void compute_forces();
   const ContactStatistics& statistics() const { return stats_; }
-  std::size_t neighbor_builds() const { return neighbors_.builds; }
 
  private:
   void half_kick();
@@ -69,7 +67,8 @@ class DemSystem {
   DemParameters parameters_;
   NeighborList neighbors_;
   ContactStatistics stats_;
-  std::vector<double> overlap_sum_, overlap_max_, wall_overlap_;
+  BlockSums sums_;
+  std::vector<double> overlap_sum_;
   std::vector<index_t> contact_count_;
 };
 

@@ -16,7 +16,6 @@ void NeighborList::build(const std::vector<double>& x, const std::vector<double>
   y0_ = y;
   z0_ = z;
   r0_ = radius;
-  ++builds;
   offset.assign(n + 1, 0);
   neighbor.clear();
   if (n == 0) return;

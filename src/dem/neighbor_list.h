@@ -21,7 +21,6 @@ class NeighborList {
 
   std::vector<std::int64_t> offset;  // CSR, size N + 1
   std::vector<index_t> neighbor;
-  std::size_t builds = 0;
 
  private:
   double skin_ = 0;

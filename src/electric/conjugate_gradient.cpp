@@ -1,5 +1,7 @@
 #include "electric/conjugate_gradient.h"
 
+#include "core/block_sums.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -7,33 +9,10 @@
 namespace ohm {
 
 namespace {
-// Fixed blocks: partial sums per block, added in order, so that every
-// reduction (and so every iterate) is the same for any thread count.
-constexpr std::size_t block = 4096;
-
-struct BlockSums {
-  explicit BlockSums(std::size_t n) : n(n), blocks((n + block - 1) / block), a(blocks), b(blocks) {}
-  std::size_t n, blocks;
-  std::vector<double> a, b;
-  static double total(const std::vector<double>& v) {
-    double s = 0.0;
-    for (double x : v) s += x;
-    return s;
-  }
-};
-
 double dot(BlockSums& sums, const std::vector<double>& xv, const std::vector<double>& yv) {
   const double* x = xv.data();
   const double* y = yv.data();
-  const std::size_t n = sums.n;
-  double* partial = sums.a.data();
-#pragma omp parallel for schedule(static)
-  for (std::size_t k = 0; k < sums.blocks; ++k) {
-    double s = 0.0;
-    for (std::size_t i = k * block; i < std::min(n, (k + 1) * block); ++i) s += x[i] * y[i];
-    partial[k] = s;
-  }
-  return BlockSums::total(sums.a);
+  return sums.sum([=](std::size_t i) { return x[i] * y[i]; });
 }
 }  // namespace
 
@@ -83,9 +62,9 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
     double *xs = x.data(), *rs = r.data(), *sa = sums.a.data(), *sb = sums.b.data();
     const double *ps = p.data(), *qs = q.data(), *ds = inverse_diagonal.data();
 #pragma omp parallel for schedule(static)
-    for (std::size_t c = 0; c < sums.blocks; ++c) {
+    for (std::size_t c = 0; c < sums.blocks(); ++c) {
       double rr = 0.0, rzs = 0.0;
-      for (std::size_t i = c * block; i < std::min(n, (c + 1) * block); ++i) {
+      for (std::size_t i = sums.begin(c); i < sums.end(c); ++i) {
         xs[i] += alpha * ps[i];
         const double ri = rs[i] - alpha * qs[i];
         rs[i] = ri;

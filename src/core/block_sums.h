@@ -1,0 +1,54 @@
+#pragma once
+// Reductions whose result does not depend on the thread count: the range is
+// cut into fixed blocks of 4096, each block summed by one thread, and the
+// block sums added in order. The partial-sum buffers are kept between calls,
+// so a loop that reduces every step or iteration allocates nothing.
+#include <algorithm>
+#include <cstddef>
+#include <vector>
+
+namespace ohm {
+
+class BlockSums {
+ public:
+  static constexpr std::size_t block = 4096;
+
+  explicit BlockSums(std::size_t n = 0) { resize(n); }
+  void resize(std::size_t n) {
+    n_ = n;
+    blocks_ = (n + block - 1) / block;
+    a.assign(blocks_, 0.0);
+    b.assign(blocks_, 0.0);
+  }
+  std::size_t size() const { return n_; }
+  std::size_t blocks() const { return blocks_; }
+  std::size_t begin(std::size_t c) const { return c * block; }
+  std::size_t end(std::size_t c) const { return std::min(n_, (c + 1) * block); }
+
+  // sum over i in [0, size) of term(i).
+  template <class Term>
+  double sum(Term&& term) {
+    double* partial = a.data();
+#pragma omp parallel for schedule(static)
+    for (std::size_t c = 0; c < blocks_; ++c) {
+      double s = 0.0;
+      for (std::size_t i = begin(c); i < end(c); ++i) s += term(i);
+      partial[c] = s;
+    }
+    return total(a);
+  }
+
+  // Per-block partials for loops that reduce two things in one pass: write
+  // a[c] and b[c] for block c, then take total(a), total(b).
+  std::vector<double> a, b;
+  static double total(const std::vector<double>& partial) {
+    double s = 0.0;
+    for (double x : partial) s += x;
+    return s;
+  }
+
+ private:
+  std::size_t n_ = 0, blocks_ = 0;
+};
+
+}  // namespace ohm
