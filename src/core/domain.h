@@ -23,11 +23,10 @@ struct Domain {
   // Bonds link elements with |x_i - x_j| <= (r_i + r_j)(1 + bond_tolerance).
   double bond_tolerance = 1e-3;
 
-  // The container: its bounding box (faces are its sides), its volume (for
-  // the packing fraction) and, while the domain lives, the shape itself.
+  // The container: its bounding box (faces are its sides) and its volume
+  // (for the packing fraction).
   Aabb container_bounds;
   double container_volume = 0.0;
-  ShapePtr container;
 
   // Figures measured when the domain was generated (packing quality), kept
   // with it in state files: (name, value) in a fixed order.

@@ -93,19 +93,20 @@ const SolverEntry registry[] = {
 };
 }  // namespace
 
-std::vector<std::string> solver_names() {
-  std::vector<std::string> names;
-  for (const auto& e : registry) names.emplace_back(e.name);
-  return names;
+void check_solver_name(const std::string& name) {
+  for (const auto& e : registry)
+    if (name == e.name) return;
+  std::string known;
+  for (const auto& e : registry) known += (known.empty() ? "" : ", ") + std::string(e.name);
+  throw InputError("unknown solver '" + name + "' (solvers: " + known + ")");
 }
 
 SolveReport solve_network(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                           const SolverSettings& settings) {
   for (const auto& e : registry)
     if (settings.name == e.name) return e.solve(K, rhs, x, settings);
-  std::string known;
-  for (const auto& e : registry) known += (known.empty() ? "" : ", ") + std::string(e.name);
-  throw InputError("unknown solver '" + settings.name + "' (solvers: " + known + ")");
+  check_solver_name(settings.name);  // throws, naming the known solvers
+  return {};
 }
 
 }  // namespace ohm

@@ -28,6 +28,7 @@ struct SolverSettings {
 SolveReport solve_network(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                           const SolverSettings& settings);
 
-std::vector<std::string> solver_names();
+// Throws InputError naming the known solvers if `name` is not one of them.
+void check_solver_name(const std::string& name);
 
 }  // namespace ohm

@@ -36,6 +36,7 @@ int lattice(lua_State* L);
 int pack(lua_State* L);
 void register_domain_types(lua_State* L);
 void push_domain(lua_State* L, Domain domain);
+std::shared_ptr<const ElementSet> check_set(lua_State* L, int index, const std::string& what);
 std::shared_ptr<Domain> check_domain(lua_State* L, int index, const std::string& what);
 
 // scenes.cpp

@@ -7,10 +7,11 @@
 
 namespace ohm::lua {
 
-namespace {
 std::shared_ptr<const ElementSet> check_set(lua_State* L, int index, const std::string& what) {
   return check_object<const ElementSet>(L, index, what);
 }
+
+namespace {
 
 index_t check_element(lua_State* L, int index, const Domain& d, const char* what) {
   return static_cast<index_t>(check_integer(L, index, std::string(what) + ": element index (0-based)", 0,

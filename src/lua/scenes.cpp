@@ -8,9 +8,6 @@
 namespace ohm::lua {
 
 namespace {
-std::shared_ptr<const ElementSet> check_set(lua_State* L, int index, const std::string& what) {
-  return check_object<const ElementSet>(L, index, what);
-}
 
 ElectricModel& electric_of(Scene& s, const char* what) {
   if (!s.electric) throw InputError(std::string(what) + ": the scene has no electric model (add electric = {...})");
@@ -50,11 +47,10 @@ ElectricModel read_electric(lua_State* L, int index) {
   }
   lua_pop(L, 1);
   t.finish();
-  const auto names = solver_names();
-  if (std::find(names.begin(), names.end(), e.settings.solver.name) == names.end()) {
-    std::string known;
-    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-    throw InputError("ohm.scene: electric: unknown solver '" + e.settings.solver.name + "' (solvers: " + known + ")");
+  try {
+    check_solver_name(e.settings.solver.name);
+  } catch (const InputError& error) {
+    throw InputError(std::string("ohm.scene: electric: ") + error.what());
   }
   e.surfaces = std::make_shared<TableSurfaces>(std::move(rows));
   return e;
@@ -157,20 +153,22 @@ const ElectricSolution& solution_of(Scene& s, const char* what) {
   return *e.solution;
 }
 
-int scene_potential_at(lua_State* L) {
-  Scene& s = *check_scene(L, 1, "sim:potential_at");
-  const ElectricSolution& r = solution_of(s, "sim:potential_at");
-  const auto i = check_integer(L, 2, "sim:potential_at: element index", 0, static_cast<long long>(r.potential.size()) - 1);
-  lua_pushnumber(L, r.potential[i]);
+// values[index] of the last solution, the index checked against its size.
+int push_solution_value(lua_State* L, const char* what, const std::vector<double> ElectricSolution::*values,
+                        const char* index_name) {
+  Scene& s = *check_scene(L, 1, what);
+  const std::vector<double>& v = solution_of(s, what).*values;
+  const auto k = check_integer(L, 2, std::string(what) + ": " + index_name, 0, static_cast<long long>(v.size()) - 1);
+  lua_pushnumber(L, v[k]);
   return 1;
 }
 
+int scene_potential_at(lua_State* L) {
+  return push_solution_value(L, "sim:potential_at", &ElectricSolution::potential, "element index");
+}
+
 int scene_bond_current(lua_State* L) {
-  Scene& s = *check_scene(L, 1, "sim:bond_current");
-  const ElectricSolution& r = solution_of(s, "sim:bond_current");
-  const auto b = check_integer(L, 2, "sim:bond_current: bond index", 0, static_cast<long long>(r.current.size()) - 1);
-  lua_pushnumber(L, r.current[b]);
-  return 1;
+  return push_solution_value(L, "sim:bond_current", &ElectricSolution::current, "bond index");
 }
 
 int push_electrode(lua_State* L, double potential, double current, std::size_t count) {

@@ -211,7 +211,6 @@ PackResult pack(const PackParameters& p) {
   Domain& d = result.domain;
   d.materials = {p.material};
   d.bond_tolerance = p.bond_tolerance;
-  d.container = p.shape;
   d.container_bounds = box;
   d.container_volume = volume;
   for (std::size_t i = 0; i < n; ++i) d.add_element(Vec3(dem.x[i], dem.y[i], dem.z[i]) * unit, dem.radius[i] * unit, 0);

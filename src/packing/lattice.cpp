@@ -48,7 +48,6 @@ Domain make_lattice(const LatticeParameters& p) {
   Domain d;
   d.materials = {p.material};
   d.bond_tolerance = p.bond_tolerance;
-  d.container = p.shape;
   d.container_bounds = box;
   d.container_volume = p.shape->volume();
   const double inside_margin = -r + 1e-9 * p.spacing;
