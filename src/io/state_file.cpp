@@ -118,22 +118,25 @@ void save_scene(const Scene& s, const std::string& path) {
   save_state(*s.domain, path, [&](h5::File& f, XdmfGrid& grid) {
     if (!s.electric || !s.electric->network) return;
     const std::size_t n = s.domain->count(), m = s.domain->bond_count();
+    // Each field is written once and listed once in the XDMF grid.
+    auto element_field = [&](const char* name, const std::vector<double>& v) {
+      f.write(std::string("/elements/") + name, v, {n});
+      grid.element_fields.push_back({name, std::string("/elements/") + name});
+    };
+    auto bond_field = [&](const char* name, const std::vector<double>& v) {
+      f.write(std::string("/bonds/") + name, v, {m});
+      grid.bond_fields.push_back({name, std::string("/bonds/") + name});
+    };
     const ElectricalNetwork& net = *s.electric->network;
-    f.write("/elements/surface", net.surface, {n});
-    f.write("/elements/volume_fraction", net.volume_fraction, {n});
-    f.write("/bonds/surface", net.bond_surface, {m});
-    f.write("/bonds/conductance", net.conductance, {m});
-    grid.element_fields.push_back({"surface", "/elements/surface"});
-    grid.element_fields.push_back({"volume_fraction", "/elements/volume_fraction"});
-    grid.bond_fields.push_back({"conductance", "/bonds/conductance"});
+    element_field("surface", net.surface);
+    element_field("volume_fraction", net.volume_fraction);
+    bond_field("surface", net.bond_surface);
+    bond_field("conductance", net.conductance);
     if (!s.electric->solution) return;
     const ElectricSolution& r = *s.electric->solution;
-    f.write("/elements/potential", r.potential, {n});
-    f.write("/bonds/current", r.current, {m});
-    f.write("/bonds/voltage", r.voltage_drop, {m});
-    grid.element_fields.push_back({"potential", "/elements/potential"});
-    grid.bond_fields.push_back({"current", "/bonds/current"});
-    grid.bond_fields.push_back({"voltage", "/bonds/voltage"});
+    element_field("potential", r.potential);
+    bond_field("current", r.current);
+    bond_field("voltage", r.voltage_drop);
     const auto& potentials = s.electric->conditions.potentials;
     for (std::size_t k = 0; k < potentials.size(); ++k) {
       const std::string group = "/electrodes/" + potentials[k].name;
