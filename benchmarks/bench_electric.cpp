@@ -32,6 +32,7 @@
 #include <string>
 
 #include "electric/electric_solve.h"
+#include "electric/network_laplacian.h"
 #include "geometry/cylinder.h"
 #include "packing/compaction.h"
 #include "packing/lattice.h"
@@ -140,6 +141,38 @@ double best_of(int repeats, F&& f) {
   return best;
 }
 
+// The operator's sliced-ELLPACK product against the plain CSR row loop it
+// replaced (kept here only as the reference), one thread, same vectors.
+void operator_layouts(const ohm::Domain& d, const ohm::ElectricalNetwork& net) {
+  omp_set_num_threads(1);
+  const std::size_t n = d.count();
+  const ohm::NetworkLaplacian K(d.bonds, net.conductance, std::vector<char>(n, 1));
+  const ohm::BondGraph& g = d.bonds;
+  std::vector<double> coupling(g.neighbor.size());
+  for (std::size_t k = 0; k < coupling.size(); ++k) coupling[k] = net.conductance[g.bond[k]];
+  std::vector<double> x(n), y_sell, y_csr(n);
+  for (std::size_t i = 0; i < n; ++i) x[i] = std::sin(0.1 * static_cast<double>(i));
+  auto csr = [&] {
+    for (std::size_t i = 0; i < n; ++i) {
+      double s = K.diagonal()[i] * x[i];
+      for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) s -= coupling[k] * x[g.neighbor[k]];
+      y_csr[i] = s;
+    }
+  };
+  const int repeats = 1000;
+  const double sell_s = best_of(15, [&] {
+    for (int r = 0; r < repeats; ++r) K.apply(x, y_sell);
+  });
+  const double csr_s = best_of(15, [&] {
+    for (int r = 0; r < repeats; ++r) csr();
+  });
+  double difference = 0;
+  for (std::size_t i = 0; i < n; ++i) difference = std::max(difference, std::abs(y_sell[i] - y_csr[i]));
+  std::printf("  operator y = K x, 1 thread, best of 15 x %d: sliced ELLPACK %.1f us, CSR rows %.1f us (ratio %.2f); "
+              "largest difference %.1e\n",
+              repeats, 1e6 * sell_s / repeats, 1e6 * csr_s / repeats, csr_s / sell_s, difference);
+}
+
 void solvers(double max_elements) {
   const ohm::TableSurfaces surfaces(ohm::terreros_table());
   const double bandwidth = triad_bandwidth(1);
@@ -204,6 +237,8 @@ void solvers(double max_elements) {
     std::printf("  cg per iteration %.3f ms; DRAM-bandwidth bound %.3f ms (%.1f MB moved); speed %.0f %% of the bound's\n",
                 1e3 * per_iteration, 1e3 * bytes / (bandwidth * 1e9), bytes / 1e6,
                 100 * (bytes / (bandwidth * 1e9)) / per_iteration);
+
+    if (c.spacing == 0) operator_layouts(d, net);
 
     // Eigen on the assembled K (1 thread), factorisation and solve apart.
     omp_set_num_threads(1);

@@ -5,10 +5,15 @@
 // assembling K:
 //   (K x)_i = sum_{bonds b of i} c_b (x_i - x_j)   for free i, j free,
 // with the fixed neighbours' known potentials moved to the right-hand side.
-// (The conductances are copied along the adjacency once; K's values are
-// never summed into a sparse matrix.) Vectors keep the full element length; entries of elements that are not
-// free stay zero. Each row is summed by one thread in CSR order: no atomics,
-// and the same result for any thread count.
+// The couplings are laid out once in sliced ELLPACK (SELL-C, Kreutzer et
+// al., SIAM J. Sci. Comput. 36, 2014): rows in chunks of C = 8, each chunk
+// padded to its longest row and stored column by column, so the hot loop
+// walks C independent rows in lock step with no per-row loop exit (the
+// degree of a packed element varies from 1 to 14, and a per-row CSR loop
+// mispredicts its exit at nearly every row). K's values are never summed
+// into a sparse matrix. Vectors keep the full element length; entries of
+// elements that are not free stay zero. Each row is summed by one thread in
+// CSR order: no atomics, and the same result for any thread count.
 #include <Eigen/SparseCore>
 #include <cstdint>
 #include <vector>
@@ -37,10 +42,14 @@ class NetworkLaplacian final : public LinearOperator {
   const std::vector<double>& conductance_;
   std::vector<char> free_;
   std::vector<double> diagonal_;
-  // The bond conductances laid out along the adjacency (one per CSR entry),
-  // zero where the neighbour is not free: the hot loop then reads one
-  // contiguous stream instead of gathering c[bond[k]] and testing free[j].
-  std::vector<double> coupling_;
+  // SELL-C layout. Chunk c holds rows [C c, C c + C); its entries start at
+  // chunk_start_[c], entry (slot s, row r) at chunk_start_[c] + C s + r.
+  // column_ is the neighbour, value_ the bond conductance, zero where the
+  // neighbour is not free; padding points at the row itself with value 0.
+  static constexpr std::size_t C = 8;
+  std::vector<std::int64_t> chunk_start_;
+  std::vector<index_t> column_;
+  std::vector<double> value_;
 };
 
 }  // namespace ohm

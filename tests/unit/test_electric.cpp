@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 
 #include "core/error.h"
@@ -14,6 +15,7 @@
 #include "electric/components.h"
 #include "electric/electric_solve.h"
 #include "electric/network.h"
+#include "electric/network_laplacian.h"
 #include "geometry/box.h"
 #include "geometry/csg.h"
 #include "geometry/cylinder.h"
@@ -139,7 +141,7 @@ TEST_CASE("an imposed current gives V = I R against the grounded face") {
 TEST_CASE("random packing: CG agrees with the direct solvers and is independent of the thread count") {
   PackParameters p;
   p.shape = std::make_shared<Cylinder>(Vec3::Zero(), 2, 1e-3, 5e-3);
-  p.count = 600;
+  p.count = 603;  // not a multiple of the operator's chunk of 8 rows
   p.material.resistivity = 0.73e-6;
   p.progress = false;
   const Domain d = pack(p).domain;
@@ -150,7 +152,9 @@ TEST_CASE("random packing: CG agrees with the direct solvers and is independent 
   const auto cg1 = solve_electric(d, net, bc, with_solver("cg"));
   omp_set_num_threads(2);
   const auto cg2 = solve_electric(d, net, bc, with_solver("cg"));
-  CHECK(cg1.potential == cg2.potential);  // bit for bit
+  // Bit for bit (memcmp: dropped rattlers hold NaN, which == never matches).
+  REQUIRE(cg1.potential.size() == cg2.potential.size());
+  CHECK(std::memcmp(cg1.potential.data(), cg2.potential.data(), cg1.potential.size() * sizeof(double)) == 0);
   CHECK(cg1.report.iterations == cg2.report.iterations);
   CHECK_THAT(cg1.resistance, WithinRel(lu.resistance, 1e-9));
   for (std::size_t i = 0; i < d.count(); ++i)
@@ -177,6 +181,27 @@ TEST_CASE("random packing: CG agrees with the direct solvers and is independent 
   ElectricSettings warm = with_solver("cg");
   const auto again = solve_electric(d, net, bc, warm, &cg1.potential);
   CHECK(again.report.iterations <= 1);
+  // The matrix-free operator (sliced ELLPACK, padded rows) against K
+  // assembled from the CSR adjacency by Eigen: the same products to
+  // round-off, zero on fixed rows (603 rows: the last chunk is partial).
+  std::vector<char> free(d.count(), 1);
+  for (index_t i : bc.potentials[0].elements) free[i] = 0;
+  const NetworkLaplacian K(d.bonds, net.conductance, free);
+  std::vector<std::int64_t> compact;
+  const Eigen::SparseMatrix<double> A = K.assemble(compact);
+  std::vector<double> x(d.count()), y;
+  Eigen::VectorXd xc(A.rows());
+  for (std::size_t i = 0; i < d.count(); ++i) {
+    x[i] = free[i] ? std::sin(0.37 * static_cast<double>(i)) : 0.0;
+    if (free[i]) xc[compact[i]] = x[i];
+  }
+  K.apply(x, y);
+  const Eigen::VectorXd yc = A * xc;
+  const double norm = yc.cwiseAbs().maxCoeff();
+  for (std::size_t i = 0; i < d.count(); ++i) {
+    if (free[i]) CHECK(std::abs(y[i] - yc[compact[i]]) <= 1e-13 * norm);
+    else CHECK(y[i] == 0.0);
+  }
 }
 
 TEST_CASE("floating components are detected, dropped by default or refused") {
