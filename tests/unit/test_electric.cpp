@@ -22,19 +22,15 @@
 #include "packing/compaction.h"
 #include "packing/lattice.h"
 
+#include "test_domains.h"
+
 using namespace ohm;
 using Catch::Matchers::WithinRel;
 
 namespace {
 const TableSurfaces terreros(terreros_table());
 
-Domain block(int nx, int ny, int nz, double s = 1e-4, double rho = 1e-6) {
-  LatticeParameters p;
-  p.spacing = s;
-  p.shape = std::make_shared<Box>(Vec3::Zero(), Vec3(nx * s, ny * s, nz * s));
-  p.material.resistivity = rho;
-  return make_lattice(p);
-}
+Domain block(int nx, int ny, int nz, double s = 1e-4, double rho = 1e-6) { return test::cubic_block(nx, ny, nz, s, rho); }
 
 ElectricalConditions between_faces(const Domain& d, Face a, Face b, double va = 1.0, double vb = 0.0) {
   ElectricalConditions bc;
@@ -139,12 +135,7 @@ TEST_CASE("an imposed current gives V = I R against the grounded face") {
 }
 
 TEST_CASE("random packing: CG agrees with the direct solvers and is independent of the thread count") {
-  PackParameters p;
-  p.shape = std::make_shared<Cylinder>(Vec3::Zero(), 2, 1e-3, 5e-3);
-  p.count = 603;  // not a multiple of the operator's chunk of 8 rows
-  p.material.resistivity = 0.73e-6;
-  p.progress = false;
-  const Domain d = pack(p).domain;
+  const Domain d = test::packed_cylinder(603);  // not a multiple of the operator's chunk of 8 rows
   const ElectricalNetwork net = build_network(d, terreros);
   const auto bc = between_faces(d, Face::zmin, Face::zmax);
   const auto lu = solve_electric(d, net, bc, with_solver("lu"));
@@ -248,14 +239,7 @@ TEST_CASE("bad electrical input is refused with a message") {
 }
 
 namespace {
-Domain packed_cylinder(std::size_t count) {
-  PackParameters p;
-  p.shape = std::make_shared<Cylinder>(Vec3::Zero(), 2, 1e-3, 5e-3);
-  p.count = count;
-  p.material.resistivity = 0.73e-6;
-  p.progress = false;
-  return pack(p).domain;
-}
+using test::packed_cylinder;
 
 double resistance(const Domain& d, const ElectricalConditions& bc, const char* solver = "cg") {
   return solve_electric(d, build_network(d, terreros), bc, with_solver(solver, 1e-13)).resistance;

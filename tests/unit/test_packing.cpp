@@ -17,20 +17,14 @@
 #include "io/state_file.h"
 #include "packing/compaction.h"
 
+#include "test_domains.h"
+
 using namespace ohm;
 
 namespace {
 std::map<std::string, double> figures(const Domain& d) { return {d.figures.begin(), d.figures.end()}; }
 
-PackParameters cylinder(std::size_t count, std::uint64_t seed = 1) {
-  PackParameters p;
-  p.shape = std::make_shared<Cylinder>(Vec3::Zero(), 2, 1e-3, 5e-3);
-  p.count = count;
-  p.seed = seed;
-  p.material.resistivity = 0.73e-6;
-  p.progress = false;
-  return p;
-}
+PackParameters cylinder(std::size_t count, std::uint64_t seed = 1) { return test::paper_cylinder_parameters(count, seed); }
 
 // Shared by the tests below: one 2000-element cylinder, packed once.
 const Domain& paper_cylinder() {
