@@ -40,3 +40,8 @@ ohmdem_script_test(case_pack_notched ${CMAKE_SOURCE_DIR}/lua/cases/pack_cylinder
   "interior_packing_fraction +0\\.[56][0-9]*.*mean radius [0-9.]+ um" "count=500,notched=1")
 ohmdem_script_test(script_pack_bad_key ${S}/pack_bad_key.lua fail "pack_bad_key.lua:4: ohm.pack: unknown key 'cout' \\(did you mean 'count'\\?\\)")
 ohmdem_script_test(script_scene_api ${S}/scene_api.lua pass "scene_api: all checks passed")
+ohmdem_script_test(script_spice_api ${S}/spice_api.lua pass "spice_api: all checks passed" "dir=${CMAKE_CURRENT_BINARY_DIR}")
+# --spice-check: the default case's lattice variant, every solved scene checked by ngspice.
+ohmdem_script_test(cli_spice_check "--spice-check" pass "scene 1: ngspice check passed: [0-9]+ nodes"
+  "${CMAKE_SOURCE_DIR}/lua/cases/cylinder_uniform.lua,domain=lattice,spacing=2.5e-4")
+ohmdem_script_test(cli_spice_check_nothing "--spice-check" fail "solved no scene" "${S}/arguments.lua")

@@ -11,11 +11,15 @@ namespace {
 
 const char* const usage =
     "usage: ohmdem [SCRIPT.lua] [key=value ...]\n"
+    "       ohmdem --spice-check SCRIPT.lua [key=value ...]\n"
     "       ohmdem --help | --version\n"
     "\n"
     "Runs a Lua case script with the `ohm` module; key=value pairs reach the\n"
     "script in the table `arg` (numbers converted). With no script, runs the\n"
     "default case, lua/cases/cylinder_uniform.lua.\n"
+    "--spice-check: after the script, solve every scene it solved with ngspice\n"
+    "too and compare (potentials to 1e-9 of the applied voltage, currents to\n"
+    "1e-7 of the electrode current); exit 1 if any disagrees.\n"
     "Threads follow OMP_NUM_THREADS; `mpirun -np K ohmdem SCRIPT.lua` runs distributed.\n";
 
 std::string default_case() {
@@ -37,6 +41,10 @@ int main(int argc, char** argv) {
     if (a == "--version") {
       std::printf("ohmdem %s\n", OHMDEM_VERSION);
       return 0;
+    }
+    if (a == "--spice-check") {
+      args.spice_check = true;
+      continue;
     }
     if (a.rfind("--", 0) == 0) {
       std::fprintf(stderr, "ohmdem: unknown option '%s'\n%s", a.c_str(), usage);

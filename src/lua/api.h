@@ -10,6 +10,7 @@
 #include "core/element_set.h"
 #include "core/material.h"
 #include "geometry/shape.h"
+#include "io/spice_netlist.h"
 #include "lua/binding.h"
 #include "scene/scene.h"
 
@@ -48,6 +49,18 @@ std::shared_ptr<Scene> to_scene(lua_State* L, int index);  // null if not a scen
 int save(lua_State* L);
 int load(lua_State* L);
 
+// spice.cpp
+int export_spice(lua_State* L);
+int spice_check(lua_State* L);
+int read_spice(lua_State* L);
+void register_netlist_type(lua_State* L);
+// ohmdem --spice-check: record every scene sim:solve() solves, then check
+// each against ngspice after the script (prints one line each; returns the
+// exit code: 1 if any failed or none was solved).
+void record_solved_scenes(lua_State* L);
+void note_solved(lua_State* L, int scene_index);  // no-op unless recording
+int check_solved_scenes(lua_State* L);
+
 // module.cpp: creates the `ohm` table and every metatable.
 void open_ohm(lua_State* L);
 
@@ -69,6 +82,10 @@ struct TypeName<Domain> {
 template <>
 struct TypeName<Scene> {
   static constexpr const char* value = "ohm.scene";
+};
+template <>
+struct TypeName<const Netlist> {
+  static constexpr const char* value = "ohm.netlist";
 };
 template <>
 struct TypeName<const ElementSet> {

@@ -5,6 +5,23 @@
 
 namespace ohm::lua {
 
+void set_number(lua_State* L, const char* key, double value) {
+  lua_pushnumber(L, value);
+  lua_setfield(L, -2, key);
+}
+void set_integer(lua_State* L, const char* key, long long value) {
+  lua_pushinteger(L, static_cast<lua_Integer>(value));
+  lua_setfield(L, -2, key);
+}
+void set_string(lua_State* L, const char* key, const std::string& value) {
+  lua_pushstring(L, value.c_str());
+  lua_setfield(L, -2, key);
+}
+void set_boolean(lua_State* L, const char* key, bool value) {
+  lua_pushboolean(L, value);
+  lua_setfield(L, -2, key);
+}
+
 std::string where(lua_State* L) {
   luaL_where(L, 1);
   std::string s = lua_tostring(L, -1);
@@ -91,6 +108,19 @@ double TableReader::positive(const char* key, double fallback) {
 double TableReader::required_positive(const char* key) {
   if (!has(key)) throw InputError(where_ + ": missing key '" + key + "'");
   return positive(key, 0.0);
+}
+
+bool TableReader::boolean(const char* key, bool fallback) {
+  const int type = get(key);
+  bool v = fallback;
+  if (type == LUA_TBOOLEAN) v = lua_toboolean(L_, -1);
+  else if (type != LUA_TNIL) {
+    const std::string got = type_of(L_, -1);
+    lua_pop(L_, 1);
+    throw InputError(context(key) + " must be true or false, got " + got);
+  }
+  lua_pop(L_, 1);
+  return v;
 }
 
 std::string TableReader::string(const char* key, const std::string& fallback) {

@@ -94,6 +94,12 @@ std::string check_string(lua_State* L, int index, const std::string& what);
 // An integer-valued number in [lo, hi].
 long long check_integer(lua_State* L, int index, const std::string& what, long long lo, long long hi);
 
+// t[key] = value for the table on top of the stack (results handed to Lua).
+void set_number(lua_State* L, const char* key, double value);
+void set_integer(lua_State* L, const char* key, long long value);
+void set_string(lua_State* L, const char* key, const std::string& value);
+void set_boolean(lua_State* L, const char* key, bool value);
+
 // ---- parameter tables -------------------------------------------------------
 
 class TableReader {
@@ -108,6 +114,7 @@ class TableReader {
   double positive(const char* key, double fallback);
   double required_positive(const char* key);
   std::string string(const char* key, const std::string& fallback);
+  bool boolean(const char* key, bool fallback);
   Vec3 vec3(const char* key, const Vec3& fallback);
   Vec3 required_vec3(const char* key);
   // Pushes the value of `key` (nil when absent) for the caller to convert;

@@ -18,6 +18,9 @@ const luaL_Reg ohm_functions[] = {
     {"scene", guarded<scene>},
     {"save", guarded<save>},
     {"load", guarded<load>},
+    {"export_spice", guarded<export_spice>},
+    {"spice_check", guarded<spice_check>},
+    {"read_spice", guarded<read_spice>},
     {nullptr, nullptr},
 };
 }  // namespace
@@ -27,6 +30,7 @@ void open_ohm(lua_State* L) {
   register_shape_type(L);
   register_domain_types(L);
   register_scene_type(L);
+  register_netlist_type(L);
   luaL_newlib(L, ohm_functions);
   lua_pushstring(L, OHMDEM_VERSION);
   lua_setfield(L, -2, "version");

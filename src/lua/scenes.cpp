@@ -115,6 +115,7 @@ int scene_emf(lua_State* L) {
 int scene_solve(lua_State* L) {
   Scene& s = *check_scene(L, 1, "sim:solve");
   const ElectricSolution& r = s.solve_electric();
+  note_solved(L, 1);
   if (!r.floating_message.empty()) {
     std::string ids;
     for (std::size_t k = 0; k < std::min<std::size_t>(10, r.floating_ids.size()); ++k)
@@ -124,26 +125,16 @@ int scene_solve(lua_State* L) {
                  where(L).c_str(), r.floating_message.c_str(), ids.c_str());
   }
   lua_createtable(L, 0, 10);
-  lua_pushnumber(L, r.resistance);
-  lua_setfield(L, -2, "resistance");
-  lua_pushnumber(L, r.electrode_current.empty() ? 0.0 : r.electrode_current[0]);
-  lua_setfield(L, -2, "current");
-  lua_pushinteger(L, r.report.iterations);
-  lua_setfield(L, -2, "iterations");
-  lua_pushnumber(L, r.report.residual);
-  lua_setfield(L, -2, "residual");
-  lua_pushnumber(L, r.kirchhoff_residual);
-  lua_setfield(L, -2, "kirchhoff_residual");
-  lua_pushnumber(L, r.report.seconds);
-  lua_setfield(L, -2, "seconds");
-  lua_pushstring(L, r.report.solver.c_str());
-  lua_setfield(L, -2, "solver");
-  lua_pushboolean(L, r.report.converged);
-  lua_setfield(L, -2, "converged");
-  lua_pushinteger(L, static_cast<lua_Integer>(r.floating_elements));
-  lua_setfield(L, -2, "floating_elements");
-  lua_pushinteger(L, static_cast<lua_Integer>(r.floating_components));
-  lua_setfield(L, -2, "floating_components");
+  set_number(L, "resistance", r.resistance);
+  set_number(L, "current", r.electrode_current.empty() ? 0.0 : r.electrode_current[0]);
+  set_integer(L, "iterations", r.report.iterations);
+  set_number(L, "residual", r.report.residual);
+  set_number(L, "kirchhoff_residual", r.kirchhoff_residual);
+  set_number(L, "seconds", r.report.seconds);
+  set_string(L, "solver", r.report.solver);
+  set_boolean(L, "converged", r.report.converged);
+  set_integer(L, "floating_elements", r.floating_elements);
+  set_integer(L, "floating_components", r.floating_components);
   return 1;
 }
 
@@ -173,12 +164,9 @@ int scene_bond_current(lua_State* L) {
 
 int push_electrode(lua_State* L, double potential, double current, std::size_t count) {
   lua_createtable(L, 0, 3);
-  lua_pushnumber(L, potential);
-  lua_setfield(L, -2, "potential");
-  lua_pushnumber(L, current);
-  lua_setfield(L, -2, "current");
-  lua_pushinteger(L, static_cast<lua_Integer>(count));
-  lua_setfield(L, -2, "count");
+  set_number(L, "potential", potential);
+  set_number(L, "current", current);
+  set_integer(L, "count", count);
   return 1;
 }
 

@@ -41,6 +41,7 @@ int run_script(const ScriptArguments& args) {
   }
   luaL_openlibs(L);
   lua::open_ohm(L);
+  if (args.spice_check) lua::record_solved_scenes(L);
 
   lua_newtable(L);
   lua_pushstring(L, args.script.c_str());
@@ -62,7 +63,7 @@ int run_script(const ScriptArguments& args) {
     std::fprintf(stderr, "%s\n", lua_tostring(L, -1));
     return 1;
   }
-  return 0;
+  return args.spice_check ? lua::check_solved_scenes(L) : 0;
 }
 
 }  // namespace ohm

@@ -12,10 +12,12 @@ namespace ohm {
 struct ScriptArguments {
   std::string script;
   std::vector<std::pair<std::string, std::string>> values;  // key=value pairs
+  bool spice_check = false;  // afterwards, check every solved scene against ngspice
 };
 
 // Returns the process exit code: 0 on success, 1 if the script failed (the
-// message, starting with file:line:, and the traceback go to stderr).
+// message, starting with file:line:, and the traceback go to stderr) or, with
+// spice_check, if a solved scene disagrees with ngspice.
 int run_script(const ScriptArguments& args);
 
 }  // namespace ohm
