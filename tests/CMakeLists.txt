@@ -45,3 +45,8 @@ ohmdem_script_test(script_spice_api ${S}/spice_api.lua pass "spice_api: all chec
 ohmdem_script_test(cli_spice_check "--spice-check" pass "scene 1: ngspice check passed: [0-9]+ nodes"
   "${CMAKE_SOURCE_DIR}/lua/cases/cylinder_uniform.lua,domain=lattice,spacing=2.5e-4")
 ohmdem_script_test(cli_spice_check_nothing "--spice-check" fail "solved no scene" "${S}/arguments.lua")
+ohmdem_script_test(script_thermal_api ${S}/thermal_api.lua pass "thermal_api: all checks passed" "dir=${CMAKE_CURRENT_BINARY_DIR}")
+ohmdem_script_test(case_joule_adiabatic ${CMAKE_SOURCE_DIR}/lua/cases/joule_adiabatic.lua pass
+  "mean temperature rise +ours [0-9.]+ K +continuum 13\\.87[0-9]+ K.*heat stored / \\(V I t\\) of the DEM network - 1 = -?[0-9.]+e-1[0-9]" "count=500")
+ohmdem_script_test(case_joule_steady ${CMAKE_SOURCE_DIR}/lua/cases/joule_steady.lua pass
+  "peak rise: ours 28\\.5[0-9]+ K, continuum 28\\.5388[0-9] K" "domain=lattice,spacing=1e-4")

@@ -21,9 +21,25 @@ void Material::validate() const {
   check_positive(*this, resistivity, "resistivity");
   check_positive(*this, specific_heat, "specific_heat");
   check_positive(*this, conductivity, "conductivity");
+  check_positive(*this, reference_temperature, "reference_temperature");
+  if (!std::isnan(resistivity_coefficient)) {
+    if (!std::isfinite(resistivity_coefficient))
+      throw InputError("material '" + name + "': resistivity_coefficient must be finite");
+    if (std::isnan(reference_temperature))
+      throw InputError("material '" + name + "': resistivity_coefficient needs reference_temperature (theta_0, K)");
+  }
   if (!std::isnan(poisson) && !(poisson > -1.0 && poisson < 0.5))
     throw InputError("material '" + name + "': poisson must lie in (-1, 0.5), got " +
                      std::to_string(poisson));
+}
+
+double Material::resistivity_at(double theta) const {
+  if (!temperature_dependent()) return resistivity;
+  const double r = resistivity * (1.0 + resistivity_coefficient * (theta - reference_temperature));
+  if (!(r > 0))
+    throw InputError("material '" + name + "': the resistivity is not positive at " + std::to_string(theta) +
+                     " K (rho_0 (1 + beta (theta - theta_0)) = " + std::to_string(r) + ")");
+  return r;
 }
 
 double Material::require(double Material::*property, const char* property_name,

@@ -17,10 +17,20 @@ struct Material {
   double resistivity = unset;    // ohm m
   double specific_heat = unset;  // J/(kg K)
   double conductivity = unset;   // W/(m K), thermal
+  // rho_e(theta) = resistivity (1 + beta (theta - theta_0)) when both are set.
+  double resistivity_coefficient = unset;  // beta, 1/K (any sign)
+  double reference_temperature = unset;    // theta_0, K
 
   // Throws InputError naming the property if any set value is out of range
-  // (non-finite, non-positive, or Poisson's ratio outside (-1, 0.5)).
+  // (non-finite, non-positive, or Poisson's ratio outside (-1, 0.5); the
+  // resistivity coefficient may be of any sign, and needs the reference
+  // temperature beside it).
   void validate() const;
+  // The resistivity at temperature theta (K): rho_e(theta) if the material
+  // has a coefficient, else the resistivity. Throws InputError if it is not
+  // positive there.
+  double resistivity_at(double theta) const;
+  bool temperature_dependent() const { return resistivity_coefficient == resistivity_coefficient; }
   // The value of a property a model needs; throws if it is not set.
   double require(double Material::*property, const char* property_name,
                  const char* needed_by) const;
@@ -39,6 +49,8 @@ inline constexpr MaterialProperty material_properties[] = {
     {"resistivity", &Material::resistivity},
     {"specific_heat", &Material::specific_heat},
     {"conductivity", &Material::conductivity},
+    {"resistivity_coefficient", &Material::resistivity_coefficient},
+    {"reference_temperature", &Material::reference_temperature},
 };
 
 }  // namespace ohm

@@ -1,30 +1,52 @@
 #include "electric/network.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace ohm {
 
-ElectricalNetwork build_network(const Domain& d, const SurfaceModel& surfaces) {
+ElectricalNetwork build_network(const Domain& d, const SurfaceModel& surfaces, const std::vector<double>* temperature) {
   ElectricalNetwork net;
   surfaces.compute(d, net.surface, net.volume_fraction);
-  std::vector<double> resistivity(d.materials.size());
-  for (std::size_t k = 0; k < d.materials.size(); ++k)
-    resistivity[k] = d.materials[k].require(&Material::resistivity, "resistivity", "the electrical model");
+  bool any_dependent = false;
+  for (const Material& m : d.materials) {
+    m.require(&Material::resistivity, "resistivity", "the electrical model");
+    any_dependent = any_dependent || m.temperature_dependent();
+  }
+  // Per element: rho_e of its material, at its temperature where that matters.
+  std::vector<double> resistivity(d.count());
+  for (std::size_t i = 0; i < d.count(); ++i) {
+    const Material& m = d.materials[d.material[i]];
+    resistivity[i] = temperature && any_dependent ? m.resistivity_at((*temperature)[i]) : m.resistivity;
+  }
   const BondGraph& g = d.bonds;
   const std::size_t m = g.bond_count();
   net.bond_surface.resize(m);
   net.conductance.resize(m);
+  net.first_share.resize(m);
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < m; ++b) {
     const index_t i = g.first[b], j = g.second[b];
     const double s = std::sqrt(net.surface[i] * net.surface[j]);
     const double ri = d.radius[i], rj = d.radius[j], l = g.length[b];
-    const double resistance = (resistivity[d.material[i]] * l * ri / (ri + rj) +
-                               resistivity[d.material[j]] * l * rj / (ri + rj)) / s;
+    const double first = resistivity[i] * l * ri / (ri + rj);
+    const double second = resistivity[j] * l * rj / (ri + rj);
     net.bond_surface[b] = s;
-    net.conductance[b] = 1.0 / resistance;
+    net.conductance[b] = 1.0 / ((first + second) / s);
+    net.first_share[b] = first / (first + second);
   }
   return net;
+}
+
+double resistivity_change(const Domain& d, const std::vector<double>& before, const std::vector<double>& after) {
+  double change = 0.0;
+  for (std::size_t i = 0; i < d.count(); ++i) {
+    const Material& m = d.materials[d.material[i]];
+    if (!m.temperature_dependent()) continue;
+    const double a = m.resistivity_at(before[i]), b = m.resistivity_at(after[i]);
+    change = std::max(change, std::abs(b - a) / a);
+  }
+  return change;
 }
 
 }  // namespace ohm

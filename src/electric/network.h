@@ -16,9 +16,18 @@ struct ElectricalNetwork {
   std::vector<double> volume_fraction;  // f_v,i
   std::vector<double> bond_surface;     // S_ij = sqrt(S_i S_j), m^2
   std::vector<double> conductance;      // c_b = 1 / R_b, siemens
+  std::vector<double> first_share;      // rho_i l_i / (rho_i l_i + rho_j l_j): the first half-bond's part of R_b
 };
 
-// Throws InputError if a material in use has no resistivity.
-ElectricalNetwork build_network(const Domain& d, const SurfaceModel& surfaces);
+// temperature (K per element, or null): materials with a resistivity
+// coefficient then take rho_e(theta_i) = rho_0 (1 + beta (theta_i - theta_0))
+// in each element's half-bond. Throws InputError if a material in use has no
+// resistivity, or if it is not positive at an element's temperature.
+ElectricalNetwork build_network(const Domain& d, const SurfaceModel& surfaces,
+                                const std::vector<double>* temperature = nullptr);
+
+// The largest relative change of any element's resistivity between two
+// temperature fields (0 when no material depends on temperature).
+double resistivity_change(const Domain& d, const std::vector<double>& before, const std::vector<double>& after);
 
 }  // namespace ohm

@@ -4,7 +4,8 @@
 
 namespace ohm {
 
-NetworkLaplacian::NetworkLaplacian(const BondGraph& g, const std::vector<double>& conductance, std::vector<char> free)
+NetworkLaplacian::NetworkLaplacian(const BondGraph& g, const std::vector<double>& conductance, std::vector<char> free,
+                                   const std::vector<double>& shift)
     : graph_(g), conductance_(conductance), free_(std::move(free)) {
   const std::size_t n = free_.size();
   const std::size_t chunks = (n + C - 1) / C;
@@ -12,7 +13,7 @@ NetworkLaplacian::NetworkLaplacian(const BondGraph& g, const std::vector<double>
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     if (!free_[i]) continue;
-    double d = 0.0;
+    double d = shift.empty() ? 0.0 : shift[i];
     for (std::int64_t k = graph_.offset[i]; k < graph_.offset[i + 1]; ++k) d += conductance_[graph_.bond[k]];
     diagonal_[i] = d;
   }

@@ -25,12 +25,15 @@ namespace ohm {
 
 class NetworkLaplacian final : public LinearOperator {
  public:
-  NetworkLaplacian(const BondGraph& g, const std::vector<double>& conductance, std::vector<char> free);
+  // shift: added to the diagonal of the free rows (C / dt for an implicit
+  // heat step), or empty.
+  NetworkLaplacian(const BondGraph& g, const std::vector<double>& conductance, std::vector<char> free,
+                   const std::vector<double>& shift = {});
   std::size_t size() const override { return free_.size(); }
   void apply(const std::vector<double>& x, std::vector<double>& y) const override;
 
   const std::vector<char>& free() const { return free_; }
-  // Row sums of all conductances at each free element (K's diagonal).
+  // Row sums of all conductances at each free element, plus the shift (K's diagonal).
   const std::vector<double>& diagonal() const { return diagonal_; }
   // K's free-free block as a sparse matrix, rows and columns numbered by
   // `compact` (compact[i] = row of free element i, -1 otherwise): for the

@@ -13,7 +13,7 @@
 namespace ohm {
 
 namespace {
-void write_domain(h5::File& f, const Domain& d) {
+void write_domain(h5::File& f, const Domain& d, double time) {
   const std::size_t n = d.count(), m = d.bond_count();
   std::vector<double> position(3 * n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -52,7 +52,7 @@ void write_domain(h5::File& f, const Domain& d) {
   f.attribute("/", "format", std::string(state_format));
   f.attribute("/", "format_version", state_format_version);
   f.attribute("/", "ohmdem_version", std::string(OHMDEM_VERSION));
-  f.attribute("/", "time", 0.0);
+  f.attribute("/", "time", time);
   f.attribute("/", "bond_tolerance", d.bond_tolerance);
   const Aabb& b = d.container_bounds;
   f.attribute("/", "container_min", std::vector<double>{b.min.x(), b.min.y(), b.min.z()});
@@ -89,13 +89,13 @@ std::string xdmf_path_for(const std::string& h5_path) {
 namespace {
 // Writes the state through temporaries: extra(f, grid) adds a model's fields.
 template <class Extra>
-void save_state(const Domain& d, const std::string& path, Extra&& extra) {
+void save_state(const Domain& d, const std::string& path, double time, Extra&& extra) {
   AtomicOutput h5_out(path);
   AtomicOutput xdmf_out(xdmf_path_for(path));
   XdmfGrid grid = domain_grid(d);
   {
     h5::File f = h5::File::create(h5_out.temporary());
-    write_domain(f, d);
+    write_domain(f, d, time);
     extra(f, grid);
     f.close();
   }
@@ -111,12 +111,11 @@ void save_state(const Domain& d, const std::string& path, Extra&& extra) {
 }  // namespace
 
 void save_domain(const Domain& d, const std::string& path) {
-  save_state(d, path, [](h5::File&, XdmfGrid&) {});
+  save_state(d, path, 0.0, [](h5::File&, XdmfGrid&) {});
 }
 
 void save_scene(const Scene& s, const std::string& path) {
-  save_state(*s.domain, path, [&](h5::File& f, XdmfGrid& grid) {
-    if (!s.electric || !s.electric->network) return;
+  save_state(*s.domain, path, s.time, [&](h5::File& f, XdmfGrid& grid) {
     const std::size_t n = s.domain->count(), m = s.domain->bond_count();
     // Each field is written once and listed once in the XDMF grid.
     auto element_field = [&](const char* name, const std::vector<double>& v) {
@@ -127,6 +126,8 @@ void save_scene(const Scene& s, const std::string& path) {
       f.write(std::string("/bonds/") + name, v, {m});
       grid.bond_fields.push_back({name, std::string("/bonds/") + name});
     };
+    if (s.thermal && s.thermal->temperature.size() == n) element_field("temperature", s.thermal->temperature);
+    if (!s.electric || !s.electric->network) return;
     const ElectricalNetwork& net = *s.electric->network;
     element_field("surface", net.surface);
     element_field("volume_fraction", net.volume_fraction);
@@ -147,6 +148,58 @@ void save_scene(const Scene& s, const std::string& path) {
     }
     f.attribute("/", "resistance", r.resistance);
   });
+}
+
+struct TimeSeriesWriter::Impl {
+  AtomicOutput h5_out, xdmf_out;
+  std::string path;
+  h5::File file;
+  XdmfGrid base;
+  std::vector<XdmfGrid> grids;
+  Impl(const std::string& p) : h5_out(p), xdmf_out(xdmf_path_for(p)), path(p), file(h5::File::create(h5_out.temporary())) {}
+};
+
+TimeSeriesWriter::TimeSeriesWriter(const Scene& s, const std::string& path) : impl_(new Impl(path)) {
+  impl_->base = domain_grid(*s.domain);
+  write_domain(impl_->file, *s.domain, s.time);
+  impl_->file.create_group("/steps");
+}
+
+TimeSeriesWriter::~TimeSeriesWriter() { delete impl_; }
+
+std::size_t TimeSeriesWriter::steps() const { return impl_->grids.size(); }
+
+void TimeSeriesWriter::write_step(const Scene& s) {
+  h5::File& f = impl_->file;
+  const std::string group = "/steps/" + std::to_string(impl_->grids.size());
+  f.create_group(group);
+  f.attribute(group, "time", s.time);
+  XdmfGrid grid = impl_->base;
+  grid.time = s.time;
+  const std::size_t n = s.domain->count(), m = s.domain->bond_count();
+  auto field = [&](const char* name, const std::vector<double>& v, std::size_t size, std::vector<XdmfField>& list) {
+    f.write(group + "/" + name, v, {size});
+    list.push_back({name, group + "/" + name});
+  };
+  if (s.thermal && s.thermal->temperature.size() == n) field("temperature", s.thermal->temperature, n, grid.element_fields);
+  if (s.electric && s.electric->solution) {
+    field("potential", s.electric->solution->potential, n, grid.element_fields);
+    field("current", s.electric->solution->current, m, grid.bond_fields);
+  }
+  impl_->grids.push_back(std::move(grid));
+}
+
+void TimeSeriesWriter::finish() {
+  impl_->file.attribute("/", "steps", static_cast<double>(impl_->grids.size()));
+  impl_->file.close();
+  {
+    std::ofstream x(impl_->xdmf_out.temporary());
+    x << xdmf_time_series(std::filesystem::path(impl_->path).filename().string(), impl_->grids);
+    x.close();
+    if (!x) throw FileError("cannot write '" + impl_->xdmf_out.temporary() + "'");
+  }
+  impl_->h5_out.commit();
+  impl_->xdmf_out.commit();
 }
 
 Domain load_domain(const std::string& path) {
@@ -191,7 +244,9 @@ Domain load_domain(const std::string& path) {
     const std::string group = "/materials/" + std::to_string(k);
     Material mat;
     mat.name = f.read_attribute_string(group, "name");
-    for (const auto& field : material_properties) mat.*field.member = f.read_attribute_double(group, field.key);
+    // Files written before a property existed lack it: not set.
+    for (const auto& field : material_properties)
+      mat.*field.member = f.has_attribute(group, field.key) ? f.read_attribute_double(group, field.key) : Material::unset;
     d.materials.push_back(mat);
   }
   if (f.exists("/packing")) {

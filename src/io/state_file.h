@@ -35,6 +35,28 @@ void save_scene(const Scene& s, const std::string& path);
 // an ohmdem state, missing or inconsistent data, failed checksum).
 Domain load_domain(const std::string& path);
 
+// A run's time series: the state of the scene when the writer opens (as
+// save_scene writes it), then one group /steps/<k> per write_step with the
+// attribute time and the fields that change: /steps/<k>/temperature,
+// /steps/<k>/potential and /steps/<k>/current when modelled. The XDMF file
+// beside it is a temporal collection over the steps, which ParaView plays.
+// Both files appear when finish() is called; until then (or if the run
+// fails) a file already at that path is untouched.
+class TimeSeriesWriter {
+ public:
+  TimeSeriesWriter(const Scene& s, const std::string& path);
+  ~TimeSeriesWriter();
+  TimeSeriesWriter(const TimeSeriesWriter&) = delete;
+  TimeSeriesWriter& operator=(const TimeSeriesWriter&) = delete;
+  void write_step(const Scene& s);
+  std::size_t steps() const;
+  void finish();
+
+ private:
+  struct Impl;
+  Impl* impl_;
+};
+
 // "dir/name.h5" -> "dir/name.xmf"
 std::string xdmf_path_for(const std::string& h5_path);
 

@@ -24,4 +24,8 @@ struct XdmfGrid {
 // refers to it, normally its base name, both files side by side).
 std::string xdmf_document(const std::string& h5_name, const XdmfGrid& grid);
 
+// A time series: one grid per output step, as temporal collections of
+// elements and of bonds (ParaView's time controls then play it).
+std::string xdmf_time_series(const std::string& h5_name, const std::vector<XdmfGrid>& steps);
+
 }  // namespace ohm

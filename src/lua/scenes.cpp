@@ -4,6 +4,7 @@
 
 #include "lua/api.h"
 #include "scene/scene.h"
+#include "scene/time_loop.h"
 
 namespace ohm::lua {
 
@@ -14,19 +15,8 @@ ElectricModel& electric_of(Scene& s, const char* what) {
   return *s.electric;
 }
 
-// electric = { solver =, tolerance =, max_iterations =, floating =, surfaces = }
-ElectricModel read_electric(lua_State* L, int index) {
-  TableReader t(L, index, "ohm.scene: electric");
-  ElectricModel e;
-  e.settings.solver.name = t.string("solver", "cg");
-  e.settings.solver.tolerance = t.positive("tolerance", 1e-10);
-  t.push("max_iterations");
-  if (!lua_isnil(L, -1))
-    e.settings.solver.max_iterations =
-        static_cast<int>(check_integer(L, -1, t.context("max_iterations"), 1, 1'000'000'000));
-  lua_pop(L, 1);
-  e.settings.floating = parse_floating_policy(t.string("floating", "drop"));
-  // surfaces = "table" (default) or a list of rows {n =, alpha =, fv =}.
+// surfaces = "table" (default) or a list of rows {n =, alpha =, fv =}.
+std::shared_ptr<const SurfaceModel> read_surfaces(lua_State* L, TableReader& t) {
   t.push("surfaces");
   std::vector<SurfaceRow> rows = terreros_table();
   if (lua_type(L, -1) == LUA_TSTRING) {
@@ -46,14 +36,56 @@ ElectricModel read_electric(lua_State* L, int index) {
     throw InputError(t.context("surfaces") + " must be \"table\" or a list of {n =, alpha =, fv =} rows");
   }
   lua_pop(L, 1);
+  return std::make_shared<TableSurfaces>(std::move(rows));
+}
+
+// electric = { solver =, tolerance =, max_iterations =, floating =, surfaces =, resolve_tolerance = }
+ElectricModel read_electric(lua_State* L, int index) {
+  TableReader t(L, index, "ohm.scene: electric");
+  ElectricModel e;
+  e.settings.solver.name = t.string("solver", "cg");
+  e.settings.solver.tolerance = t.positive("tolerance", 1e-10);
+  t.push("max_iterations");
+  if (!lua_isnil(L, -1))
+    e.settings.solver.max_iterations =
+        static_cast<int>(check_integer(L, -1, t.context("max_iterations"), 1, 1'000'000'000));
+  lua_pop(L, 1);
+  e.settings.floating = parse_floating_policy(t.string("floating", "drop"));
+  e.resolve_tolerance = t.positive("resolve_tolerance", 1e-3);
+  e.surfaces = read_surfaces(L, t);
   t.finish();
   try {
     check_solver_name(e.settings.solver.name);
   } catch (const InputError& error) {
     throw InputError(std::string("ohm.scene: electric: ") + error.what());
   }
-  e.surfaces = std::make_shared<TableSurfaces>(std::move(rows));
   return e;
+}
+
+// thermal = { initial =, eta =, stepping =, solver =, tolerance =, surfaces = }
+ThermalModel read_thermal(lua_State* L, int index) {
+  TableReader t(L, index, "ohm.scene: thermal");
+  ThermalModel m;
+  m.settings.initial = t.positive("initial", 293.15);
+  m.settings.eta = t.number("eta", 1.0);
+  if (!(m.settings.eta >= 0 && m.settings.eta <= 1))
+    throw InputError(t.context("eta") + " must be in [0, 1], got " + std::to_string(m.settings.eta));
+  m.settings.stepping = parse_stepping(t.string("stepping", "explicit"));
+  m.settings.solver.name = t.string("solver", "cg");
+  m.settings.solver.tolerance = t.positive("tolerance", 1e-12);
+  m.surfaces = read_surfaces(L, t);
+  t.finish();
+  try {
+    check_solver_name(m.settings.solver.name);
+  } catch (const InputError& error) {
+    throw InputError(std::string("ohm.scene: thermal: ") + error.what());
+  }
+  return m;
+}
+
+ThermalModel& thermal_of(Scene& s, const char* what) {
+  if (!s.thermal) throw InputError(std::string(what) + ": the scene has no thermal model (add thermal = {...})");
+  return *s.thermal;
 }
 
 std::shared_ptr<Scene> check_scene(lua_State* L, int index, const std::string& what) {
@@ -110,6 +142,100 @@ int scene_emf(lua_State* L) {
   t.finish();
   e.conditions.emfs.push_back(std::move(c));
   return 0;
+}
+
+// sim:temperature{elements = set, value = K, name = "..."}: held fixed.
+int scene_temperature(lua_State* L) {
+  ThermalModel& m = thermal_of(*check_scene(L, 1, "sim:temperature"), "sim:temperature");
+  SetCondition c = read_set_condition(L, "sim:temperature", m.conditions.fixed.size());
+  if (!(c.value > 0)) throw InputError("sim:temperature: value must be a positive temperature in K");
+  m.conditions.fixed.push_back({c.name, std::move(c.elements), c.value});
+  m.temperature.clear();  // re-imposed on next use
+  return 0;
+}
+
+// sim:heat_flux{elements = set, value = W, name = "..."}: into the set, shared equally.
+int scene_heat_flux(lua_State* L) {
+  ThermalModel& m = thermal_of(*check_scene(L, 1, "sim:heat_flux"), "sim:heat_flux");
+  SetCondition c = read_set_condition(L, "sim:heat_flux", m.conditions.fluxes.size());
+  m.conditions.fluxes.push_back({c.name, std::move(c.elements), c.value});
+  return 0;
+}
+
+// sim:run{duration =, dt =, force_step =, progress =, output =, every =} -> report
+int scene_run(lua_State* L) {
+  Scene& s = *check_scene(L, 1, "sim:run");
+  TableReader t(L, 2, "sim:run");
+  RunSettings r;
+  r.duration = t.required_positive("duration");
+  r.dt = t.positive("dt", 0.0);
+  r.force_step = t.boolean("force_step", false);
+  r.progress = t.boolean("progress", true);
+  r.output = t.string("output", "");
+  t.push("every");
+  if (!lua_isnil(L, -1)) r.every = static_cast<std::size_t>(check_integer(L, -1, t.context("every"), 0, 1'000'000'000));
+  lua_pop(L, 1);
+  t.finish();
+  const RunReport report = run(s, r);
+  lua_createtable(L, 0, 9);
+  set_integer(L, "steps", static_cast<long long>(report.thermal_steps));
+  set_integer(L, "mechanical_steps", static_cast<long long>(report.mechanical_steps));
+  set_integer(L, "electric_solves", static_cast<long long>(report.electric_solves));
+  set_integer(L, "outputs", static_cast<long long>(report.outputs));
+  set_number(L, "dt", report.dt);
+  set_number(L, "step_limit", report.step_limit);
+  set_number(L, "seconds", report.seconds);
+  set_number(L, "time", s.time);
+  set_string(L, "plan", report.plan);
+  return 1;
+}
+
+// sim:steady() -> {iterations =, residual =, seconds =}: the thermal steady state.
+int scene_steady(lua_State* L) {
+  Scene& s = *check_scene(L, 1, "sim:steady");
+  ThermalModel& m = thermal_of(s, "sim:steady");
+  const HeatConduction heat = s.heat_conduction();
+  std::vector<double>& T = s.temperature();
+  const SolveReport r = heat.steady(T, heat.sources(s.joule_power()), m.settings.solver);
+  lua_createtable(L, 0, 3);
+  set_integer(L, "iterations", r.iterations);
+  set_number(L, "residual", r.residual);
+  set_number(L, "seconds", r.seconds);
+  return 1;
+}
+
+int scene_temperature_at(lua_State* L) {
+  Scene& s = *check_scene(L, 1, "sim:temperature_at");
+  thermal_of(s, "sim:temperature_at");
+  const std::vector<double>& T = s.temperature();
+  const auto k = check_integer(L, 2, "sim:temperature_at: element index", 0, static_cast<long long>(T.size()) - 1);
+  lua_pushnumber(L, T[k]);
+  return 1;
+}
+
+// sim:thermal_state() -> {mean =, min =, max =, stored_heat =, heat_in =, time =}
+// (mean: weighted by heat capacity, so that stored heat = capacity x mean)
+int scene_thermal_state(lua_State* L) {
+  Scene& s = *check_scene(L, 1, "sim:thermal_state");
+  const ThermalModel& m = thermal_of(s, "sim:thermal_state");
+  const HeatConduction heat = s.heat_conduction();
+  const std::vector<double>& T = s.temperature();
+  double capacity = 0, lo = T.empty() ? 0 : T[0], hi = lo;
+  for (std::size_t i = 0; i < T.size(); ++i) {
+    capacity += heat.network().capacity[i];
+    lo = std::min(lo, T[i]);
+    hi = std::max(hi, T[i]);
+  }
+  const double stored = heat.stored_heat(T);
+  lua_createtable(L, 0, 7);
+  set_number(L, "mean", stored / capacity);
+  set_number(L, "min", lo);
+  set_number(L, "max", hi);
+  set_number(L, "stored_heat", stored);
+  set_number(L, "capacity", capacity);
+  set_number(L, "heat_in", m.heat_in);
+  set_number(L, "time", s.time);
+  return 1;
 }
 
 int scene_solve(lua_State* L) {
@@ -193,8 +319,8 @@ int scene_domain(lua_State* L) {
 
 int scene_tostring(lua_State* L) {
   const auto s = check_scene(L, 1, "scene");
-  lua_pushfstring(L, "ohm.scene (%I elements, electric %s)", static_cast<lua_Integer>(s->domain->count()),
-                  s->electric ? "on" : "off");
+  lua_pushfstring(L, "ohm.scene (%I elements, electric %s, thermal %s)", static_cast<lua_Integer>(s->domain->count()),
+                  s->electric ? "on" : "off", s->thermal ? "on" : "off");
   return 1;
 }
 }  // namespace
@@ -208,9 +334,11 @@ int scene(lua_State* L) {
   t.push("electric");
   if (!lua_isnil(L, -1)) s->electric = read_electric(L, -1);
   lua_pop(L, 1);
-  for (const char* later : {"thermal", "mechanics"})
-    if (t.has(later))
-      throw InputError(std::string("ohm.scene: the ") + later + " model is not available in this version of ohmdem");
+  t.push("thermal");
+  if (!lua_isnil(L, -1)) s->thermal = read_thermal(L, -1);
+  lua_pop(L, 1);
+  if (t.has("mechanics"))
+    throw InputError("ohm.scene: the mechanics model is not available in this version of ohmdem");
   t.finish();
   push_object(L, std::move(s));
   return 1;
@@ -227,6 +355,12 @@ void register_scene_type(lua_State* L) {
                                      {"bond_current", guarded<scene_bond_current>},
                                      {"electrode", guarded<scene_electrode>},
                                      {"domain", guarded<scene_domain>},
+                                     {"temperature", guarded<scene_temperature>},
+                                     {"heat_flux", guarded<scene_heat_flux>},
+                                     {"run", guarded<scene_run>},
+                                     {"steady", guarded<scene_steady>},
+                                     {"temperature_at", guarded<scene_temperature_at>},
+                                     {"thermal_state", guarded<scene_thermal_state>},
                                      {nullptr, nullptr}};
   static const luaL_Reg meta[] = {{"__tostring", guarded<scene_tostring>}, {nullptr, nullptr}};
   register_type<Scene>(L, methods, meta);

@@ -10,6 +10,7 @@
 #include "electric/electric_solve.h"
 #include "electric/network.h"
 #include "electric/transmission_surface.h"
+#include "thermal/heat_conduction.h"
 
 namespace ohm {
 
@@ -19,15 +20,49 @@ struct ElectricModel {
   ElectricalConditions conditions;
   std::optional<ElectricalNetwork> network;  // of the last solve
   std::optional<ElectricSolution> solution;  // the last one
+  // With temperature-dependent resistivity: the temperatures the last
+  // network was built at, and the largest relative change of an element's
+  // resistivity since then that the time loop lets pass before solving again.
+  std::vector<double> solved_temperature;
+  double resolve_tolerance = 1e-3;
+};
+
+struct ThermalSettings {
+  double initial = 293.15;  // K
+  double eta = 1.0;         // share of the Joule power that heats
+  Stepping stepping = Stepping::explicit_euler;
+  SolverSettings solver;    // implicit steps and the steady state
+};
+
+struct ThermalModel {
+  ThermalSettings settings;
+  std::shared_ptr<const SurfaceModel> surfaces;
+  ThermalConditions conditions;
+  std::vector<double> temperature;  // K per element; empty until first used
+  double heat_in = 0.0;             // J that sources put into free elements since time 0
 };
 
 struct Scene {
   std::shared_ptr<Domain> domain;
   std::optional<ElectricModel> electric;
+  std::optional<ThermalModel> thermal;
+  double time = 0.0;  // s, advanced by the time loop
 
-  // Builds the network from the domain as it is now and solves, warm-started
-  // from the last potentials. Throws InputError if the scene has no electric model.
+  // Builds the network from the domain as it is now (at the current
+  // temperatures, if the scene is thermal) and solves, warm-started from the
+  // last potentials. Throws InputError if the scene has no electric model.
   const ElectricSolution& solve_electric();
+  // True if the electrical network has changed enough since its last solve
+  // to be solved again (so far only temperature changes it).
+  bool electric_stale();
+
+  // The heat sources of the scene as it is: the Joule power of the last
+  // electrical solution (solving first if there is none), or none.
+  std::vector<double> joule_power();
+  // The temperatures, set to the initial value and the imposed ones on first use.
+  std::vector<double>& temperature();
+  // Throws InputError if the scene has no thermal model.
+  HeatConduction heat_conduction() const;
 };
 
 }  // namespace ohm

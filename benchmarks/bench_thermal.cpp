@@ -1,0 +1,97 @@
+// Joule heating validations a and b of issue 6 against element count.
+// Usage:  ./build/benchmarks/bench_thermal [max_elements=10000]
+// Prints: for packed cylinders (r = 1 mm, l = 5 mm, AISI 304L, seed 1) of
+//         1000, 2000, 5000, 10000, ... elements:
+//         a. adiabatic, 1 V, 1 ms: the capacity-weighted mean temperature
+//            rise against (V/l)^2 / (rho_e rho_c c) t, the heat put in
+//            against V^2 / R_th t, and the sum of capacities against rho_c V;
+//         b. both end faces held at 293.15 K, 0.05 V: the peak temperature
+//            rise against (V/l)^2 l^2 / (8 rho_e lambda);
+//         with the wall time of the run and of the steady solve.
+//         CSV: benchmarks/results/thermal.csv.
+#include <omp.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "geometry/cylinder.h"
+#include "packing/compaction.h"
+#include "scene/time_loop.h"
+
+namespace {
+constexpr double radius = 1e-3, length = 5e-3, rho_e = 0.73e-6, density = 7900, heat = 500, lambda = 15;
+
+ohm::Scene scene(std::shared_ptr<ohm::Domain> d, double volts) {
+  ohm::Scene s;
+  s.domain = std::move(d);
+  s.electric.emplace();
+  s.electric->settings.solver.tolerance = 1e-12;
+  s.electric->surfaces = std::make_shared<ohm::TableSurfaces>(ohm::terreros_table());
+  s.electric->conditions.potentials.push_back({"top", ohm::face_elements(*s.domain, ohm::Face::zmin).elements, volts});
+  s.electric->conditions.potentials.push_back({"bottom", ohm::face_elements(*s.domain, ohm::Face::zmax).elements, 0.0});
+  s.thermal.emplace();
+  s.thermal->surfaces = s.electric->surfaces;
+  return s;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  const double max_elements = argc > 1 ? std::atof(argv[1]) : 10000;
+  std::filesystem::create_directories("benchmarks/results");
+  std::ofstream csv("benchmarks/results/thermal.csv");
+  csv << "elements,mean_radius_um,rise_error_percent,heat_error_percent,capacity_error_percent,peak_error_percent,"
+         "run_seconds,steady_seconds\n";
+  const double area = std::numbers::pi * radius * radius;
+  const double rate = (1.0 / length) * (1.0 / length) / (rho_e * density * heat);  // K/s at 1 V
+  const double peak = 0.05 * 0.05 / (8 * rho_e * lambda);                          // K at 0.05 V
+  std::printf("Joule heating validations, OMP_NUM_THREADS=%d: a. adiabatic 1 V, 1 ms (continuum %.3f K/ms); "
+              "b. steady, ends at 293.15 K, 0.05 V (continuum peak %.4f K)\n",
+              omp_get_max_threads(), 1e-3 * rate, peak);
+  std::printf("%8s %7s | %10s %10s %10s %8s | %10s %8s\n", "elements", "r um", "a. rise %", "heat %", "C %", "run s",
+              "b. peak %", "solve s");
+  for (double count : {1000.0, 2000.0, 5000.0, 10000.0, 20000.0, 40000.0}) {
+    if (count > max_elements) break;
+    ohm::PackParameters p;
+    p.shape = std::make_shared<ohm::Cylinder>(ohm::Vec3::Zero(), 2, radius, length);
+    p.count = static_cast<std::size_t>(count);
+    p.material = {"AISI 304L", density, 210e9, 0.3, rho_e, heat, lambda};
+    p.progress = false;
+    const auto d = std::make_shared<ohm::Domain>(ohm::pack(p).domain);
+    double mean_radius = 0;
+    for (double r : d->radius) mean_radius += r / static_cast<double>(d->count());
+
+    ohm::Scene a = scene(d, 1.0);
+    const ohm::HeatConduction h = a.heat_conduction();
+    const double before = h.stored_heat(a.temperature());
+    ohm::RunSettings rs;
+    rs.duration = 1e-3;
+    rs.progress = false;
+    const ohm::RunReport run = ohm::run(a, rs);
+    const double stored = h.stored_heat(a.temperature()) - before;
+    double capacity = 0;
+    for (double c : h.network().capacity) capacity += c;
+    const double rise_error = 100 * (stored / capacity / (rate * 1e-3) - 1);
+    const double heat_error = 100 * (stored / (1.0 / (rho_e * length / area) * 1e-3) - 1);
+    const double capacity_error = 100 * (capacity / (density * heat * area * length) - 1);
+
+    ohm::Scene b = scene(d, 0.05);
+    b.thermal->conditions.fixed.push_back({"top", b.electric->conditions.potentials[0].elements, 293.15});
+    b.thermal->conditions.fixed.push_back({"bottom", b.electric->conditions.potentials[1].elements, 293.15});
+    const ohm::HeatConduction hb = b.heat_conduction();
+    std::vector<double>& T = b.temperature();
+    const ohm::SolveReport steady = hb.steady(T, hb.sources(b.joule_power()), b.thermal->settings.solver);
+    double top = 0;
+    for (double t : T) top = std::max(top, t - 293.15);
+    const double peak_error = 100 * (top / peak - 1);
+
+    std::printf("%8zu %7.1f | %+10.2f %+10.2f %+10.2f %8.3f | %+10.2f %8.3f\n", d->count(), 1e6 * mean_radius,
+                rise_error, heat_error, capacity_error, run.seconds, peak_error, steady.seconds);
+    std::fflush(stdout);
+    csv << d->count() << "," << 1e6 * mean_radius << "," << rise_error << "," << heat_error << "," << capacity_error
+        << "," << peak_error << "," << run.seconds << "," << steady.seconds << "\n";
+  }
+}

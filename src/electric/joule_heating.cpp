@@ -1,0 +1,25 @@
+#include "electric/joule_heating.h"
+
+namespace ohm {
+
+std::vector<double> joule_power(const Domain& d, const ElectricalNetwork& net, const ElectricSolution& solution,
+                                double eta) {
+  const BondGraph& g = d.bonds;
+  const std::size_t n = d.count();
+  std::vector<double> power(n, 0.0);
+  // Gathered per element over its CSR row (no atomics, any thread count).
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    double p = 0.0;
+    for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {
+      const index_t b = g.bond[k];
+      const double w = solution.current[b];
+      const double share = g.first[b] == static_cast<index_t>(i) ? net.first_share[b] : 1.0 - net.first_share[b];
+      p += share * w * w / net.conductance[b];
+    }
+    power[i] = eta * p;
+  }
+  return power;
+}
+
+}  // namespace ohm

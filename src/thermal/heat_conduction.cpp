@@ -1,0 +1,169 @@
+#include "thermal/heat_conduction.h"
+
+#include <cmath>
+#include <limits>
+
+#include "core/block_sums.h"
+#include "core/error.h"
+#include "electric/components.h"
+#include "electric/network_laplacian.h"
+
+namespace ohm {
+
+Stepping parse_stepping(const std::string& name) {
+  if (name == "explicit") return Stepping::explicit_euler;
+  if (name == "implicit") return Stepping::implicit_euler;
+  throw InputError("stepping must be \"explicit\" or \"implicit\", got \"" + name + "\"");
+}
+
+const char* stepping_name(Stepping s) { return s == Stepping::explicit_euler ? "explicit" : "implicit"; }
+
+namespace {
+void check_set(const std::vector<index_t>& elements, std::size_t n, const std::string& what) {
+  if (elements.empty()) throw InputError(what + ": the element set is empty");
+  for (index_t i : elements)
+    if (i < 0 || static_cast<std::size_t>(i) >= n)
+      throw InputError(what + ": element " + std::to_string(i) + " does not exist (the domain has " + std::to_string(n) +
+                       ")");
+}
+}  // namespace
+
+HeatConduction::HeatConduction(const Domain& d, ThermalNetwork network, const ThermalConditions& bc)
+    : d_(d), net_(std::move(network)), bc_(bc), free_(d.count(), 1), imposed_(d.count(), 0.0) {
+  const std::size_t n = d.count();
+  for (const TemperatureCondition& t : bc.fixed) {
+    const std::string what = "temperature '" + t.name + "'";
+    check_set(t.elements, n, what);
+    if (!std::isfinite(t.value) || t.value <= 0)
+      throw InputError(what + ": must be a positive absolute temperature in K, got " + std::to_string(t.value));
+    for (index_t i : t.elements) {
+      if (!free_[i] && imposed_[i] != t.value)
+        throw InputError("element " + std::to_string(i) + " has two imposed temperatures (" +
+                         std::to_string(imposed_[i]) + " and " + std::to_string(t.value) + " K, set '" + t.name + "')");
+      free_[i] = 0;
+      imposed_[i] = t.value;
+    }
+  }
+  for (const HeatFluxCondition& q : bc.fluxes) {
+    check_set(q.elements, n, "heat flux '" + q.name + "'");
+    if (!std::isfinite(q.value)) throw InputError("heat flux '" + q.name + "': value must be finite");
+  }
+}
+
+void HeatConduction::impose(std::vector<double>& T) const {
+  for (std::size_t i = 0; i < T.size(); ++i)
+    if (!free_[i]) T[i] = imposed_[i];
+}
+
+std::vector<double> HeatConduction::sources(const std::vector<double>& power) const {
+  std::vector<double> Q = power.empty() ? std::vector<double>(d_.count(), 0.0) : power;
+  for (const HeatFluxCondition& q : bc_.fluxes)
+    for (index_t i : q.elements) Q[i] += q.value / static_cast<double>(q.elements.size());
+  return Q;
+}
+
+double HeatConduction::explicit_step_limit() const {
+  const BondGraph& g = d_.bonds;
+  double limit = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < d_.count(); ++i) {
+    if (!free_[i]) continue;
+    double sum = 0.0;
+    for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) sum += net_.conductance[g.bond[k]];
+    if (sum > 0) limit = std::min(limit, net_.capacity[i] / sum);
+  }
+  return limit;
+}
+
+void HeatConduction::step_explicit(std::vector<double>& T, const std::vector<double>& Q, double dt) const {
+  const BondGraph& g = d_.bonds;
+  const std::size_t n = d_.count();
+  std::vector<double> next(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!free_[i]) {
+      next[i] = imposed_[i];
+      continue;
+    }
+    double flow = Q[i];
+    for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k)
+      flow += net_.conductance[g.bond[k]] * (T[g.neighbor[k]] - T[i]);
+    next[i] = T[i] + dt * flow / net_.capacity[i];
+  }
+  T.swap(next);
+}
+
+namespace {
+// (shift + L) x = C/dt T + Q + (fixed neighbours' share), on the free elements.
+SolveReport solve_free(const Domain& d, const ThermalNetwork& net, const std::vector<char>& free,
+                       const std::vector<double>& imposed, const std::vector<double>& shift,
+                       const std::vector<double>& rhs_free, std::vector<double>& T, const SolverSettings& solver) {
+  const BondGraph& g = d.bonds;
+  const std::size_t n = d.count();
+  std::vector<double> rhs(n, 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!free[i]) continue;
+    double s = rhs_free[i];
+    for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k)
+      if (!free[g.neighbor[k]]) s += net.conductance[g.bond[k]] * imposed[g.neighbor[k]];
+    rhs[i] = s;
+  }
+  const NetworkLaplacian A(g, net.conductance, free, shift);
+  std::vector<double> x(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (free[i]) x[i] = T[i];  // warm start from the current temperatures
+  const SolveReport report = solve_network(A, rhs, x, solver);
+  if (!report.converged)
+    throw InputError("thermal: solver '" + report.solver + "' failed: " + report.failure);
+  for (std::size_t i = 0; i < n; ++i) T[i] = free[i] ? x[i] : imposed[i];
+  return report;
+}
+}  // namespace
+
+SolveReport HeatConduction::step_implicit(std::vector<double>& T, const std::vector<double>& Q, double dt,
+                                          const SolverSettings& solver) const {
+  const std::size_t n = d_.count();
+  std::vector<double> shift(n), rhs(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    shift[i] = net_.capacity[i] / dt;
+    rhs[i] = shift[i] * T[i] + Q[i];
+  }
+  return solve_free(d_, net_, free_, imposed_, shift, rhs, T, solver);
+}
+
+SolveReport HeatConduction::steady(std::vector<double>& T, const std::vector<double>& Q, const SolverSettings& solver) const {
+  // A component with no fixed temperature has no steady state if heat
+  // enters it; if none does (a rattler, an unheated island) it keeps its
+  // temperature.
+  const std::size_t n = d_.count();
+  const Components comp = connected_components(d_.bonds, n);
+  std::vector<char> anchored(comp.count, 0);
+  std::vector<double> heat_in(comp.count, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!free_[i]) anchored[comp.id[i]] = 1;
+    heat_in[comp.id[i]] += std::abs(Q[i]);
+  }
+  std::vector<char> free = free_;
+  std::vector<double> imposed = imposed_;
+  std::size_t heated = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (anchored[comp.id[i]]) continue;
+    if (heat_in[comp.id[i]] > 0) ++heated;
+    free[i] = 0;
+    imposed[i] = T[i];
+  }
+  if (heated > 0)
+    throw InputError("thermal steady state: " + std::to_string(heated) +
+                     " heated element(s) lie in components with no fixed temperature, where an adiabatic steady "
+                     "state does not exist (fix a temperature with sim:temperature{...}, or run in time)");
+  return solve_free(d_, net_, free, imposed, {}, Q, T, solver);
+}
+
+double HeatConduction::stored_heat(const std::vector<double>& T) const {
+  BlockSums sums(T.size());
+  const double* c = net_.capacity.data();
+  const double* t = T.data();
+  return sums.sum([=](std::size_t i) { return c[i] * t[i]; });
+}
+
+}  // namespace ohm

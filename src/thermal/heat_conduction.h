@@ -1,0 +1,79 @@
+#pragma once
+// Heat conduction on the thermal network (DESIGN 1.5):
+//   C_i dT_i/dt = sum_j g_ij (T_j - T_i) + Q_i
+// with Q_i the heat sources (Joule power, imposed fluxes), elements of a
+// fixed-temperature set held, and adiabatic boundaries everywhere else.
+//
+//   explicit   forward Euler, T += dt/C (sum g (T_j - T_i) + Q). Its step
+//              limit is dt_max = min_i C_i / sum_j g_ij over the free
+//              elements: at or below it each new temperature is a weighted
+//              mean of old ones plus its source, so no temperature can
+//              overshoot (the von Neumann limit 2 / lambda_max of C^-1 L is
+//              at most twice as long, and oscillates before it diverges).
+//   implicit   backward Euler, (C/dt + L) T_new = C/dt T + Q, any dt, solved
+//              with the matrix-free CG of the electrical network.
+//   steady     L T = Q; every connected component needs a fixed temperature.
+// Both time steps conserve sum_i C_i T_i + (heat in) exactly in exact
+// arithmetic: the conduction terms cancel pairwise.
+#include <string>
+#include <vector>
+
+#include "core/domain.h"
+#include "electric/solvers.h"
+#include "thermal/thermal_network.h"
+
+namespace ohm {
+
+struct TemperatureCondition {
+  std::string name;
+  std::vector<index_t> elements;
+  double value = 0.0;  // K
+};
+
+struct HeatFluxCondition {
+  std::string name;
+  std::vector<index_t> elements;
+  double value = 0.0;  // W into the set, shared equally by its elements
+};
+
+struct ThermalConditions {
+  std::vector<TemperatureCondition> fixed;
+  std::vector<HeatFluxCondition> fluxes;
+};
+
+enum class Stepping { explicit_euler, implicit_euler };
+Stepping parse_stepping(const std::string& name);  // "explicit" | "implicit"
+const char* stepping_name(Stepping s);
+
+class HeatConduction {
+ public:
+  // Throws InputError for empty or out-of-range sets, a non-finite or
+  // non-positive temperature, two temperatures on one element.
+  HeatConduction(const Domain& d, ThermalNetwork network, const ThermalConditions& bc);
+
+  const ThermalNetwork& network() const { return net_; }
+  const std::vector<char>& free() const { return free_; }
+  // Imposed temperatures on the fixed elements (others untouched).
+  void impose(std::vector<double>& T) const;
+  // The heat sources: `power` (W per element, may be empty) plus the fluxes.
+  std::vector<double> sources(const std::vector<double>& power) const;
+
+  double explicit_step_limit() const;  // s; infinite if nothing conducts
+  void step_explicit(std::vector<double>& T, const std::vector<double>& Q, double dt) const;
+  SolveReport step_implicit(std::vector<double>& T, const std::vector<double>& Q, double dt,
+                            const SolverSettings& solver) const;
+  // Throws InputError if a component with a heat source has no fixed temperature.
+  SolveReport steady(std::vector<double>& T, const std::vector<double>& Q, const SolverSettings& solver) const;
+
+  // sum_i C_i T_i, J (relative to 0 K): the stored heat.
+  double stored_heat(const std::vector<double>& T) const;
+
+ private:
+  const Domain& d_;
+  ThermalNetwork net_;
+  const ThermalConditions& bc_;
+  std::vector<char> free_;
+  std::vector<double> imposed_;
+};
+
+}  // namespace ohm

@@ -1,0 +1,40 @@
+#include "thermal/thermal_network.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace ohm {
+
+ThermalNetwork build_thermal_network(const Domain& d, const SurfaceModel& surfaces) {
+  std::vector<double> surface, volume_fraction;
+  surfaces.compute(d, surface, volume_fraction);
+  const std::size_t kinds = d.materials.size();
+  std::vector<double> lambda(kinds), rho_c(kinds);  // W/(m K); J/(m^3 K)
+  for (std::size_t k = 0; k < kinds; ++k) {
+    const Material& m = d.materials[k];
+    lambda[k] = m.require(&Material::conductivity, "conductivity", "the thermal model");
+    rho_c[k] = m.require(&Material::density, "density", "the thermal model") *
+               m.require(&Material::specific_heat, "specific_heat", "the thermal model");
+  }
+  ThermalNetwork net;
+  const std::size_t n = d.count(), m = d.bond_count();
+  net.capacity.resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = d.radius[i];
+    net.capacity[i] = rho_c[d.material[i]] * (4.0 / 3.0 * std::numbers::pi * r * r * r) / volume_fraction[i];
+  }
+  const BondGraph& g = d.bonds;
+  net.conductance.resize(m);
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < m; ++b) {
+    const index_t i = g.first[b], j = g.second[b];
+    const double s = std::sqrt(surface[i] * surface[j]);
+    const double ri = d.radius[i], rj = d.radius[j], l = g.length[b];
+    const double resistance = (l * ri / (ri + rj) / lambda[d.material[i]] + l * rj / (ri + rj) / lambda[d.material[j]]) / s;
+    net.conductance[b] = 1.0 / resistance;
+  }
+  return net;
+}
+
+}  // namespace ohm
