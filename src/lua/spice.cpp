@@ -1,4 +1,5 @@
 #include <cstdio>
+#include <filesystem>
 
 #include "io/spice_check.h"
 #include "io/spice_export.h"
@@ -113,7 +114,8 @@ int netlist_tostring(lua_State* L) {
 
 }  // namespace
 
-// ohm.export_spice(sim, path [, {region = set}])
+// ohm.export_spice(sim, path [, {region = set}]): the netlist, ready for
+// ngspice -b (its .control block runs .op and writes NAME.raw)
 int export_spice(lua_State* L) {
   const auto s = to_scene(L, 1);
   if (!s) throw InputError("ohm.export_spice: argument 1 must be a scene, got " + type_of(L, 1));
@@ -126,7 +128,9 @@ int export_spice(lua_State* L) {
     t.finish();
   }
   const SceneNetlist n = scene_netlist(*s, set ? &region : nullptr);
-  write_spice_file(n.netlist, path);
+  // The deck's .control block writes NAME.raw beside it when ngspice runs
+  // in the netlist's folder (cd there; ngspice -b NAME.cir).
+  write_spice_file(n.netlist, path, SpiceDeck{std::filesystem::path(path).stem().string() + ".raw"});
   return 0;
 }
 

@@ -13,6 +13,10 @@ assert(math.abs(r.resistance / expected - 1) < 1e-12, "R")
 
 local path = arg.dir .. "/block.cir"
 ohm.export_spice(sim, path)
+local text = io.open(path):read("a")
+assert(text:match("\n%.control\nrun\n") and text:match("write block%.raw\n") and text:match("\n%.op\n"),
+  "the exported deck runs .op and writes its raw file")
+assert(text:match("\nr0 e0 e%d+ [%d.e+-]+\n"), "r<bond> e<i> e<j> value")
 local net = ohm.read_spice(path)
 assert(net:nodes() == d:count() and net:resistors() == d:bond_count(), tostring(net))
 local sol = net:solve{ solver = "lu" }
