@@ -50,3 +50,5 @@ ohmdem_script_test(case_joule_adiabatic ${CMAKE_SOURCE_DIR}/lua/cases/joule_adia
   "mean temperature rise +ours [0-9.]+ K +continuum 13\\.87[0-9]+ K.*heat stored / \\(V I t\\) of the DEM network - 1 = -?[0-9.]+e-1[0-9]" "count=500")
 ohmdem_script_test(case_joule_steady ${CMAKE_SOURCE_DIR}/lua/cases/joule_steady.lua pass
   "peak rise: ours 28\\.5[0-9]+ K, continuum 28\\.5388[0-9] K" "domain=lattice,spacing=1e-4")
+ohmdem_script_test(case_notched_joule ${CMAKE_SOURCE_DIR}/lua/cases/notched_joule.lua pass
+  "resistance +ours [0-9.]+e-03 ohm +FEM 1\\.765451e-03 ohm.*centre rise.*maximum rise.*z mm" "count=1000,profile=1")
