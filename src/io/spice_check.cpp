@@ -153,7 +153,7 @@ SpiceCheck spice_check(Scene& s, const SpiceCheckOptions& options) {
   out.deck = folder.deck();
   out.ohmdem_seconds = sol.report.seconds;
   out.potential_scale = range(sol.potential);
-  out.current_scale = std::max(largest_abs(sol.electrode_current), 0.0);
+  out.current_scale = largest_abs(sol.electrode_current);
   for (const CurrentCondition& c : e.conditions.currents) out.current_scale = std::max(out.current_scale, std::abs(c.value));
   if (out.current_scale == 0.0) out.current_scale = largest_abs(sol.current);
   OhmdemValues values;

@@ -159,13 +159,13 @@ struct TimeSeriesWriter::Impl {
   Impl(const std::string& p) : h5_out(p), xdmf_out(xdmf_path_for(p)), path(p), file(h5::File::create(h5_out.temporary())) {}
 };
 
-TimeSeriesWriter::TimeSeriesWriter(const Scene& s, const std::string& path) : impl_(new Impl(path)) {
+TimeSeriesWriter::TimeSeriesWriter(const Scene& s, const std::string& path) : impl_(std::make_unique<Impl>(path)) {
   impl_->base = domain_grid(*s.domain);
   write_domain(impl_->file, *s.domain, s.time);
   impl_->file.create_group("/steps");
 }
 
-TimeSeriesWriter::~TimeSeriesWriter() { delete impl_; }
+TimeSeriesWriter::~TimeSeriesWriter() = default;
 
 std::size_t TimeSeriesWriter::steps() const { return impl_->grids.size(); }
 

@@ -14,6 +14,7 @@
 //
 // Both files are written to temporaries and renamed into place, so a failed
 // save never replaces a good file.
+#include <memory>
 #include <string>
 
 #include "core/domain.h"
@@ -54,7 +55,7 @@ class TimeSeriesWriter {
 
  private:
   struct Impl;
-  Impl* impl_;
+  std::unique_ptr<Impl> impl_;
 };
 
 // "dir/name.h5" -> "dir/name.xmf"

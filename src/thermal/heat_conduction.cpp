@@ -50,6 +50,8 @@ HeatConduction::HeatConduction(const Domain& d, ThermalNetwork network, const Th
   }
 }
 
+HeatConduction::~HeatConduction() = default;
+
 void HeatConduction::impose(std::vector<double>& T) const {
   for (std::size_t i = 0; i < T.size(); ++i)
     if (!free_[i]) T[i] = imposed_[i];
@@ -77,7 +79,8 @@ double HeatConduction::explicit_step_limit() const {
 void HeatConduction::step_explicit(std::vector<double>& T, const std::vector<double>& Q, double dt) const {
   const BondGraph& g = d_.bonds;
   const std::size_t n = d_.count();
-  std::vector<double> next(n);
+  std::vector<double>& next = next_;
+  next.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     if (!free_[i]) {
@@ -93,9 +96,10 @@ void HeatConduction::step_explicit(std::vector<double>& T, const std::vector<dou
 }
 
 namespace {
-// (shift + L) x = C/dt T + Q + (fixed neighbours' share), on the free elements.
+// A x = rhs_free + (fixed neighbours' share) on the free elements, A being
+// K or C/dt + K restricted to them; x starts from T.
 SolveReport solve_free(const Domain& d, const ThermalNetwork& net, const std::vector<char>& free,
-                       const std::vector<double>& imposed, const std::vector<double>& shift,
+                       const std::vector<double>& imposed, const NetworkLaplacian& A,
                        const std::vector<double>& rhs_free, std::vector<double>& T, const SolverSettings& solver) {
   const BondGraph& g = d.bonds;
   const std::size_t n = d.count();
@@ -108,7 +112,6 @@ SolveReport solve_free(const Domain& d, const ThermalNetwork& net, const std::ve
       if (!free[g.neighbor[k]]) s += net.conductance[g.bond[k]] * imposed[g.neighbor[k]];
     rhs[i] = s;
   }
-  const NetworkLaplacian A(g, net.conductance, free, shift);
   std::vector<double> x(n, 0.0);
   for (std::size_t i = 0; i < n; ++i)
     if (free[i]) x[i] = T[i];  // warm start from the current temperatures
@@ -123,12 +126,15 @@ SolveReport solve_free(const Domain& d, const ThermalNetwork& net, const std::ve
 SolveReport HeatConduction::step_implicit(std::vector<double>& T, const std::vector<double>& Q, double dt,
                                           const SolverSettings& solver) const {
   const std::size_t n = d_.count();
-  std::vector<double> shift(n), rhs(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    shift[i] = net_.capacity[i] / dt;
-    rhs[i] = shift[i] * T[i] + Q[i];
+  if (!implicit_ || implicit_dt_ != dt) {
+    std::vector<double> shift(n);
+    for (std::size_t i = 0; i < n; ++i) shift[i] = net_.capacity[i] / dt;
+    implicit_ = std::make_unique<NetworkLaplacian>(d_.bonds, net_.conductance, free_, shift);
+    implicit_dt_ = dt;
   }
-  return solve_free(d_, net_, free_, imposed_, shift, rhs, T, solver);
+  std::vector<double> rhs(n);
+  for (std::size_t i = 0; i < n; ++i) rhs[i] = net_.capacity[i] / dt * T[i] + Q[i];
+  return solve_free(d_, net_, free_, imposed_, *implicit_, rhs, T, solver);
 }
 
 SolveReport HeatConduction::steady(std::vector<double>& T, const std::vector<double>& Q, const SolverSettings& solver) const {
@@ -156,7 +162,7 @@ SolveReport HeatConduction::steady(std::vector<double>& T, const std::vector<dou
     throw InputError("thermal steady state: " + std::to_string(heated) +
                      " heated element(s) lie in components with no fixed temperature, where an adiabatic steady "
                      "state does not exist (fix a temperature with sim:temperature{...}, or run in time)");
-  return solve_free(d_, net_, free, imposed, {}, Q, T, solver);
+  return solve_free(d_, net_, free, imposed, NetworkLaplacian(d_.bonds, net_.conductance, free), Q, T, solver);
 }
 
 double HeatConduction::stored_heat(const std::vector<double>& T) const {

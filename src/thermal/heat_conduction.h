@@ -15,10 +15,12 @@
 //   steady     L T = Q; every connected component needs a fixed temperature.
 // Both time steps conserve sum_i C_i T_i + (heat in) exactly in exact
 // arithmetic: the conduction terms cancel pairwise.
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/domain.h"
+#include "electric/network_laplacian.h"
 #include "electric/solvers.h"
 #include "thermal/thermal_network.h"
 
@@ -50,6 +52,10 @@ class HeatConduction {
   // Throws InputError for empty or out-of-range sets, a non-finite or
   // non-positive temperature, two temperatures on one element.
   HeatConduction(const Domain& d, ThermalNetwork network, const ThermalConditions& bc);
+  ~HeatConduction();
+  // Not copied or moved: the cached implicit operator refers to network().
+  HeatConduction(const HeatConduction&) = delete;
+  HeatConduction& operator=(const HeatConduction&) = delete;
 
   const ThermalNetwork& network() const { return net_; }
   const std::vector<char>& free() const { return free_; }
@@ -74,6 +80,12 @@ class HeatConduction {
   const ThermalConditions& bc_;
   std::vector<char> free_;
   std::vector<double> imposed_;
+  // Kept between steps: the explicit step's new temperatures, and the
+  // implicit operator C/dt + K with the dt it was built for (a run keeps dt,
+  // so it is laid out once, not at every step).
+  mutable std::vector<double> next_;
+  mutable std::unique_ptr<NetworkLaplacian> implicit_;
+  mutable double implicit_dt_ = 0.0;
 };
 
 }  // namespace ohm
