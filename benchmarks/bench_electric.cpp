@@ -1,17 +1,20 @@
 // The paper's electrical tables, measured here.
 //
-// Run:    ./build/benchmarks/bench_electric accuracy [max_count] [seeds]   (OMP_NUM_THREADS=2)
+// Run:    ./build/benchmarks/bench_electric accuracy [max_count] [seeds] [min_count]   (OMP_NUM_THREADS=2)
 //         ./build/benchmarks/bench_electric solvers [max_elements]         (threads set inside)
 // Prints: accuracy: Table 3 of the paper beside ours: for the cylinder
 //         r = 1 mm, l = 5 mm at 1000 .. max_count elements (default 20000)
 //         and 3 seeds, the mean radius, the error of R against rho_e l / A
 //         for each seed and their mean, and the wall time of the packing and
-//         of the solve. CSV: benchmarks/results/electric_accuracy.csv.
+//         of the solve; 40000 and 80000 (no paper row) when max_count
+//         allows. CSV: benchmarks/results/electric_accuracy.csv; with
+//         min_count, the rows below it are kept from the CSV already there,
+//         so the large sizes can be run on their own.
 //         solvers: Table 1: on the 5000-element packed cylinder and on cubic
 //         lattices of ~10^5 and ~10^6 elements, with 1 thread: our
-//         matrix-free CG, eigen-cg, cholesky (LLT) and lu (factorisation and
-//         solve timed apart), to the relative residual 1e-10, plus our CG with
-//         2 threads; time, iterations, ratio to our CG on 1 thread, and the CG
+//         matrix-free CG (Jacobi and multigrid-preconditioned), eigen-cg,
+//         cholesky (LLT) and lu (factorisation and solve timed apart), to the
+//         relative residual 1e-10, plus our CGs with 2 threads; time, iterations, ratio to our CG on 1 thread, and the CG
 //         time per iteration against the memory-bandwidth bound (bytes one
 //         iteration moves / measured triad bandwidth).
 //         CSV: benchmarks/results/electric_solvers.csv.
@@ -62,7 +65,7 @@ ohm::ElectricalConditions end_faces(const ohm::Domain& d) {
 
 const double r_th = 0.73e-6 * 5e-3 / (std::numbers::pi * 1e-6);
 
-void accuracy(double max_count, int seeds) {
+void accuracy(double max_count, int seeds, double min_count) {
   const ohm::TableSurfaces surfaces(ohm::terreros_table());
   ohm::ElectricSettings cg;
   cg.solver.tolerance = 1e-10;
@@ -74,17 +77,30 @@ void accuracy(double max_count, int seeds) {
                             {2000, 106, 12.28, 12.57, 15.56},
                             {5000, 78, 4.11, 5.80, 4.04},
                             {10000, 62, 4.41, 3.60, 3.31},
-                            {20000, 49, 2.60, 2.92, 3.04}};
+                            {20000, 49, 2.60, 2.92, 3.04},
+                            {40000, NAN, NAN, NAN, NAN},
+                            {80000, NAN, NAN, NAN, NAN}};
+  const char* path = "benchmarks/results/electric_accuracy.csv";
   std::filesystem::create_directories("benchmarks/results");
-  std::ofstream csv("benchmarks/results/electric_accuracy.csv");
+  std::vector<std::string> kept;  // rows below min_count, from an earlier run
+  {
+    std::ifstream old(path);
+    std::string line;
+    std::getline(old, line);
+    while (std::getline(old, line))
+      if (std::atof(line.c_str()) < min_count) kept.push_back(line);
+  }
+  std::ofstream csv(path);
   csv << "elements,seed,mean_radius_um,bonds,resistance,analytic,error_percent,iterations,pack_seconds,solve_seconds,"
          "paper_radius_um,paper_error_percent\n";
+  for (const std::string& line : kept) csv << line << "\n";
   std::printf("Table 3, uniform cylinder: error of R against rho_e l / A = %.6e ohm; OMP_NUM_THREADS=%d\n", r_th,
               omp_get_max_threads());
   std::printf("%8s | %6s %24s %7s | %6s %24s %7s | %8s %8s\n", "elements", "r um", "errors % (seeds 1..3)", "mean",
               "paper", "paper errors %", "mean", "pack s", "solve s");
   for (const PaperRow& row : paper) {
     if (static_cast<double>(row.n) > max_count) break;
+    if (static_cast<double>(row.n) < min_count) continue;
     double errors[3] = {0, 0, 0}, radius = 0, pack_s = 0, solve_s = 0;
     for (int seed = 1; seed <= seeds; ++seed) {
       const auto t0 = Clock::now();
@@ -103,13 +119,19 @@ void accuracy(double max_count, int seeds) {
       solve_s += ts / seeds;
       csv << d.count() << "," << seed << "," << 1e6 * mean_radius << "," << d.bond_count() << "," << r.resistance
           << "," << r_th << "," << errors[std::min(seed, 3) - 1] << "," << r.report.iterations << "," << tp << ","
-          << ts << "," << row.radius << "," << paper_error << "\n";
+          << ts << ",";
+      if (std::isnan(row.radius)) csv << ",\n";  // no paper row at this size
+      else csv << row.radius << "," << paper_error << "\n";
     }
     double mean = 0;
     for (int s = 0; s < std::min(seeds, 3); ++s) mean += errors[s] / std::min(seeds, 3);
-    std::printf("%8zu | %6.1f %+7.2f %+7.2f %+7.2f %+7.2f | %6.0f %7.2f %7.2f %7.2f %7.2f | %8.2f %8.4f\n", row.n,
-                1e6 * radius, errors[0], errors[1], errors[2], mean, row.radius, row.e1, row.e2, row.e3,
-                (row.e1 + row.e2 + row.e3) / 3, pack_s, solve_s);
+    std::printf("%8zu | %6.1f %+7.2f %+7.2f %+7.2f %+7.2f | ", row.n, 1e6 * radius, errors[0], errors[1], errors[2],
+                mean);
+    if (std::isnan(row.radius))
+      std::printf("%6s %23s %7s | ", "-", "(not in the paper)", "-");
+    else
+      std::printf("%6.0f %7.2f %7.2f %7.2f %7.2f | ", row.radius, row.e1, row.e2, row.e3, (row.e1 + row.e2 + row.e3) / 3);
+    std::printf("%8.2f %8.4f\n", pack_s, solve_s);
     std::fflush(stdout);
   }
   std::printf("(mean pack and solve times per seed; CSV in benchmarks/results/electric_accuracy.csv)\n");
@@ -205,25 +227,31 @@ void solvers(double max_elements) {
                 "ratio");
     ohm::ElectricSettings s;
     s.solver.tolerance = 1e-10;
-    // Our CG, 1 and 2 threads: the whole solve_electric call.
-    // Setup: components, right-hand side and operator; solve: the CG
-    // iterations (its own clock); total: the whole solve_electric call.
+    // Our CG (Jacobi, then multigrid-preconditioned), 1 and 2 threads.
+    // Setup: components, right-hand side, operator and (amg-cg) the
+    // multigrid hierarchy; solve: the CG iterations; total: the whole
+    // solve_electric call.
     double cg1 = 0, cg1_solve = 0;
-    int iterations = 0;
-    for (int threads : {1, 2}) {
-      omp_set_num_threads(threads);
-      double solve = 1e300;
-      const double t = best_of(n > 200000 ? 2 : 5, [&] {
-        const auto r = ohm::solve_electric(d, net, bc, s);
-        iterations = r.report.iterations;
-        solve = std::min(solve, r.report.seconds);
-      });
-      if (threads == 1) cg1 = t, cg1_solve = solve;
-      std::printf("%10s %7d %12.3f %12.3f %12.3f %6d %8.2f\n", "cg", threads, 1e3 * (t - solve), 1e3 * solve, 1e3 * t,
-                  iterations, t / cg1);
-      csv << c.name << "," << n << "," << m << ",cg," << threads << "," << t - solve << "," << solve << "," << t << ","
-          << iterations << "," << t / cg1 << "\n";
+    int cg1_iterations = 0;
+    for (const char* solver : {"cg", "amg-cg"}) {
+      s.solver.name = solver;
+      for (int threads : {1, 2}) {
+        omp_set_num_threads(threads);
+        double solve = 1e300;
+        int iterations = 0;
+        const double t = best_of(n > 200000 ? 2 : 5, [&] {
+          const auto r = ohm::solve_electric(d, net, bc, s);
+          iterations = r.report.iterations;
+          solve = std::min(solve, r.report.seconds - r.report.setup_seconds);
+        });
+        if (threads == 1 && s.solver.name == "cg") cg1 = t, cg1_solve = solve, cg1_iterations = iterations;
+        std::printf("%10s %7d %12.3f %12.3f %12.3f %6d %8.2f\n", solver, threads, 1e3 * (t - solve), 1e3 * solve,
+                    1e3 * t, iterations, t / cg1);
+        csv << c.name << "," << n << "," << m << "," << solver << "," << threads << "," << t - solve << "," << solve
+            << "," << t << "," << iterations << "," << t / cg1 << "\n";
+      }
     }
+    s.solver.name = "cg";
     // Bandwidth bound of one CG iteration (1 thread): the operator reads the
     // row offset, diagonal, free mask and x_i and writes y (33 B/row), and per
     // CSR entry (2 per bond) the neighbour index, coupling and x_j (20 B, x_j
@@ -232,7 +260,7 @@ void solvers(double max_elements) {
     // and r written back; D^-1, r, p read and p written for the new p).
     const double bytes = static_cast<double>(n) * (8 + 8 + 1 + 8 + 8 + 11 * 8) +
                          2.0 * static_cast<double>(m) * (4 + 8 + 8);
-    const double per_iteration = cg1_solve / iterations;
+    const double per_iteration = cg1_solve / cg1_iterations;
     // Above 100 %: faster than DRAM could feed it, so caches serve part of the traffic.
     std::printf("  cg per iteration %.3f ms; DRAM-bandwidth bound %.3f ms (%.1f MB moved); speed %.0f %% of the bound's\n",
                 1e3 * per_iteration, 1e3 * bytes / (bandwidth * 1e9), bytes / 1e6,
@@ -299,7 +327,8 @@ void solvers(double max_elements) {
 
 int main(int argc, char** argv) {
   const std::string what = argc > 1 ? argv[1] : "accuracy";
-  if (what == "accuracy") accuracy(argc > 2 ? std::atof(argv[2]) : 20000, argc > 3 ? std::atoi(argv[3]) : 3);
+  if (what == "accuracy")
+    accuracy(argc > 2 ? std::atof(argv[2]) : 20000, argc > 3 ? std::atoi(argv[3]) : 3, argc > 4 ? std::atof(argv[4]) : 0);
   else if (what == "solvers") solvers(argc > 2 ? std::atof(argv[2]) : 1e6);
   else {
     std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] | solvers [max_elements]\n");

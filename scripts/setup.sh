@@ -11,6 +11,7 @@ packages=(
   build-essential cmake pkg-config   # compiler and build tools
   libeigen3-dev                      # sparse/dense linear algebra, direct solvers
   libopenmpi-dev openmpi-bin         # distributed runs
+  libhypre-dev                       # algebraic multigrid preconditioner (solver "amg-cg")
   liblua5.4-dev                      # case scripts
   libhdf5-dev                        # state files (C API)
   catch2                             # unit tests (Debian ships 2.13)

@@ -52,3 +52,15 @@ ohmdem_script_test(case_joule_steady ${CMAKE_SOURCE_DIR}/lua/cases/joule_steady.
   "peak rise: ours 28\\.5[0-9]+ K, continuum 28\\.5388[0-9] K" "domain=lattice,spacing=1e-4")
 ohmdem_script_test(case_notched_joule ${CMAKE_SOURCE_DIR}/lua/cases/notched_joule.lua pass
   "resistance +ours [0-9.]+e-03 ohm +FEM 1\\.765451e-03 ohm.*centre rise.*maximum rise.*z mm" "count=1000,profile=1")
+
+# Distributed runs (issue 7): the same answers on 1, 2 and 3 ranks, one
+# thread each (--oversubscribe: more ranks than this machine's 2 cores).
+add_executable(test_ranks mpi/test_ranks.cpp)
+target_link_libraries(test_ranks PRIVATE ohmdem_core)
+set(OHMDEM_MPI_ENV "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+foreach(ranks 1 2 3)
+  add_test(NAME mpi_ranks_${ranks}
+    COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} --oversubscribe $<TARGET_FILE:test_ranks>)
+  set_tests_properties(mpi_ranks_${ranks} PROPERTIES ENVIRONMENT "${OHMDEM_MPI_ENV}" PROCESSORS 2
+    PASS_REGULAR_EXPRESSION "mpi ranks=${ranks}: all checks passed" TIMEOUT 300)
+endforeach()

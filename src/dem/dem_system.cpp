@@ -71,7 +71,10 @@ void DemSystem::compute_forces() {
   const std::size_t n = count();
   overlap_sum_.assign(n, 0.0);
   contact_count_.assign(n, 0);
-  if (sums_.size() != n) sums_.resize(n);
+  // Blocks of 4096, as when the packings in benchmarks/results were made
+  // (the compaction's growth rate reads these sums, so the block fixes the
+  // packing bit for bit).
+  if (sums_.size() != n) sums_.resize(n, 4096);
   const LinearContact& contact = parameters_.contact;
   const LinearContact& wall = parameters_.wall;
   const double gamma = parameters_.global_damping;

@@ -5,31 +5,77 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 namespace ohm {
 
 namespace {
-double dot(BlockSums& sums, const std::vector<double>& xv, const std::vector<double>& yv) {
-  const double* x = xv.data();
-  const double* y = yv.data();
-  return sums.sum([=](std::size_t i) { return x[i] * y[i]; });
-}
+// Sums of block partials: in order on one rank, gathered and in order on
+// several (the same bits either way).
+class Reductions {
+ public:
+  Reductions(std::size_t n, const CgSettings& s)
+      : communicator_(s.communicator && s.communicator->distributed() ? s.communicator : nullptr),
+        partition_(s.partition),
+        sums(n, partition_ && communicator_ ? partition_->block : reduction_block(n)) {}
+  double dot(const std::vector<double>& xv, const std::vector<double>& yv) {
+    const double* x = xv.data();
+    const double* y = yv.data();
+    sums.sum([=](std::size_t i) { return x[i] * y[i]; });
+    return total(sums.a);
+  }
+  double total(const std::vector<double>& partials) {
+    if (!communicator_) return BlockSums::total(partials);
+    double t = 0.0;
+    communicator_->ordered_sums(partials.data(), *partition_, 1, &t);
+    return t;
+  }
+  // Both series at once (one message).
+  void totals(double& ta, double& tb) {
+    if (!communicator_) {
+      ta = BlockSums::total(sums.a);
+      tb = BlockSums::total(sums.b);
+      return;
+    }
+    both_.assign(sums.a.begin(), sums.a.end());
+    both_.insert(both_.end(), sums.b.begin(), sums.b.end());
+    double t[2];
+    communicator_->ordered_sums(both_.data(), *partition_, 2, t);
+    ta = t[0];
+    tb = t[1];
+  }
+
+ private:
+  const Communicator* communicator_;
+  const Partition* partition_;
+  std::vector<double> both_;
+
+ public:
+  BlockSums sums;  // declared after the two above, which size it
+};
 }  // namespace
 
 SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double>& b, std::vector<double>& x,
-                               const std::vector<double>& inverse_diagonal, const CgSettings& settings) {
+                               const Preconditioner& M, const CgSettings& settings) {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t n = A.size();
   SolveReport report;
   report.solver = "cg";
-  const int max_iterations = settings.max_iterations > 0 ? settings.max_iterations : static_cast<int>(10 * n + 100);
+  const std::size_t global_n = settings.partition ? settings.partition->start.back() : n;
+  const int max_iterations =
+      settings.max_iterations > 0 ? settings.max_iterations : static_cast<int>(10 * global_n + 100);
   x.resize(n, 0.0);
-  std::vector<double> r(n), p(n), q(n);
-  BlockSums sums(n);
+  // z = M r is kept only for a preconditioner that is not diagonal.
+  const std::vector<double>* diagonal = M.diagonal();
+  std::vector<double> r(n), p(n), q(n), z;
+  if (settings.communicator && settings.communicator->distributed() && !settings.partition)
+    throw std::logic_error("conjugate_gradient: a distributed solve needs the partition");
+  Reductions reduce(n, settings);
+  BlockSums& sums = reduce.sums;
   A.apply(x, q);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) r[i] = b[i] - q[i];
-  const double b_norm = std::sqrt(dot(sums, b, b));
+  const double b_norm = std::sqrt(reduce.dot(b, b));
   auto finish = [&](double r_norm) {
     report.residual = b_norm > 0 ? r_norm / b_norm : r_norm;
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -40,27 +86,26 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
     report.converged = true;
     return finish(0.0);
   }
-  double r_norm = std::sqrt(dot(sums, r, r));
+  double r_norm = std::sqrt(reduce.dot(r, r));
   if (r_norm <= settings.tolerance * b_norm) {
     report.converged = true;
     return finish(r_norm);
   }
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) p[i] = inverse_diagonal[i] * r[i];
-  double rz = dot(sums, r, p);
+  M.apply(r, p);
+  double rz = reduce.dot(r, p);
   for (int k = 1; k <= max_iterations; ++k) {
     A.apply(p, q);
-    const double pq = dot(sums, p, q);
+    const double pq = reduce.dot(p, q);
     if (!(pq > 0.0)) {
       report.iterations = k;
       report.failure = "breakdown: p^T K p = " + std::to_string(pq) + " (the system is not positive definite)";
       return finish(r_norm);
     }
     const double alpha = rz / pq;
-    // One pass: x += alpha p, r -= alpha q, and the sums r.r and r.z
-    // (z = D^-1 r, not stored).
+    // One pass: x += alpha p, r -= alpha q, and the sums r.r and, for a
+    // diagonal M, r.z (z = M r, not stored).
     double *xs = x.data(), *rs = r.data(), *sa = sums.a.data(), *sb = sums.b.data();
-    const double *ps = p.data(), *qs = q.data(), *ds = inverse_diagonal.data();
+    const double *ps = p.data(), *qs = q.data(), *ds = diagonal ? diagonal->data() : nullptr;
 #pragma omp parallel for schedule(static)
     for (std::size_t c = 0; c < sums.blocks(); ++c) {
       double rr = 0.0, rzs = 0.0;
@@ -69,23 +114,35 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
         const double ri = rs[i] - alpha * qs[i];
         rs[i] = ri;
         rr += ri * ri;
-        rzs += ri * ri * ds[i];
+        if (ds) rzs += ri * ri * ds[i];
       }
       sa[c] = rr;
       sb[c] = rzs;
     }
-    r_norm = std::sqrt(BlockSums::total(sums.a));
+    double rr = 0.0, rz_next = 0.0;
+    if (ds) reduce.totals(rr, rz_next);
+    else rr = reduce.total(sums.a);
+    r_norm = std::sqrt(rr);
     report.iterations = k;
     if (r_norm <= settings.tolerance * b_norm) {
       report.converged = true;
       return finish(r_norm);
     }
-    const double rz_next = BlockSums::total(sums.b);
-    const double beta = rz_next / rz;
-    rz = rz_next;
     double* pw = p.data();
+    if (ds) {
+      const double beta = rz_next / rz;
+      rz = rz_next;
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) pw[i] = ds[i] * rs[i] + beta * pw[i];
+      for (std::size_t i = 0; i < n; ++i) pw[i] = ds[i] * rs[i] + beta * pw[i];
+    } else {
+      M.apply(r, z);
+      rz_next = reduce.dot(r, z);
+      const double beta = rz_next / rz;
+      rz = rz_next;
+      const double* zs = z.data();
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) pw[i] = zs[i] + beta * pw[i];
+    }
   }
   report.failure = "no convergence in " + std::to_string(max_iterations) + " iterations";
   return finish(r_norm);

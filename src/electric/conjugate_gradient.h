@@ -1,6 +1,8 @@
 #pragma once
 // Preconditioned conjugate gradient on a LinearOperator (Hestenes & Stiefel;
-// Saad, Iterative Methods, alg. 9.1) with a diagonal (Jacobi) preconditioner.
+// Saad, Iterative Methods, alg. 9.1) with any symmetric positive definite
+// preconditioner (electric/preconditioner.h); a diagonal one is folded into
+// the vector updates.
 // Stops when ||b - A x|| <= tolerance ||b|| (relative residual). Dot products
 // are summed in fixed blocks, so iterates are the same for any thread count.
 // A breakdown (p^T A p <= 0: the operator is not positive definite) or the
@@ -9,6 +11,8 @@
 #include <vector>
 
 #include "electric/linear_operator.h"
+#include "electric/preconditioner.h"
+#include "parallel/communicator.h"
 
 namespace ohm {
 
@@ -17,18 +21,23 @@ struct SolveReport {
   bool converged = false;
   int iterations = 0;
   double residual = 0.0;  // final relative residual ||b - A x|| / ||b||
-  double seconds = 0.0;
+  double seconds = 0.0;        // the whole solve, setup included
+  double setup_seconds = 0.0;  // of which preconditioner setup or factorisation
   std::string failure;    // why it did not converge, empty otherwise
 };
 
 struct CgSettings {
   double tolerance = 1e-10;
   int max_iterations = 0;  // 0: 10 * size + 100
+  // Distributed: vectors are this rank's slice of a range partitioned by
+  // `partition`, and dot products are summed over the ranks reproducibly
+  // (parallel/communicator.h). Null: one rank.
+  const Communicator* communicator = nullptr;
+  const Partition* partition = nullptr;
 };
 
 // x holds the starting guess (warm start) on entry and the iterate on exit.
-// inverse_diagonal[i] = 1 / A_ii, or 0 for rows outside the system.
 SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double>& b, std::vector<double>& x,
-                               const std::vector<double>& inverse_diagonal, const CgSettings& settings);
+                               const Preconditioner& M, const CgSettings& settings);
 
 }  // namespace ohm

@@ -130,7 +130,7 @@ ElectricSolution solve_electric(const Domain& d, const ElectricalNetwork& net, c
 
   std::vector<char> free(n);
   for (std::size_t i = 0; i < n; ++i) free[i] = role[i] == free_element;
-  const NetworkLaplacian K(g, net.conductance, free);
+  const NetworkLaplacian K(g, net.conductance, free, {}, settings.solver.ranks());
   std::vector<double> x(n, 0.0);
   if (warm_start && warm_start->size() == n)
     for (std::size_t i = 0; i < n; ++i)

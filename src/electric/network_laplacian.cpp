@@ -1,66 +1,104 @@
 #include "electric/network_laplacian.h"
 
 #include <algorithm>
+#include <bit>
+#include <stdexcept>
+
+#include "core/error.h"
 
 namespace ohm {
 
+namespace {
+// What every rank must agree on before a distributed operator is built: the
+// graph's size and the conductances, bit for bit (FNV-1a over their bits).
+std::uint64_t fingerprint(const BondGraph& g, const std::vector<double>& conductance, const std::vector<char>& free) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](std::uint64_t v) {
+    h ^= v;
+    h *= 1099511628211ull;
+  };
+  mix(free.size());
+  mix(g.bond_count());
+  for (double c : conductance) mix(std::bit_cast<std::uint64_t>(c));
+  for (char f : free) mix(static_cast<std::uint64_t>(f));
+  return h;
+}
+}  // namespace
+
 NetworkLaplacian::NetworkLaplacian(const BondGraph& g, const std::vector<double>& conductance, std::vector<char> free,
-                                   const std::vector<double>& shift)
-    : graph_(g), conductance_(conductance), free_(std::move(free)) {
+                                   const std::vector<double>& shift, const Communicator& communicator)
+    : graph_(g), conductance_(conductance), free_(std::move(free)), communicator_(communicator) {
   const std::size_t n = free_.size();
-  const std::size_t chunks = (n + C - 1) / C;
-  diagonal_.assign(n, 0.0);
+  partition_ = communicator.partition(n);
+  first_row_ = partition_.begin(communicator.rank());
+  rows_ = partition_.count(communicator.rank());
+  if (communicator.distributed()) {
+    communicator.check_same(fingerprint(g, conductance, free_), "the network (element count, bonds, conductances)");
+    halo_ = std::make_unique<Halo>(g, partition_, communicator);
+    extended_.assign(halo_->owned() + halo_->ghosts(), 0.0);
+  }
+  // Local slot of element j (serial: j itself).
+  auto slot = [&](index_t j) -> index_t {
+    return halo_ ? static_cast<index_t>(halo_->local(j)) : j;
+  };
+  const std::size_t chunks = (rows_ + C - 1) / C;
+  diagonal_.assign(rows_, 0.0);
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t r = 0; r < rows_; ++r) {
+    const std::size_t i = first_row_ + r;
     if (!free_[i]) continue;
     double d = shift.empty() ? 0.0 : shift[i];
     for (std::int64_t k = graph_.offset[i]; k < graph_.offset[i + 1]; ++k) d += conductance_[graph_.bond[k]];
-    diagonal_[i] = d;
+    diagonal_[r] = d;
   }
   // Chunk widths (its longest row), then their running sum.
   chunk_start_.assign(chunks + 1, 0);
   for (std::size_t c = 0; c < chunks; ++c) {
     std::int64_t width = 0;
-    for (std::size_t i = c * C; i < std::min(n, c * C + C); ++i)
-      width = std::max(width, graph_.offset[i + 1] - graph_.offset[i]);
+    for (std::size_t r = c * C; r < std::min(rows_, c * C + C); ++r)
+      width = std::max(width, graph_.offset[first_row_ + r + 1] - graph_.offset[first_row_ + r]);
     chunk_start_[c + 1] = chunk_start_[c] + width * static_cast<std::int64_t>(C);
   }
   column_.resize(static_cast<std::size_t>(chunk_start_[chunks]));
   value_.resize(column_.size());
+  std::vector<char> touches_ghost(chunks, 0);
 #pragma omp parallel for schedule(static)
   for (std::size_t c = 0; c < chunks; ++c) {
     const std::int64_t width = (chunk_start_[c + 1] - chunk_start_[c]) / static_cast<std::int64_t>(C);
     for (std::size_t r = 0; r < C; ++r) {
-      const std::size_t i = c * C + r;
+      const std::size_t local_row = c * C + r, i = first_row_ + local_row;
       for (std::int64_t s = 0; s < width; ++s) {
         const std::size_t e = static_cast<std::size_t>(chunk_start_[c] + s * static_cast<std::int64_t>(C)) + r;
-        const std::int64_t k = i < n ? graph_.offset[i] + s : 0;
-        if (i < n && k < graph_.offset[i + 1]) {
+        const std::int64_t k = local_row < rows_ ? graph_.offset[i] + s : 0;
+        if (local_row < rows_ && k < graph_.offset[i + 1]) {
           const index_t j = graph_.neighbor[k];
-          column_[e] = j;
+          column_[e] = slot(j);
           value_[e] = free_[i] && free_[j] ? conductance_[graph_.bond[k]] : 0.0;
+          if (static_cast<std::size_t>(column_[e]) >= rows_) touches_ghost[c] = 1;
         } else {
-          column_[e] = static_cast<index_t>(i < n ? i : c * C);
+          column_[e] = static_cast<index_t>(local_row < rows_ ? local_row : c * C);
           value_[e] = 0.0;
         }
       }
     }
   }
+  if (halo_)
+    for (std::size_t c = 0; c < chunks; ++c) (touches_ghost[c] ? halo_chunks_ : inner_chunks_).push_back(static_cast<long>(c));
 }
 
-void NetworkLaplacian::apply(const std::vector<double>& x, std::vector<double>& y) const {
-  const std::size_t n = free_.size();
-  const long chunks = static_cast<long>(chunk_start_.size()) - 1;
-  y.resize(n);
+// y = K x over the chunks listed, or over all of them (chunks == nullptr).
+void NetworkLaplacian::apply_chunks(const double* in, double* out, const std::vector<long>* chunks) const {
+  const long count = chunks ? static_cast<long>(chunks->size()) : static_cast<long>(chunk_start_.size()) - 1;
   // Raw pointers, so the compiler keeps them in registers inside the loop.
   const std::int64_t* start = chunk_start_.data();
   const index_t* column = column_.data();
   const double* value = value_.data();
   const double* diagonal = diagonal_.data();
-  const double* in = x.data();
-  double* out = y.data();
+  const long* list = chunks ? chunks->data() : nullptr;
+  const std::size_t n = rows_;
 #pragma omp parallel for schedule(static)
-  for (long c = 0; c < chunks; ++c) {
+  for (long k = 0; k < count; ++k) {
+    const long c = list ? list[k] : k;
     // Rows of elements that are not free have a zero diagonal and zero
     // couplings, so y is zero there whatever x holds.
     const std::size_t row0 = static_cast<std::size_t>(c) * C, rows = std::min(C, n - row0);
@@ -72,7 +110,23 @@ void NetworkLaplacian::apply(const std::vector<double>& x, std::vector<double>& 
   }
 }
 
+void NetworkLaplacian::apply(const std::vector<double>& x, std::vector<double>& y) const {
+  y.resize(rows_);
+  if (!halo_) {
+    apply_chunks(x.data(), y.data(), nullptr);
+    return;
+  }
+  std::copy(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(rows_), extended_.begin());
+  halo_->begin_exchange(extended_);
+  apply_chunks(extended_.data(), y.data(), &inner_chunks_);
+  halo_->finish_exchange(extended_);
+  apply_chunks(extended_.data(), y.data(), &halo_chunks_);
+}
+
 Eigen::SparseMatrix<double> NetworkLaplacian::assemble(std::vector<std::int64_t>& compact) const {
+  if (halo_)
+    throw InputError("the assembled matrix (direct solvers, eigen-cg, amg-cg) is built on one rank only; with " +
+                     std::to_string(communicator_.size()) + " ranks use solver \"cg\"");
   const std::size_t n = free_.size();
   compact.assign(n, -1);
   std::int64_t rows = 0;

@@ -14,12 +14,22 @@
 // into a sparse matrix. Vectors keep the full element length; entries of
 // elements that are not free stay zero. Each row is summed by one thread in
 // CSR order: no atomics, and the same result for any thread count.
+//
+// On several ranks (a distributed communicator) each rank builds only the
+// rows it owns (parallel/partition.h), its columns numbered locally: owned
+// elements, then ghosts (parallel/halo.h). Vectors are then this rank's
+// slice, size() rows long; apply() exchanges the halo, computing the chunks
+// that touch no ghost while the messages travel. Every row is summed in the
+// same order as on one rank, so the product is the same bit for bit.
 #include <Eigen/SparseCore>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "core/bond_graph.h"
 #include "electric/linear_operator.h"
+#include "parallel/communicator.h"
+#include "parallel/halo.h"
 
 namespace ohm {
 
@@ -27,27 +37,44 @@ class NetworkLaplacian final : public LinearOperator {
  public:
   // shift: added to the diagonal of the free rows (C / dt for an implicit
   // heat step), or empty.
+  // communicator: the ranks sharing the rows (one rank by default).
   NetworkLaplacian(const BondGraph& g, const std::vector<double>& conductance, std::vector<char> free,
-                   const std::vector<double>& shift = {});
-  std::size_t size() const override { return free_.size(); }
+                   const std::vector<double>& shift = {}, const Communicator& communicator = Communicator::self());
+  std::size_t size() const override { return rows_; }
   void apply(const std::vector<double>& x, std::vector<double>& y) const override;
 
+  // Free mask of all elements (global numbering).
   const std::vector<char>& free() const { return free_; }
-  // Row sums of all conductances at each free element, plus the shift (K's diagonal).
+  // Local row r is element first_row() + r.
+  std::size_t first_row() const { return first_row_; }
+  // Row sums of all conductances at each free element of this rank's rows,
+  // plus the shift (K's diagonal).
   const std::vector<double>& diagonal() const { return diagonal_; }
+  bool distributed() const { return halo_ != nullptr; }
+  const Communicator& communicator() const { return communicator_; }
+  const Partition& partition() const { return partition_; }
+  const Halo* halo() const { return halo_.get(); }
   // K's free-free block as a sparse matrix, rows and columns numbered by
   // `compact` (compact[i] = row of free element i, -1 otherwise): for the
-  // direct solvers and Eigen's CG.
+  // direct solvers and Eigen's CG. One rank only.
   Eigen::SparseMatrix<double> assemble(std::vector<std::int64_t>& compact) const;
 
  private:
+  void apply_chunks(const double* in, double* out, const std::vector<long>* chunks) const;
+
   const BondGraph& graph_;
   const std::vector<double>& conductance_;
   std::vector<char> free_;
+  const Communicator& communicator_;
+  Partition partition_;
+  std::size_t first_row_ = 0, rows_ = 0;
+  std::unique_ptr<Halo> halo_;
+  std::vector<long> inner_chunks_, halo_chunks_;  // distributed: chunks without / with ghost columns
+  mutable std::vector<double> extended_;           // distributed: owned values, then ghosts
   std::vector<double> diagonal_;
   // SELL-C layout. Chunk c holds rows [C c, C c + C); its entries start at
   // chunk_start_[c], entry (slot s, row r) at chunk_start_[c] + C s + r.
-  // column_ is the neighbour, value_ the bond conductance, zero where the
+  // column_ is the neighbour (its local slot), value_ the bond conductance, zero where the
   // neighbour is not free; padding points at the row itself with value 0.
   static constexpr std::size_t C = 8;
   std::vector<std::int64_t> chunk_start_;

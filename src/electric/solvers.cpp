@@ -7,18 +7,41 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "electric/amg_preconditioner.h"
 
 namespace ohm {
 
 namespace {
 using Clock = std::chrono::steady_clock;
 
+JacobiPreconditioner jacobi(const NetworkLaplacian& K) {
+  std::vector<double> inverse_diagonal(K.size(), 0.0);
+  for (std::size_t r = 0; r < K.size(); ++r)
+    if (K.free()[K.first_row() + r] && K.diagonal()[r] > 0) inverse_diagonal[r] = 1.0 / K.diagonal()[r];
+  return JacobiPreconditioner(std::move(inverse_diagonal));
+}
+
 SolveReport matrix_free_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                            const SolverSettings& s) {
-  std::vector<double> inverse_diagonal(K.size(), 0.0);
-  for (std::size_t i = 0; i < K.size(); ++i)
-    if (K.free()[i] && K.diagonal()[i] > 0) inverse_diagonal[i] = 1.0 / K.diagonal()[i];
-  return conjugate_gradient(K, rhs, x, inverse_diagonal, {s.tolerance, s.max_iterations});
+  if (!K.distributed()) return conjugate_gradient(K, rhs, x, jacobi(K), {s.tolerance, s.max_iterations});
+  // This rank's slice of rhs and x; then every rank's slice of x to all.
+  const auto first = static_cast<std::ptrdiff_t>(K.first_row()), count = static_cast<std::ptrdiff_t>(K.size());
+  const std::vector<double> rhs_here(rhs.begin() + first, rhs.begin() + first + count);
+  std::vector<double> x_here(x.begin() + first, x.begin() + first + count);
+  CgSettings cg{s.tolerance, s.max_iterations, &K.communicator(), &K.partition()};
+  const SolveReport report = conjugate_gradient(K, rhs_here, x_here, jacobi(K), cg);
+  K.communicator().allgather(x_here.data(), K.partition(), x.data());
+  return report;
+}
+
+SolveReport multigrid_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
+                         const SolverSettings& s) {
+  const AmgPreconditioner amg(K);
+  SolveReport report = conjugate_gradient(K, rhs, x, amg, {s.tolerance, s.max_iterations});
+  report.solver = "amg-cg";
+  report.setup_seconds = amg.setup_seconds();
+  report.seconds += amg.setup_seconds();
+  return report;
 }
 
 // Assemble, solve with an Eigen solver, scatter back, and measure the
@@ -89,7 +112,8 @@ struct SolverEntry {
   SolveFunction solve;
 };
 const SolverEntry registry[] = {
-    {"cg", matrix_free_cg}, {"cholesky", cholesky}, {"ldlt", ldlt}, {"lu", lu}, {"eigen-cg", eigen_cg},
+    {"cg", matrix_free_cg}, {"amg-cg", multigrid_cg}, {"cholesky", cholesky},
+    {"ldlt", ldlt},         {"lu", lu},               {"eigen-cg", eigen_cg},
 };
 }  // namespace
 
@@ -103,6 +127,10 @@ void check_solver_name(const std::string& name) {
 
 SolveReport solve_network(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                           const SolverSettings& settings) {
+  if (K.distributed() && settings.name != "cg")
+    throw InputError("solver '" + settings.name + "' runs on one rank only; with " +
+                     std::to_string(K.communicator().size()) + " ranks use solver \"cg\"");
+  x.resize(K.free().size(), 0.0);
   for (const auto& e : registry)
     if (settings.name == e.name) return e.solve(K, rhs, x, settings);
   check_solver_name(settings.name);  // throws, naming the known solvers

@@ -2,6 +2,9 @@
 // Solvers for K u = rhs on the free elements, chosen by name (one row each
 // in the registry of solvers.cpp):
 //   "cg"        matrix-free Jacobi-preconditioned CG on the bond graph (production)
+//   "amg-cg"    the same CG preconditioned by one algebraic-multigrid V-cycle
+//               (hypre BoomerAMG on the assembled K): far fewer iterations,
+//               a setup to pay; pays off on one thread from ~10^5 elements
 //   "cholesky"  Eigen SimplicialLLT on the assembled K
 //   "ldlt"      Eigen SimplicialLDLT
 //   "lu"        Eigen SparseLU
@@ -20,10 +23,16 @@ struct SolverSettings {
   std::string name = "cg";
   double tolerance = 1e-10;  // relative residual, iterative solvers
   int max_iterations = 0;    // 0: solver default
+  // The ranks that share the solve (the operator is built over them); null:
+  // this process alone. Only "cg" runs on several ranks.
+  const Communicator* communicator = nullptr;
+  const Communicator& ranks() const { return communicator ? *communicator : Communicator::self(); }
 };
 
 // x: warm start on entry (iterative solvers), solution on exit; entries of
-// elements that are not free are left at zero. Throws InputError for an
+// elements that are not free are left at zero. rhs and x are whole vectors
+// (every element) on every rank; a distributed K solves on each rank's slice
+// and gathers the solution, so every rank ends with all of x. Throws InputError for an
 // unknown solver name (listing the known ones).
 SolveReport solve_network(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                           const SolverSettings& settings);

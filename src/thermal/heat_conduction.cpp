@@ -126,10 +126,10 @@ SolveReport solve_free(const Domain& d, const ThermalNetwork& net, const std::ve
 SolveReport HeatConduction::step_implicit(std::vector<double>& T, const std::vector<double>& Q, double dt,
                                           const SolverSettings& solver) const {
   const std::size_t n = d_.count();
-  if (!implicit_ || implicit_dt_ != dt) {
+  if (!implicit_ || implicit_dt_ != dt || &implicit_->communicator() != &solver.ranks()) {
     std::vector<double> shift(n);
     for (std::size_t i = 0; i < n; ++i) shift[i] = net_.capacity[i] / dt;
-    implicit_ = std::make_unique<NetworkLaplacian>(d_.bonds, net_.conductance, free_, shift);
+    implicit_ = std::make_unique<NetworkLaplacian>(d_.bonds, net_.conductance, free_, shift, solver.ranks());
     implicit_dt_ = dt;
   }
   std::vector<double> rhs(n);
@@ -162,7 +162,8 @@ SolveReport HeatConduction::steady(std::vector<double>& T, const std::vector<dou
     throw InputError("thermal steady state: " + std::to_string(heated) +
                      " heated element(s) lie in components with no fixed temperature, where an adiabatic steady "
                      "state does not exist (fix a temperature with sim:temperature{...}, or run in time)");
-  return solve_free(d_, net_, free, imposed, NetworkLaplacian(d_.bonds, net_.conductance, free), Q, T, solver);
+  return solve_free(d_, net_, free, imposed, NetworkLaplacian(d_.bonds, net_.conductance, free, {}, solver.ranks()), Q,
+                    T, solver);
 }
 
 double HeatConduction::stored_heat(const std::vector<double>& T) const {

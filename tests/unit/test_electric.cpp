@@ -195,6 +195,35 @@ TEST_CASE("random packing: CG agrees with the direct solvers and is independent 
   }
 }
 
+TEST_CASE("multigrid-preconditioned CG: the direct solution, in a number of iterations that does not grow with the element count") {
+  // On the packing: the same potentials as lu, to the tolerance.
+  const Domain d = test::packed_cylinder(603);
+  const ElectricalNetwork net = build_network(d, terreros);
+  const auto bc = between_faces(d, Face::zmin, Face::zmax);
+  const auto lu = solve_electric(d, net, bc, with_solver("lu"));
+  const auto amg = solve_electric(d, net, bc, with_solver("amg-cg"));
+  CHECK(amg.report.solver == "amg-cg");
+  CHECK(amg.report.residual <= 1e-12);
+  CHECK(amg.report.setup_seconds > 0);
+  CHECK_THAT(amg.resistance, WithinRel(lu.resistance, 1e-9));
+  for (std::size_t i = 0; i < d.count(); ++i)
+    if (std::isfinite(lu.potential[i])) CHECK(std::abs(amg.potential[i] - lu.potential[i]) < 1e-9);
+  // Cubic bars 8 x 8 x 32 and 16 x 16 x 64 (h halved): Jacobi-CG needs about
+  // twice the iterations (it scales as h^-1), multigrid about as many.
+  auto iterations = [](int k, const char* solver) {
+    const Domain bar = block(k, k, 4 * k);
+    const auto r = solve_electric(bar, build_network(bar, terreros), between_faces(bar, Face::zmin, Face::zmax),
+                                  with_solver(solver, 1e-10));
+    return r.report.iterations;
+  };
+  const int jacobi_coarse = iterations(8, "cg"), jacobi_fine = iterations(16, "cg");
+  const int amg_coarse = iterations(8, "amg-cg"), amg_fine = iterations(16, "amg-cg");
+  INFO("Jacobi " << jacobi_coarse << " -> " << jacobi_fine << ", multigrid " << amg_coarse << " -> " << amg_fine);
+  CHECK(jacobi_fine > 1.6 * jacobi_coarse);
+  CHECK(amg_fine <= 1.3 * amg_coarse + 1);
+  CHECK(4 * amg_fine < jacobi_fine);
+}
+
 TEST_CASE("floating components are detected, dropped by default or refused") {
   // Two blocks side by side with a gap: only the first touches the electrodes.
   LatticeParameters p;

@@ -1,0 +1,78 @@
+#include "parallel/communicator.h"
+
+#include <string>
+
+#include "core/error.h"
+
+namespace ohm {
+
+const Communicator& Communicator::self() {
+  static const Communicator one(MPI_COMM_SELF, 0, 1);
+  return one;
+}
+
+const Communicator& Communicator::world() {
+  int initialized = 0;
+  MPI_Initialized(&initialized);
+  if (!initialized) return self();
+  static const Communicator all = [] {
+    int rank = 0, size = 1;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+    return Communicator(MPI_COMM_WORLD, rank, size);
+  }();
+  return all;
+}
+
+void Communicator::ordered_sums(const double* partials, const Partition& p, int k, double* totals) const {
+  auto blocks_of = [&](int r) { return static_cast<int>((p.count(r) + p.block - 1) / p.block); };
+  if (!distributed()) {
+    const int blocks = blocks_of(0);
+    for (int s = 0; s < k; ++s) {
+      double t = 0.0;
+      for (int c = 0; c < blocks; ++c) t += partials[s * blocks + c];
+      totals[s] = t;
+    }
+    return;
+  }
+  std::vector<int> counts(size_), offsets(size_ + 1, 0);
+  for (int r = 0; r < size_; ++r) {
+    counts[r] = blocks_of(r) * k;
+    offsets[r + 1] = offsets[r] + counts[r];
+  }
+  std::vector<double> all(static_cast<std::size_t>(offsets[size_]));
+  MPI_Allgatherv(partials, counts[rank_], MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, comm_);
+  for (int s = 0; s < k; ++s) {
+    double t = 0.0;
+    for (int r = 0; r < size_; ++r) {
+      const int blocks = counts[r] / k;
+      for (int c = 0; c < blocks; ++c) t += all[offsets[r] + s * blocks + c];
+    }
+    totals[s] = t;
+  }
+}
+
+void Communicator::allgather(const double* local, const Partition& p, double* full) const {
+  if (!distributed()) {
+    if (full != local) std::copy(local, local + p.count(0), full);
+    return;
+  }
+  std::vector<int> counts(size_), offsets(size_);
+  for (int r = 0; r < size_; ++r) {
+    counts[r] = static_cast<int>(p.count(r));
+    offsets[r] = static_cast<int>(p.begin(r));
+  }
+  MPI_Allgatherv(local, counts[rank_], MPI_DOUBLE, full, counts.data(), offsets.data(), MPI_DOUBLE, comm_);
+}
+
+void Communicator::check_same(std::uint64_t value, const char* what) const {
+  if (!distributed()) return;
+  std::uint64_t low = value, high = value;
+  MPI_Allreduce(MPI_IN_PLACE, &low, 1, MPI_UINT64_T, MPI_MIN, comm_);
+  MPI_Allreduce(MPI_IN_PLACE, &high, 1, MPI_UINT64_T, MPI_MAX, comm_);
+  if (low != high)
+    throw InputError(std::string("the ranks disagree on ") + what + " (rank " + std::to_string(rank_) + " of " +
+                     std::to_string(size_) + "): every rank must run the same script with the same arguments");
+}
+
+}  // namespace ohm

@@ -1,0 +1,55 @@
+#pragma once
+// The ranks a distributed solve runs on (Open MPI; DESIGN 3), and the few
+// collective operations the solvers need. Communicator::self() is one rank
+// and makes no MPI call, so serial code paths never touch MPI.
+//
+// Reductions are reproducible: ranks own whole blocks of the element range
+// (parallel/partition.h); each rank sums its blocks, every block's partial is
+// gathered to every rank and the partials are added in block order. The
+// result is the one-rank sum bit for bit, whatever the rank count, at the
+// price of gathering ~1024 doubles per reduction instead of one
+// (MPI_Allreduce would be O(1) but its rounding depends on the rank count).
+#include <mpi.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "parallel/partition.h"
+
+namespace ohm {
+
+class Communicator {
+ public:
+  static const Communicator& self();
+  // MPI_COMM_WORLD; one rank (self) when MPI has not been initialised.
+  static const Communicator& world();
+
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  bool distributed() const { return size_ > 1; }
+  MPI_Comm handle() const { return comm_; }
+
+  // The partition of n elements over these ranks.
+  Partition partition(std::size_t n) const { return make_partition(n, size_); }
+
+  // Reproducible sums of k series at once over a range partitioned by p.
+  // partials holds this rank's block partials, series after series (k x its
+  // block count); the result is, for each series, the sum of every rank's
+  // partials in block order.
+  void ordered_sums(const double* partials, const Partition& p, int k, double* totals) const;
+
+  // Every rank's owned range [p.begin(r), p.end(r)) of `local` into `full`
+  // (full length n): afterwards all ranks hold the whole vector.
+  void allgather(const double* local, const Partition& p, double* full) const;
+
+  // Throws InputError naming `what` unless every rank passed the same value.
+  void check_same(std::uint64_t value, const char* what) const;
+
+ private:
+  Communicator(MPI_Comm comm, int rank, int size) : comm_(comm), rank_(rank), size_(size) {}
+  MPI_Comm comm_;
+  int rank_, size_;
+};
+
+}  // namespace ohm

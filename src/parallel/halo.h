@@ -1,0 +1,56 @@
+#pragma once
+// Ghost copies of the elements a rank's bonds reach (DESIGN 3). A rank's
+// local vectors hold its own elements first, [0, owned), then one ghost per
+// element of another rank that one of its elements is bonded to, sorted by
+// global index (so grouped by owner). The bond graph is symmetric, so the
+// elements rank q needs from this rank are exactly this rank's elements with
+// a neighbour on q: both sides derive their lists from the graph alone, with
+// no setup messages.
+//
+// begin_exchange posts the sends of owned values and the receives into the
+// ghost slots; work that needs no ghost can run before finish_exchange.
+#include <mpi.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "core/bond_graph.h"
+#include "parallel/communicator.h"
+#include "parallel/partition.h"
+
+namespace ohm {
+
+class Halo {
+ public:
+  Halo(const BondGraph& g, const Partition& p, const Communicator& comm);
+  Halo(const Halo&) = delete;
+  Halo& operator=(const Halo&) = delete;
+
+  std::size_t owned() const { return owned_; }
+  std::size_t ghosts() const { return ghost_.size(); }
+  std::size_t first_owned() const { return first_; }
+  // Local slot of global element j: owned or ghost; -1 if this rank holds neither.
+  std::int64_t local(index_t j) const;
+
+  void begin_exchange(std::vector<double>& x) const;  // x has owned() + ghosts() entries
+  void finish_exchange(std::vector<double>& x) const;
+  // Values this rank sends and receives in one exchange, and its partners.
+  std::size_t values_sent() const;
+  std::size_t values_received() const { return ghost_.size(); }
+  int partners() const { return static_cast<int>(peer_.size()); }
+
+ private:
+  const Communicator& comm_;
+  std::size_t first_ = 0, owned_ = 0;
+  std::vector<index_t> ghost_;  // global indices, sorted
+  struct Peer {
+    int rank;
+    std::size_t ghost_begin, ghost_end;  // its elements among our ghosts
+    std::vector<std::int64_t> send;      // our local slots it needs, ascending
+  };
+  std::vector<Peer> peer_;
+  mutable std::vector<std::vector<double>> send_buffer_;
+  mutable std::vector<MPI_Request> requests_;
+};
+
+}  // namespace ohm

@@ -1,0 +1,183 @@
+// Distributed runs give the one-rank answer (issue 7, point 4). Run under
+// mpirun with any rank count: every rank builds the same domains, solves
+// once on all ranks together (Communicator::world) and once alone
+// (Communicator::self), and compares. Checked on each domain:
+//   - potentials, bond currents, electrode currents and R: the same bits
+//     (the design promises bit-for-bit equality: whole reduction blocks per
+//     rank, rows summed in the same order), and within 1e-10 relative, the
+//     requirement;
+//   - implicit heat steps and the steady state: the same bits;
+//   - inconsistent inputs (one rank's conductances differ) are refused on
+//     every rank with a message, not left to hang.
+// Exit 0 when every rank passed; rank 0 prints the summary.
+#include <mpi.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <string>
+
+#include "core/error.h"
+#include "electric/electric_solve.h"
+#include "geometry/csg.h"
+#include "geometry/cylinder.h"
+#include "geometry/torus.h"
+#include "packing/compaction.h"
+#include "packing/lattice.h"
+#include "parallel/communicator.h"
+#include "thermal/heat_conduction.h"
+
+using namespace ohm;
+
+namespace {
+int failures = 0;
+int rank = 0;
+
+void check(bool ok, const std::string& what) {
+  if (!ok) {
+    ++failures;
+    std::fprintf(stderr, "rank %d: FAILED: %s\n", rank, what.c_str());
+  }
+}
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+// Largest |a - b| over finite entries, relative to the largest |b|.
+double relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double diff = 0, scale = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!std::isfinite(b[i])) {
+      if (std::isfinite(a[i])) return INFINITY;
+      continue;
+    }
+    diff = std::max(diff, std::abs(a[i] - b[i]));
+    scale = std::max(scale, std::abs(b[i]));
+  }
+  return scale > 0 ? diff / scale : diff;
+}
+
+void compare(const std::vector<double>& distributed, const std::vector<double>& alone, const std::string& what) {
+  check(relative_difference(distributed, alone) <= 1e-10, what + ": within 1e-10 of the one-rank result");
+  check(same_bits(distributed, alone), what + ": the same bits as the one-rank result");
+}
+
+// The notched cylinder of DESIGN 2.2 filled with an FCC lattice (degrees
+// up to 12, an irregular boundary), its half x > 0 ten times more resistive.
+Domain notched_lattice() {
+  LatticeParameters p;
+  auto cylinder = std::make_shared<Cylinder>(Vec3::Zero(), 2, 1e-3, 5e-3);
+  auto torus = std::make_shared<Torus>(Vec3(0, 0, 2.5e-3), 2, 1e-3, 0.5e-3);
+  p.shape = std::make_shared<Difference>(cylinder, torus);
+  p.spacing = 1.3e-4;
+  p.arrangement = Arrangement::fcc;
+  p.material.resistivity = 0.73e-6;
+  p.material.density = 7900;
+  p.material.specific_heat = 500;
+  p.material.conductivity = 15;
+  Domain d = make_lattice(p);
+  Material harder = d.materials[0];
+  harder.name = "harder";
+  harder.resistivity *= 10;
+  harder.conductivity /= 10;
+  d.materials.push_back(harder);
+  for (std::size_t i = 0; i < d.count(); ++i) d.material[i] = d.x[i] > 0 ? 1 : 0;
+  return d;
+}
+
+Domain small_packing() {
+  PackParameters p;
+  p.shape = std::make_shared<Cylinder>(Vec3::Zero(), 2, 1e-3, 5e-3);
+  p.count = 1000;
+  p.seed = 3;
+  p.material.resistivity = 0.73e-6;
+  p.material.density = 7900;
+  p.material.specific_heat = 500;
+  p.material.conductivity = 15;
+  p.progress = false;
+  return pack(p).domain;
+}
+
+void check_domain(const Domain& d, const std::string& name) {
+  const Communicator& all = Communicator::world();
+  const TableSurfaces surfaces(terreros_table());
+  const ElectricalNetwork net = build_network(d, surfaces);
+  ElectricalConditions bc;
+  bc.potentials.push_back({"top", face_elements(d, Face::zmin, 3.0).elements, 1.0});
+  bc.potentials.push_back({"bottom", face_elements(d, Face::zmax, 3.0).elements, 0.0});
+  ElectricSettings alone, together;
+  alone.solver.tolerance = together.solver.tolerance = 1e-10;
+  together.solver.communicator = &all;
+  const ElectricSolution a = solve_electric(d, net, bc, alone);
+  const ElectricSolution t = solve_electric(d, net, bc, together);
+  compare(t.potential, a.potential, name + ": potentials");
+  compare(t.current, a.current, name + ": bond currents");
+  compare(t.electrode_current, a.electrode_current, name + ": electrode currents");
+  compare({t.resistance}, {a.resistance}, name + ": resistance");
+  check(t.report.iterations == a.report.iterations, name + ": the same CG iterations");
+
+  // Heat: Joule sources, one face held, an implicit step and the steady state.
+  ThermalConditions tc;
+  tc.fixed.push_back({"cold", face_elements(d, Face::zmax, 3.0).elements, 293.15});
+  const HeatConduction heat(d, build_thermal_network(d, surfaces), tc);
+  std::vector<double> Q(d.count());
+  // Sources on the connected elements only (a rattler has no steady state).
+  for (std::size_t i = 0; i < d.count(); ++i)
+    Q[i] = std::isfinite(a.potential[i]) ? 1e-3 * (1.0 + std::sin(1e3 * d.z[i])) : 0.0;
+  SolverSettings self_solver, all_solver;
+  self_solver.tolerance = all_solver.tolerance = 1e-12;
+  all_solver.communicator = &all;
+  std::vector<double> T_alone(d.count(), 293.15), T_together(d.count(), 293.15);
+  const double dt = 50 * heat.explicit_step_limit();
+  for (int step = 0; step < 3; ++step) {
+    heat.step_implicit(T_alone, heat.sources(Q), dt, self_solver);
+    heat.step_implicit(T_together, heat.sources(Q), dt, all_solver);
+  }
+  compare(T_together, T_alone, name + ": three implicit heat steps");
+  heat.steady(T_alone, heat.sources(Q), self_solver);
+  heat.steady(T_together, heat.sources(Q), all_solver);
+  compare(T_together, T_alone, name + ": steady temperatures");
+
+  // One rank holding other conductances: refused on every rank.
+  if (all.distributed()) {
+    ElectricalNetwork other = net;
+    if (all.rank() == all.size() - 1) other.conductance[0] *= 1.0 + 1e-12;
+    std::string message;
+    try {
+      solve_electric(d, other, bc, together);
+    } catch (const InputError& e) {
+      message = e.what();
+    }
+    check(message.find("the ranks disagree on the network") != std::string::npos,
+          name + ": a rank with other conductances is refused (got \"" + message + "\")");
+  }
+  if (all.rank() == 0)
+    std::printf("%s: %zu elements, %d ranks: R = %.12e ohm, %d CG iterations\n", name.c_str(), d.count(), all.size(),
+                t.resistance, t.report.iterations);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  try {
+    check_domain(notched_lattice(), "notched FCC lattice, two materials");
+    check_domain(small_packing(), "packed cylinder");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "rank %d: error: %s\n", rank, e.what());
+    MPI_Abort(MPI_COMM_WORLD, 1);
+  }
+  int total = 0;
+  MPI_Allreduce(&failures, &total, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+  if (rank == 0) {
+    if (total == 0) std::printf("mpi ranks=%d: all checks passed\n", size);
+    else std::printf("mpi ranks=%d: %d check(s) failed\n", size, total);
+  }
+  MPI_Finalize();
+  return total == 0 ? 0 : 1;
+}
