@@ -14,6 +14,7 @@ packages=(
   libhypre-dev                       # algebraic multigrid preconditioner (solver "amg-cg")
   liblua5.4-dev                      # case scripts
   libhdf5-dev                        # state files (C API)
+  hdf5-tools                         # h5diff: the tests compare files written on 1 and k ranks
   catch2                             # unit tests (Debian ships 2.13)
   ngspice                            # independent check of small networks
   gnuplot-nox                        # benchmark plots (benchmarks/*.gp)

@@ -64,3 +64,31 @@ foreach(ranks 1 2 3)
   set_tests_properties(mpi_ranks_${ranks} PROPERTIES ENVIRONMENT "${OHMDEM_MPI_ENV}" PROCESSORS 2
     PASS_REGULAR_EXPRESSION "mpi ranks=${ranks}: all checks passed" TIMEOUT 300)
 endforeach()
+
+# The whole program under mpirun: a scene solved, heated (explicit series,
+# implicit steps, steady state) and saved on 2 and 3 ranks writes the same
+# HDF5 files as on one rank (h5diff from Debian's hdf5-tools).
+find_program(H5DIFF h5diff REQUIRED)
+foreach(ranks 2 3)
+  add_test(NAME mpi_files_${ranks}
+    COMMAND ${CMAKE_COMMAND} -DOHMDEM=$<TARGET_FILE:ohmdem> -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DH5DIFF=${H5DIFF}
+            -DSCRIPT=${S}/mpi_scene.lua -DRANKS=${ranks} -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/mpi/compare_ranks.cmake)
+  set_tests_properties(mpi_files_${ranks} PROPERTIES ENVIRONMENT "${OHMDEM_MPI_ENV}" PROCESSORS 2
+    PASS_REGULAR_EXPRESSION "files of 1 and ${ranks} ranks: identical" TIMEOUT 300)
+endforeach()
+
+# Faults: one rank failing ends the job with its message; ranks with
+# different inputs are refused with a message (never a hang: TIMEOUT).
+function(ohmdem_mpi_script_test name ranks script expect_exit pattern)
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DOHMDEM=$<TARGET_FILE:ohmdem> -DSCRIPT=${script}
+            "-DLAUNCHER=${MPIEXEC_EXECUTABLE},-np,${ranks},--oversubscribe"
+            -DEXPECT_EXIT=${expect_exit} -DPATTERN=${pattern} -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}
+            -DARGS=${ARGN} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_script.cmake)
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${OHMDEM_MPI_ENV}" PROCESSORS 2 TIMEOUT 120)
+endfunction()
+ohmdem_mpi_script_test(mpi_one_rank_fails 3 ${S}/mpi_faults.lua fail "mpi_faults.lua:[0-9]+: rank 2 gives up here" "fault=one_rank")
+ohmdem_mpi_script_test(mpi_inconsistent_inputs 2 ${S}/mpi_faults.lua fail "the ranks disagree on the network" "fault=inputs")
+ohmdem_mpi_script_test(mpi_two_ranks_run 2 ${S}/mpi_faults.lua pass "mpi_faults: no fault raised" "fault=none")
+ohmdem_mpi_script_test(mpi_direct_solver_refused 2 ${S}/mpi_faults.lua fail "mpi_faults.lua:[0-9]+: ohm.scene: electric: solver 'lu' runs on one rank only" "fault=direct")

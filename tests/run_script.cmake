@@ -1,7 +1,9 @@
 # Runs ohmdem on SCRIPT (with ARGS, comma-separated key=value pairs) and checks
 # that the exit code is zero (EXPECT_EXIT=pass) or non-zero (fail) and that
-# stdout+stderr match the regular expression PATTERN.
-set(command ${OHMDEM})
+# stdout+stderr match the regular expression PATTERN. LAUNCHER (comma-
+# separated, e.g. mpirun,-np,2) goes before ohmdem.
+string(REPLACE "," ";" LAUNCHER "${LAUNCHER}")
+set(command ${LAUNCHER} ${OHMDEM})
 if(NOT "${SCRIPT}" STREQUAL "")
   list(APPEND command ${SCRIPT})
 endif()

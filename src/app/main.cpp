@@ -62,6 +62,16 @@ int main(int argc, char** argv) {
     }
   }
   if (args.script.empty()) args.script = default_case();
+  if (mpi.size() > 1) {
+    if (args.spice_check) {
+      if (mpi.rank() == 0) std::fprintf(stderr, "ohmdem: --spice-check runs on one rank: run it without mpirun\n");
+      return 2;
+    }
+    // Every rank runs the whole script; rank 0 speaks for all (errors are
+    // still printed by the rank that meets them).
+    if (mpi.rank() > 0 && !std::freopen("/dev/null", "w", stdout))
+      std::fprintf(stderr, "ohmdem: rank %d cannot silence its output\n", mpi.rank());
+  }
   const int code = ohm::run_script(args);
   if (code != 0 && mpi.size() > 1) ohm::MpiSession::abort_job(code);
   return code;

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "io/atomic_file.h"
+#include "parallel/communicator.h"
 #include "io/hdf5_file.h"
 #include "io/xdmf.h"
 #include "scene/scene.h"
@@ -110,11 +111,22 @@ void save_state(const Domain& d, const std::string& path, double time, Extra&& e
 }
 }  // namespace
 
+namespace {
+void write_scene(const Scene& s, const std::string& path);
+}  // namespace
+
+// Every rank holds the whole state, so rank 0 writes it for all: the file is
+// the same whatever the rank count.
 void save_domain(const Domain& d, const std::string& path) {
-  save_state(d, path, 0.0, [](h5::File&, XdmfGrid&) {});
+  Communicator::world().on_first_rank([&] { save_state(d, path, 0.0, [](h5::File&, XdmfGrid&) {}); });
 }
 
 void save_scene(const Scene& s, const std::string& path) {
+  Communicator::world().on_first_rank([&] { write_scene(s, path); });
+}
+
+namespace {
+void write_scene(const Scene& s, const std::string& path) {
   save_state(*s.domain, path, s.time, [&](h5::File& f, XdmfGrid& grid) {
     const std::size_t n = s.domain->count(), m = s.domain->bond_count();
     // Each field is written once and listed once in the XDMF grid.
@@ -149,6 +161,7 @@ void save_scene(const Scene& s, const std::string& path) {
     f.attribute("/", "resistance", r.resistance);
   });
 }
+}  // namespace
 
 struct TimeSeriesWriter::Impl {
   AtomicOutput h5_out, xdmf_out;
@@ -159,17 +172,26 @@ struct TimeSeriesWriter::Impl {
   Impl(const std::string& p) : h5_out(p), xdmf_out(xdmf_path_for(p)), path(p), file(h5::File::create(h5_out.temporary())) {}
 };
 
-TimeSeriesWriter::TimeSeriesWriter(const Scene& s, const std::string& path) : impl_(std::make_unique<Impl>(path)) {
-  impl_->base = domain_grid(*s.domain);
-  write_domain(impl_->file, *s.domain, s.time);
-  impl_->file.create_group("/steps");
+// Rank 0 writes the series for all ranks; the others keep no file (impl_ null).
+TimeSeriesWriter::TimeSeriesWriter(const Scene& s, const std::string& path) {
+  Communicator::world().on_first_rank([&] {
+    impl_ = std::make_unique<Impl>(path);
+    impl_->base = domain_grid(*s.domain);
+    write_domain(impl_->file, *s.domain, s.time);
+    impl_->file.create_group("/steps");
+  });
 }
 
 TimeSeriesWriter::~TimeSeriesWriter() = default;
 
-std::size_t TimeSeriesWriter::steps() const { return impl_->grids.size(); }
+std::size_t TimeSeriesWriter::steps() const { return steps_; }
 
 void TimeSeriesWriter::write_step(const Scene& s) {
+  ++steps_;
+  Communicator::world().on_first_rank([&] { write_step_here(s); });
+}
+
+void TimeSeriesWriter::write_step_here(const Scene& s) {
   h5::File& f = impl_->file;
   const std::string group = "/steps/" + std::to_string(impl_->grids.size());
   f.create_group(group);
@@ -190,6 +212,10 @@ void TimeSeriesWriter::write_step(const Scene& s) {
 }
 
 void TimeSeriesWriter::finish() {
+  Communicator::world().on_first_rank([&] { finish_here(); });
+}
+
+void TimeSeriesWriter::finish_here() {
   impl_->file.attribute("/", "steps", static_cast<double>(impl_->grids.size()));
   impl_->file.close();
   {

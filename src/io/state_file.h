@@ -42,7 +42,9 @@ Domain load_domain(const std::string& path);
 // /steps/<k>/potential and /steps/<k>/current when modelled. The XDMF file
 // beside it is a temporal collection over the steps, which ParaView plays.
 // Both files appear when finish() is called; until then (or if the run
-// fails) a file already at that path is untouched.
+// fails) a file already at that path is untouched. On several ranks, rank 0
+// writes (every rank holds the whole state) and a write that fails there
+// fails on every rank.
 class TimeSeriesWriter {
  public:
   TimeSeriesWriter(const Scene& s, const std::string& path);
@@ -54,8 +56,11 @@ class TimeSeriesWriter {
   void finish();
 
  private:
+  void write_step_here(const Scene& s);
+  void finish_here();
   struct Impl;
-  std::unique_ptr<Impl> impl_;
+  std::unique_ptr<Impl> impl_;  // rank 0 only
+  std::size_t steps_ = 0;
 };
 
 // "dir/name.h5" -> "dir/name.xmf"

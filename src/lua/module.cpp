@@ -1,4 +1,5 @@
 #include "lua/api.h"
+#include "parallel/communicator.h"
 
 namespace ohm::lua {
 
@@ -34,6 +35,12 @@ void open_ohm(lua_State* L) {
   luaL_newlib(L, ohm_functions);
   lua_pushstring(L, OHMDEM_VERSION);
   lua_setfield(L, -2, "version");
+  // ohm.rank (0 ..) and ohm.ranks: where this copy of the script runs under
+  // mpirun; every rank runs the whole script.
+  lua_pushinteger(L, Communicator::world().rank());
+  lua_setfield(L, -2, "rank");
+  lua_pushinteger(L, Communicator::world().size());
+  lua_setfield(L, -2, "ranks");
   lua_pushvalue(L, -1);
   lua_setglobal(L, "ohm");
   luaL_getsubtable(L, LUA_REGISTRYINDEX, LUA_LOADED_TABLE);

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "lua/api.h"
+#include "parallel/communicator.h"
 #include "scene/scene.h"
 #include "scene/time_loop.h"
 
@@ -39,6 +40,15 @@ std::shared_ptr<const SurfaceModel> read_surfaces(lua_State* L, TableReader& t) 
   return std::make_shared<TableSurfaces>(std::move(rows));
 }
 
+// Scenes solve on every rank of the job (mpirun); only "cg" runs distributed.
+const Communicator& on_all_ranks(const std::string& solver) {
+  const Communicator& world = Communicator::world();
+  if (world.distributed() && solver != "cg")
+    throw InputError("solver '" + solver + "' runs on one rank only; with " + std::to_string(world.size()) +
+                     " ranks use solver \"cg\"");
+  return world;
+}
+
 // electric = { solver =, tolerance =, max_iterations =, floating =, surfaces =, resolve_tolerance = }
 ElectricModel read_electric(lua_State* L, int index) {
   TableReader t(L, index, "ohm.scene: electric");
@@ -56,6 +66,7 @@ ElectricModel read_electric(lua_State* L, int index) {
   t.finish();
   try {
     check_solver_name(e.settings.solver.name);
+    e.settings.solver.communicator = &on_all_ranks(e.settings.solver.name);
   } catch (const InputError& error) {
     throw InputError(std::string("ohm.scene: electric: ") + error.what());
   }
@@ -77,6 +88,7 @@ ThermalModel read_thermal(lua_State* L, int index) {
   t.finish();
   try {
     check_solver_name(m.settings.solver.name);
+    m.settings.solver.communicator = &on_all_ranks(m.settings.solver.name);
   } catch (const InputError& error) {
     throw InputError(std::string("ohm.scene: thermal: ") + error.what());
   }

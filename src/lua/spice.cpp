@@ -5,6 +5,7 @@
 #include "io/spice_export.h"
 #include "io/spice_solve.h"
 #include "lua/api.h"
+#include "parallel/communicator.h"
 
 namespace ohm::lua {
 
@@ -130,7 +131,8 @@ int export_spice(lua_State* L) {
   const SceneNetlist n = scene_netlist(*s, set ? &region : nullptr);
   // The deck's .control block writes NAME.raw beside it when ngspice runs
   // in the netlist's folder (cd there; ngspice -b NAME.cir).
-  write_spice_file(n.netlist, path, SpiceDeck{std::filesystem::path(path).stem().string() + ".raw"});
+  Communicator::world().on_first_rank(
+      [&] { write_spice_file(n.netlist, path, SpiceDeck{std::filesystem::path(path).stem().string() + ".raw"}); });
   return 0;
 }
 
@@ -141,6 +143,8 @@ int spice_check(lua_State* L) {
   const auto netlist = to_netlist(L, 1);
   if (!scene && !netlist)
     throw InputError("ohm.spice_check: argument 1 must be a scene or a netlist (ohm.read_spice), got " + type_of(L, 1));
+  if (Communicator::world().distributed())
+    throw InputError("ohm.spice_check runs on one rank (ngspice checks small networks): run the script without mpirun");
   SpiceCheckOptions o;
   std::shared_ptr<const ElementSet> set;
   SpiceRegion region;

@@ -1,5 +1,6 @@
 #include "parallel/communicator.h"
 
+#include <exception>
 #include <string>
 
 #include "core/error.h"
@@ -54,7 +55,7 @@ void Communicator::ordered_sums(const double* partials, const Partition& p, int 
 
 void Communicator::allgather(const double* local, const Partition& p, double* full) const {
   if (!distributed()) {
-    if (full != local) std::copy(local, local + p.count(0), full);
+    if (full + p.begin(0) != local) std::copy(local, local + p.count(0), full + p.begin(0));
     return;
   }
   std::vector<int> counts(size_), offsets(size_);
@@ -62,7 +63,35 @@ void Communicator::allgather(const double* local, const Partition& p, double* fu
     counts[r] = static_cast<int>(p.count(r));
     offsets[r] = static_cast<int>(p.begin(r));
   }
-  MPI_Allgatherv(local, counts[rank_], MPI_DOUBLE, full, counts.data(), offsets.data(), MPI_DOUBLE, comm_);
+  // A slice already in place in `full` is sent from there (MPI_IN_PLACE).
+  const bool in_place = local == full + p.begin(rank_);
+  MPI_Allgatherv(in_place ? MPI_IN_PLACE : local, counts[rank_], MPI_DOUBLE, full, counts.data(), offsets.data(),
+                 MPI_DOUBLE, comm_);
+}
+
+void Communicator::on_first_rank(const std::function<void()>& work) const {
+  if (!distributed()) {
+    work();
+    return;
+  }
+  std::string message;
+  std::exception_ptr failure;
+  if (rank_ == 0) {
+    try {
+      work();
+    } catch (const std::exception& e) {
+      failure = std::current_exception();
+      message = e.what();
+      if (message.empty()) message = "rank 0 failed";
+    }
+  }
+  int length = static_cast<int>(message.size());
+  MPI_Bcast(&length, 1, MPI_INT, 0, comm_);
+  if (length == 0) return;
+  message.resize(static_cast<std::size_t>(length));
+  MPI_Bcast(message.data(), length, MPI_CHAR, 0, comm_);
+  if (failure) std::rethrow_exception(failure);
+  throw FileError(message + " (on rank 0, which writes for all ranks)");
 }
 
 void Communicator::check_same(std::uint64_t value, const char* what) const {

@@ -13,6 +13,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "parallel/partition.h"
@@ -40,8 +41,14 @@ class Communicator {
   void ordered_sums(const double* partials, const Partition& p, int k, double* totals) const;
 
   // Every rank's owned range [p.begin(r), p.end(r)) of `local` into `full`
-  // (full length n): afterwards all ranks hold the whole vector.
+  // (full length n): afterwards all ranks hold the whole vector. `local` may
+  // be this rank's slice of `full` itself.
   void allgather(const double* local, const Partition& p, double* full) const;
+
+  // Runs `work` on rank 0 only (writing a file: one writer), then tells
+  // every rank how it went: if it threw, every rank throws the same message
+  // (rank 0 its own exception), so no rank goes on as if the file existed.
+  void on_first_rank(const std::function<void()>& work) const;
 
   // Throws InputError naming `what` unless every rank passed the same value.
   void check_same(std::uint64_t value, const char* what) const;

@@ -110,7 +110,7 @@ RunReport run(Scene& s, const RunSettings& r) {
     }
     if (Q.empty()) update_sources();
     // 3. Heat conduction.
-    if (ts.stepping == Stepping::explicit_euler) heat.step_explicit(T, Q, out.dt);
+    if (ts.stepping == Stepping::explicit_euler) heat.step_explicit(T, Q, out.dt, ts.solver.ranks());
     else heat.step_implicit(T, Q, out.dt, ts.solver);
     s.thermal->heat_in += source_power * out.dt;
     s.time += out.dt;

@@ -76,13 +76,17 @@ double HeatConduction::explicit_step_limit() const {
   return limit;
 }
 
-void HeatConduction::step_explicit(std::vector<double>& T, const std::vector<double>& Q, double dt) const {
+void HeatConduction::step_explicit(std::vector<double>& T, const std::vector<double>& Q, double dt,
+                                   const Communicator& ranks) const {
   const BondGraph& g = d_.bonds;
   const std::size_t n = d_.count();
   std::vector<double>& next = next_;
   next.resize(n);
+  // Each rank updates the elements it owns, then all hold all of them.
+  const Partition part = ranks.partition(n);
+  const std::size_t first = part.begin(ranks.rank()), last = part.end(ranks.rank());
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = first; i < last; ++i) {
     if (!free_[i]) {
       next[i] = imposed_[i];
       continue;
@@ -92,6 +96,7 @@ void HeatConduction::step_explicit(std::vector<double>& T, const std::vector<dou
       flow += net_.conductance[g.bond[k]] * (T[g.neighbor[k]] - T[i]);
     next[i] = T[i] + dt * flow / net_.capacity[i];
   }
+  if (ranks.distributed()) ranks.allgather(next.data() + first, part, next.data());
   T.swap(next);
 }
 

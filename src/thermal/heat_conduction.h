@@ -65,7 +65,10 @@ class HeatConduction {
   std::vector<double> sources(const std::vector<double>& power) const;
 
   double explicit_step_limit() const;  // s; infinite if nothing conducts
-  void step_explicit(std::vector<double>& T, const std::vector<double>& Q, double dt) const;
+  // On several ranks each updates the elements it owns and the new
+  // temperatures are gathered to all (the same bits as one rank).
+  void step_explicit(std::vector<double>& T, const std::vector<double>& Q, double dt,
+                     const Communicator& ranks = Communicator::self()) const;
   SolveReport step_implicit(std::vector<double>& T, const std::vector<double>& Q, double dt,
                             const SolverSettings& solver) const;
   // Throws InputError if a component with a heat source has no fixed temperature.

@@ -1,0 +1,18 @@
+-- Faults in a distributed run (tests/CMakeLists.txt runs it under mpirun):
+--   fault=one_rank  the last rank raises an error while the others go on to
+--                   a solve that needs it: the job must end with its message
+--                   (MPI_Abort), not wait for it forever;
+--   fault=inputs    the ranks build different domains (the last rank another
+--                   spacing): refused before solving, on every rank;
+--   fault=direct    a direct solver, which runs on one rank only: refused.
+local fault = arg.fault
+local last = ohm.rank == ohm.ranks - 1
+local spacing = (fault == "inputs" and last) and 2.5e-4 or 2e-4
+local d = ohm.lattice{ shape = ohm.box{ min = {0, 0, 0}, max = {2e-3, 2e-3, 5e-3} }, spacing = spacing,
+  material = ohm.material{ resistivity = 0.73e-6 } }
+local sim = ohm.scene{ domain = d, electric = { solver = fault == "direct" and "lu" or "cg" } }
+sim:potential{ elements = d:face("zmin"), value = 1.0 }
+sim:potential{ elements = d:face("zmax"), value = 0.0 }
+if fault == "one_rank" and last then error("rank " .. ohm.rank .. " gives up here") end
+sim:solve()
+print("mpi_faults: no fault raised")
