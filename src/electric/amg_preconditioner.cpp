@@ -39,30 +39,38 @@ AmgPreconditioner::AmgPreconditioner(const NetworkLaplacian& K) : h_(std::make_u
   ensure_mpi();
   static const bool hypre_ready = HYPRE_Init() == 0;
   (void)hypre_ready;
-  // K is symmetric, so Eigen's column-major storage reads as rows.
-  const Eigen::SparseMatrix<double> A = K.assemble(compact_);
-  const std::int64_t m = A.rows();
-  if (m > std::numeric_limits<HYPRE_Int>::max())
-    throw InputError("amg preconditioner: " + std::to_string(m) + " rows exceed hypre's 32-bit index on one rank");
+  // This rank's rows of K (all of them on one rank), in the compact
+  // numbering of the free elements; hypre distributes by row ranges.
+  const NetworkLaplacian::CompactRows A = K.compact_rows();
+  if (A.total > std::numeric_limits<HYPRE_Int>::max())
+    throw InputError("amg preconditioner: " + std::to_string(A.total) +
+                     " unknowns exceed the 32-bit index of Debian's hypre");
+  compact_.assign(K.size(), -1);
+  for (std::size_t r = 0; r < K.size(); ++r) {
+    const std::int64_t c = A.compact[K.first_row() + r];
+    if (c >= 0) compact_[r] = c - A.first;
+  }
   Hypre& h = *h_;
-  h.rows.resize(static_cast<std::size_t>(m));
-  std::iota(h.rows.begin(), h.rows.end(), HYPRE_BigInt{0});
-  h.buffer.assign(static_cast<std::size_t>(m), 0.0);
-  std::vector<HYPRE_Int> row_sizes(static_cast<std::size_t>(m));
-  std::vector<HYPRE_BigInt> columns(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
-  for (std::int64_t i = 0; i < m; ++i) row_sizes[i] = A.outerIndexPtr()[i + 1] - A.outerIndexPtr()[i];
-  const HYPRE_BigInt last = static_cast<HYPRE_BigInt>(m) - 1;
-  check(HYPRE_IJMatrixCreate(MPI_COMM_SELF, 0, last, 0, last, &h.matrix), "matrix create");
+  const std::size_t m = A.offset.size() - 1;
+  h.rows.resize(m);
+  std::iota(h.rows.begin(), h.rows.end(), static_cast<HYPRE_BigInt>(A.first));
+  h.buffer.assign(m, 0.0);
+  std::vector<HYPRE_Int> row_sizes(m);
+  for (std::size_t i = 0; i < m; ++i) row_sizes[i] = static_cast<HYPRE_Int>(A.offset[i + 1] - A.offset[i]);
+  const std::vector<HYPRE_BigInt> columns(A.column.begin(), A.column.end());
+  const MPI_Comm comm = K.communicator().handle();
+  const HYPRE_BigInt first = static_cast<HYPRE_BigInt>(A.first), last = first + static_cast<HYPRE_BigInt>(m) - 1;
+  check(HYPRE_IJMatrixCreate(comm, first, last, first, last, &h.matrix), "matrix create");
   HYPRE_IJMatrixSetObjectType(h.matrix, HYPRE_PARCSR);
   HYPRE_IJMatrixSetRowSizes(h.matrix, row_sizes.data());
   HYPRE_IJMatrixInitialize(h.matrix);
   check(HYPRE_IJMatrixSetValues(h.matrix, static_cast<HYPRE_Int>(m), row_sizes.data(), h.rows.data(), columns.data(),
-                                A.valuePtr()),
+                                A.value.data()),
         "matrix set values");
   check(HYPRE_IJMatrixAssemble(h.matrix), "matrix assemble");
   HYPRE_IJMatrixGetObject(h.matrix, reinterpret_cast<void**>(&h.A));
   for (HYPRE_IJVector* v : {&h.rhs, &h.solution}) {
-    HYPRE_IJVectorCreate(MPI_COMM_SELF, 0, last, v);
+    HYPRE_IJVectorCreate(comm, first, last, v);
     HYPRE_IJVectorSetObjectType(*v, HYPRE_PARCSR);
     HYPRE_IJVectorInitialize(*v);
     HYPRE_IJVectorSetValues(*v, static_cast<HYPRE_Int>(m), h.rows.data(), h.buffer.data());

@@ -11,7 +11,10 @@
 // level of aggressive coarsening, strength threshold 0.25, hybrid symmetric
 // Gauss-Seidel smoothing (one sweep down, one up: a symmetric V-cycle, as
 // PCG requires). Debian's hypre is built without OpenMP, so the V-cycle
-// runs on one thread per rank and is the same for any thread count.
+// runs on one thread per rank and is the same for any thread count. On
+// several ranks hypre coarsens and smooths across them (each rank sets up
+// its own rows): the answer agrees with one rank's to the tolerance, not
+// bit for bit (the hierarchy and the Gauss-Seidel sweeps follow the ranks).
 #include <memory>
 #include <vector>
 
@@ -22,7 +25,9 @@ namespace ohm {
 
 class AmgPreconditioner final : public Preconditioner {
  public:
-  explicit AmgPreconditioner(const NetworkLaplacian& K);  // assembles K and sets the hierarchy up
+  // Assembles this rank's rows of K and sets the hierarchy up (collective
+  // over K's ranks). Vectors are K's: this rank's slice.
+  explicit AmgPreconditioner(const NetworkLaplacian& K);
   ~AmgPreconditioner() override;
   AmgPreconditioner(const AmgPreconditioner&) = delete;
   AmgPreconditioner& operator=(const AmgPreconditioner&) = delete;
@@ -33,7 +38,7 @@ class AmgPreconditioner final : public Preconditioner {
  private:
   struct Hypre;  // hypre's handles, kept out of this header
   std::unique_ptr<Hypre> h_;
-  std::vector<std::int64_t> compact_;  // row of each free element, -1 otherwise
+  std::vector<std::int64_t> compact_;  // hypre row (from this rank's first) of each local row, -1 if not free
   double setup_seconds_ = 0.0;
 };
 

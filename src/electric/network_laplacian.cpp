@@ -123,10 +123,36 @@ void NetworkLaplacian::apply(const std::vector<double>& x, std::vector<double>& 
   apply_chunks(extended_.data(), y.data(), &halo_chunks_);
 }
 
+NetworkLaplacian::CompactRows NetworkLaplacian::compact_rows() const {
+  CompactRows out;
+  const std::size_t n = free_.size();
+  out.compact.assign(n, -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!free_[i]) continue;
+    if (i < first_row_) ++out.first;
+    out.compact[i] = out.total++;
+  }
+  out.offset.push_back(0);
+  for (std::size_t r = 0; r < rows_; ++r) {
+    const std::size_t i = first_row_ + r;
+    if (!free_[i]) continue;
+    out.column.push_back(out.compact[i]);
+    out.value.push_back(diagonal_[r]);
+    for (std::int64_t k = graph_.offset[i]; k < graph_.offset[i + 1]; ++k) {
+      const index_t j = graph_.neighbor[k];
+      if (!free_[j]) continue;
+      out.column.push_back(out.compact[j]);
+      out.value.push_back(-conductance_[graph_.bond[k]]);
+    }
+    out.offset.push_back(static_cast<std::int64_t>(out.column.size()));
+  }
+  return out;
+}
+
 Eigen::SparseMatrix<double> NetworkLaplacian::assemble(std::vector<std::int64_t>& compact) const {
   if (halo_)
-    throw InputError("the assembled matrix (direct solvers, eigen-cg, amg-cg) is built on one rank only; with " +
-                     std::to_string(communicator_.size()) + " ranks use solver \"cg\"");
+    throw InputError("the assembled matrix (direct solvers, eigen-cg) is built on one rank only; with " +
+                     std::to_string(communicator_.size()) + " ranks use \"cg\" or \"amg-cg\"");
   const std::size_t n = free_.size();
   compact.assign(n, -1);
   std::int64_t rows = 0;

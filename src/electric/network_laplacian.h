@@ -59,6 +59,18 @@ class NetworkLaplacian final : public LinearOperator {
   // direct solvers and Eigen's CG. One rank only.
   Eigen::SparseMatrix<double> assemble(std::vector<std::int64_t>& compact) const;
 
+  // This rank's rows of the same free-free block, as CSR in the global
+  // compact numbering (free elements numbered in element order, so a rank's
+  // rows are the contiguous range [first, first + rows)): what a distributed
+  // multigrid setup needs.
+  struct CompactRows {
+    std::int64_t first = 0, total = 0;         // first row here, rows on all ranks
+    std::vector<std::int64_t> compact;          // compact row of each element, -1 if not free
+    std::vector<std::int64_t> offset, column;   // CSR of the rows here
+    std::vector<double> value;
+  };
+  CompactRows compact_rows() const;
+
  private:
   void apply_chunks(const double* in, double* out, const std::vector<long>* chunks) const;
 

@@ -21,23 +21,29 @@ JacobiPreconditioner jacobi(const NetworkLaplacian& K) {
   return JacobiPreconditioner(std::move(inverse_diagonal));
 }
 
-SolveReport matrix_free_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
-                           const SolverSettings& s) {
-  if (!K.distributed()) return conjugate_gradient(K, rhs, x, jacobi(K), {s.tolerance, s.max_iterations});
-  // This rank's slice of rhs and x; then every rank's slice of x to all.
+// Our CG with preconditioner M on K; on several ranks, on this rank's slice
+// of rhs and x, then every rank's slice of x gathered to all.
+SolveReport our_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
+                   const Preconditioner& M, const SolverSettings& s) {
+  if (!K.distributed()) return conjugate_gradient(K, rhs, x, M, {s.tolerance, s.max_iterations});
   const auto first = static_cast<std::ptrdiff_t>(K.first_row()), count = static_cast<std::ptrdiff_t>(K.size());
   const std::vector<double> rhs_here(rhs.begin() + first, rhs.begin() + first + count);
   std::vector<double> x_here(x.begin() + first, x.begin() + first + count);
-  CgSettings cg{s.tolerance, s.max_iterations, &K.communicator(), &K.partition()};
-  const SolveReport report = conjugate_gradient(K, rhs_here, x_here, jacobi(K), cg);
+  const CgSettings cg{s.tolerance, s.max_iterations, &K.communicator(), &K.partition()};
+  const SolveReport report = conjugate_gradient(K, rhs_here, x_here, M, cg);
   K.communicator().allgather(x_here.data(), K.partition(), x.data());
   return report;
+}
+
+SolveReport matrix_free_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
+                           const SolverSettings& s) {
+  return our_cg(K, rhs, x, jacobi(K), s);
 }
 
 SolveReport multigrid_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                          const SolverSettings& s) {
   const AmgPreconditioner amg(K);
-  SolveReport report = conjugate_gradient(K, rhs, x, amg, {s.tolerance, s.max_iterations});
+  SolveReport report = our_cg(K, rhs, x, amg, s);
   report.solver = "amg-cg";
   report.setup_seconds = amg.setup_seconds();
   report.seconds += amg.setup_seconds();
@@ -117,6 +123,8 @@ const SolverEntry registry[] = {
 };
 }  // namespace
 
+bool runs_distributed(const std::string& name) { return name == "cg" || name == "amg-cg"; }
+
 void check_solver_name(const std::string& name) {
   for (const auto& e : registry)
     if (name == e.name) return;
@@ -127,9 +135,9 @@ void check_solver_name(const std::string& name) {
 
 SolveReport solve_network(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                           const SolverSettings& settings) {
-  if (K.distributed() && settings.name != "cg")
+  if (K.distributed() && !runs_distributed(settings.name))
     throw InputError("solver '" + settings.name + "' runs on one rank only; with " +
-                     std::to_string(K.communicator().size()) + " ranks use solver \"cg\"");
+                     std::to_string(K.communicator().size()) + " ranks use \"cg\" or \"amg-cg\"");
   x.resize(K.free().size(), 0.0);
   for (const auto& e : registry)
     if (settings.name == e.name) return e.solve(K, rhs, x, settings);

@@ -24,7 +24,7 @@ struct SolverSettings {
   double tolerance = 1e-10;  // relative residual, iterative solvers
   int max_iterations = 0;    // 0: solver default
   // The ranks that share the solve (the operator is built over them); null:
-  // this process alone. Only "cg" runs on several ranks.
+  // this process alone. Only "cg" and "amg-cg" run on several ranks.
   const Communicator* communicator = nullptr;
   const Communicator& ranks() const { return communicator ? *communicator : Communicator::self(); }
 };
@@ -36,6 +36,9 @@ struct SolverSettings {
 // unknown solver name (listing the known ones).
 SolveReport solve_network(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                           const SolverSettings& settings);
+
+// "cg" and "amg-cg" run on several ranks; the others assemble K on one.
+bool runs_distributed(const std::string& name);
 
 // Throws InputError naming the known solvers if `name` is not one of them.
 void check_solver_name(const std::string& name);

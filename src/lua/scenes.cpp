@@ -40,12 +40,12 @@ std::shared_ptr<const SurfaceModel> read_surfaces(lua_State* L, TableReader& t) 
   return std::make_shared<TableSurfaces>(std::move(rows));
 }
 
-// Scenes solve on every rank of the job (mpirun); only "cg" runs distributed.
+// Scenes solve on every rank of the job (mpirun); only "cg" and "amg-cg" run distributed.
 const Communicator& on_all_ranks(const std::string& solver) {
   const Communicator& world = Communicator::world();
-  if (world.distributed() && solver != "cg")
+  if (world.distributed() && !runs_distributed(solver))
     throw InputError("solver '" + solver + "' runs on one rank only; with " + std::to_string(world.size()) +
-                     " ranks use solver \"cg\"");
+                     " ranks use \"cg\" or \"amg-cg\"");
   return world;
 }
 

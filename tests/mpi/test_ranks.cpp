@@ -118,6 +118,17 @@ void check_domain(const Domain& d, const std::string& name) {
   compare(t.electrode_current, a.electrode_current, name + ": electrode currents");
   compare({t.resistance}, {a.resistance}, name + ": resistance");
   check(t.report.iterations == a.report.iterations, name + ": the same CG iterations");
+  // Multigrid across the ranks: its hierarchy follows the ranks, so the
+  // answer agrees to the tolerance, not to the bit. Both solved to 1e-12;
+  // the potentials (of order 1 V) agree to 1e-9.
+  ElectricSettings amg = together, tight = alone;
+  amg.solver.name = "amg-cg";
+  amg.solver.tolerance = tight.solver.tolerance = 1e-12;
+  const ElectricSolution m = solve_electric(d, net, bc, amg);
+  const ElectricSolution c = solve_electric(d, net, bc, tight);
+  check(relative_difference(m.potential, c.potential) <= 1e-9,
+        name + ": amg-cg on all ranks agrees with cg on one (" + std::to_string(relative_difference(m.potential, c.potential)) + ")");
+  check(m.report.iterations < c.report.iterations / 3, name + ": amg-cg needs far fewer iterations");
 
   // Heat: Joule sources, one face held, an implicit step and the steady state.
   ThermalConditions tc;
