@@ -130,4 +130,16 @@ void permute_elements(Domain& d, const std::vector<std::int64_t>& order) {
 
 void renumber_along_curve(Domain& d) { permute_elements(d, morton_order(d.x, d.y, d.z)); }
 
+void require_bond_lengths(const Domain& d, const char* model) {
+  const BondGraph& g = d.bonds;
+  for (std::size_t b = 0; b < g.bond_count(); ++b) {
+    const double l = g.length[b];
+    if (l > 0 && std::isfinite(l)) continue;
+    throw InputError(std::string(model) + ": bond " + std::to_string(b) + " between elements " +
+                     std::to_string(g.first[b]) + " and " + std::to_string(g.second[b]) + " has length " +
+                     std::to_string(l) + " m (coincident centres: a resistor of zero resistance); move the elements "
+                     "apart or merge them");
+  }
+}
+
 }  // namespace ohm

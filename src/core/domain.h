@@ -59,6 +59,11 @@ const char* face_name(Face f);
 // plane (a sphere crossing the plane counts too).
 ElementSet face_elements(const Domain& d, Face face, double gap_tolerance = 0.05);
 
+// Throws InputError naming the first bond whose length is not positive and
+// finite (coincident centres: its resistance and thermal resistance would be
+// zero, its conductance infinite). `model` says who asked.
+void require_bond_lengths(const Domain& d, const char* model);
+
 // Reorders the elements by `order` (order[k] = old index of new element k)
 // and renumbers the bonds to match, keeping them sorted.
 void permute_elements(Domain& d, const std::vector<std::int64_t>& order);

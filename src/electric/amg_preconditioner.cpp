@@ -46,6 +46,7 @@ AmgPreconditioner::AmgPreconditioner(const NetworkLaplacian& K) : h_(std::make_u
     throw InputError("amg preconditioner: " + std::to_string(A.total) +
                      " unknowns exceed the 32-bit index of Debian's hypre");
   compact_.assign(K.size(), -1);
+  if (A.total == 0) return;  // nothing free: M is empty, apply() leaves z = 0
   for (std::size_t r = 0; r < K.size(); ++r) {
     const std::int64_t c = A.compact[K.first_row() + r];
     if (c >= 0) compact_[r] = c - A.first;
@@ -104,6 +105,10 @@ AmgPreconditioner::~AmgPreconditioner() {
 void AmgPreconditioner::apply(const std::vector<double>& r, std::vector<double>& z) const {
   Hypre& h = *h_;
   const std::size_t n = compact_.size();
+  if (!h.amg) {
+    z.assign(n, 0.0);
+    return;
+  }
   const HYPRE_Int m = static_cast<HYPRE_Int>(h.rows.size());
   for (std::size_t i = 0; i < n; ++i)
     if (compact_[i] >= 0) h.buffer[compact_[i]] = r[i];

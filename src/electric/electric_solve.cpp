@@ -66,6 +66,13 @@ std::vector<char> classify(const Domain& d, const ElectricalConditions& bc, cons
         out.floating_ids.push_back(static_cast<index_t>(i));
       }
   }
+  // Open circuit: two electrodes that no component joins.
+  if (bc.potentials.size() == 2) {
+    std::vector<char> touches(comp.count, 0);
+    for (index_t i : bc.potentials[0].elements) touches[comp.id[i]] |= 1;
+    for (index_t i : bc.potentials[1].elements) touches[comp.id[i]] |= 2;
+    out.open_circuit = std::find(touches.begin(), touches.end(), 3) == touches.end();
+  }
   for (const CurrentCondition& c : bc.currents) {
     check_elements(c.elements, n, "current '" + c.name + "'");
     for (index_t i : c.elements)
@@ -141,56 +148,113 @@ ElectricSolution solve_electric(const Domain& d, const ElectricalNetwork& net, c
                      std::to_string(out.report.residual) + ", tolerance " + std::to_string(settings.solver.tolerance) +
                      ")");
 
-  // 3. Potentials and branch currents w = C (b - A u), from first to second.
-  out.potential.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
-    out.potential[i] = role[i] == free_element    ? x[i]
-                       : role[i] == fixed_element ? u[i]
-                                                  : std::numeric_limits<double>::quiet_NaN();
-  out.current.assign(g.bond_count(), 0.0);
-  out.voltage_drop.assign(g.bond_count(), 0.0);
-#pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < g.bond_count(); ++b) {
-    const index_t i = g.first[b], j = g.second[b];
-    if (role[i] == floating_element) continue;
-    out.voltage_drop[b] = out.potential[i] - out.potential[j];
-    out.current[b] = net.conductance[b] * (out.voltage_drop[b] + emf[b]);
-  }
-
-  // 4. Electrode currents (bonds inside the set cancel) and the resistance.
-  auto leaving_one = [&](index_t i) {
-    double total = 0.0;
-    for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {
-      const index_t b = g.bond[k];
-      total += g.first[b] == i ? out.current[b] : -out.current[b];
+  // 3-4. Potentials, branch currents, electrode currents and Kirchhoff's law
+  // at the free elements, from the solver's x.
+  auto evaluate = [&] {
+    // 3. Potentials and branch currents w = C (b - A u), from first to second.
+    out.potential.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      out.potential[i] = role[i] == free_element    ? x[i]
+                         : role[i] == fixed_element ? u[i]
+                                                    : std::numeric_limits<double>::quiet_NaN();
+    out.current.assign(g.bond_count(), 0.0);
+    out.voltage_drop.assign(g.bond_count(), 0.0);
+  #pragma omp parallel for schedule(static)
+    for (std::size_t b = 0; b < g.bond_count(); ++b) {
+      const index_t i = g.first[b], j = g.second[b];
+      if (role[i] == floating_element) continue;
+      out.voltage_drop[b] = out.potential[i] - out.potential[j];
+      out.current[b] = net.conductance[b] * (out.voltage_drop[b] + emf[b]);
     }
-    return total;
+
+    // 4. Electrode currents (bonds inside the set cancel) and the resistance.
+    auto leaving_one = [&](index_t i) {
+      double total = 0.0;
+      for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {
+        const index_t b = g.bond[k];
+        total += g.first[b] == i ? out.current[b] : -out.current[b];
+      }
+      return total;
+    };
+    auto leaving = [&](const std::vector<index_t>& elements) {
+      double total = 0.0;
+      for (index_t i : elements) total += leaving_one(i);
+      return total;
+    };
+    out.electrode_current.clear();
+    for (const PotentialCondition& p : bc.potentials) out.electrode_current.push_back(leaving(p.elements));
+    // Kirchhoff's current law at the free elements, as solved.
+    std::vector<double> injected(n, 0.0);
+    for (const CurrentCondition& c : bc.currents)
+      for (index_t i : c.elements) injected[i] += c.value / static_cast<double>(c.elements.size());
+    double imbalance = 0.0, scale = 0.0;
+  #pragma omp parallel for schedule(static) reduction(max : imbalance)
+    for (std::size_t i = 0; i < n; ++i)
+      if (role[i] == free_element)
+        imbalance = std::max(imbalance, std::abs(leaving_one(static_cast<index_t>(i)) - injected[i]));
+    for (double I : out.electrode_current) scale = std::max(scale, std::abs(I));
+    for (const CurrentCondition& c : bc.currents) scale = std::max(scale, std::abs(c.value));
+    out.kirchhoff_residual = scale > 0 ? imbalance / scale : imbalance;
+    out.injected_potential.clear();
+    for (const CurrentCondition& c : bc.currents) {
+      double mean = 0.0;
+      for (index_t i : c.elements) mean += out.potential[i];
+      out.injected_potential.push_back(mean / static_cast<double>(c.elements.size()));
+    }
   };
-  auto leaving = [&](const std::vector<index_t>& elements) {
-    double total = 0.0;
-    for (index_t i : elements) total += leaving_one(i);
-    return total;
-  };
-  for (const PotentialCondition& p : bc.potentials) out.electrode_current.push_back(leaving(p.elements));
-  // Kirchhoff's current law at the free elements, as solved.
-  std::vector<double> injected(n, 0.0);
-  for (const CurrentCondition& c : bc.currents)
-    for (index_t i : c.elements) injected[i] += c.value / static_cast<double>(c.elements.size());
-  double imbalance = 0.0, scale = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : imbalance)
-  for (std::size_t i = 0; i < n; ++i)
-    if (role[i] == free_element)
-      imbalance = std::max(imbalance, std::abs(leaving_one(static_cast<index_t>(i)) - injected[i]));
-  for (double I : out.electrode_current) scale = std::max(scale, std::abs(I));
-  for (const CurrentCondition& c : bc.currents) scale = std::max(scale, std::abs(c.value));
-  out.kirchhoff_residual = scale > 0 ? imbalance / scale : imbalance;
-  for (const CurrentCondition& c : bc.currents) {
-    double mean = 0.0;
-    for (index_t i : c.elements) mean += out.potential[i];
-    out.injected_potential.push_back(mean / static_cast<double>(c.elements.size()));
+  evaluate();
+
+  // 5. Strong contrasts: ||rhs|| counts the currents that only circulate
+  // through a low-resistance region next to an electrode (c_1 V with c_1 up
+  // to 1e12 times the conductances that carry the net current), so a
+  // relative residual of tol can leave the electrode currents unbalanced
+  // by tol x contrast. An iterative solve is tightened, warm-started, until
+  // Kirchhoff's law holds to 100 x tol relative to the electrode current,
+  // or until round-off stops the gain (each round must halve the imbalance).
+  const bool iterative = settings.solver.name == "cg" || settings.solver.name == "amg-cg" ||
+                         settings.solver.name == "eigen-cg";
+  const double target = 100 * settings.solver.tolerance;
+  SolverSettings tighter = settings.solver;
+  tighter.max_iterations = 2 * out.report.iterations + 100;
+  for (int round = 0; iterative && round < 4 && out.kirchhoff_residual > target; ++round) {
+    tighter.tolerance = std::max(1e-18, 0.1 * tighter.tolerance * target / out.kirchhoff_residual);
+    const std::vector<double> before = x;
+    const double imbalance = out.kirchhoff_residual;
+    const SolveReport more = solve_network(K, rhs, x, tighter);
+    out.report.iterations += more.iterations;
+    out.report.seconds += more.seconds;
+    ++out.refinements;
+    evaluate();
+    if (!more.converged && !(out.kirchhoff_residual < imbalance)) {
+      x = before;  // no gain: keep what the first solve gave
+      evaluate();
+      break;
+    }
+    out.report.residual = more.residual;
+    if (!(out.kirchhoff_residual < 0.5 * imbalance)) break;
   }
-  if (bc.potentials.size() == 2 && bc.potentials[0].value != bc.potentials[1].value)
-    out.resistance = (bc.potentials[0].value - bc.potentials[1].value) / out.electrode_current[0];
+  // R from the electrode whose current round-off spoils least. A current
+  // summed from c (u_i - u_j) carries an error of about eps sum c (|u_i| +
+  // |u_j|); next to a low-resistance region the drops are tiny against the
+  // potentials (1e-9 V under 1 V at a contrast of 1e9) and that electrode's
+  // current is good to only eps x contrast, while the other's is exact.
+  auto roundoff = [&](const PotentialCondition& p, double I) {
+    double gross = 0.0;
+    for (index_t i : p.elements)
+      for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {
+        const index_t b = g.bond[k];
+        gross += net.conductance[b] * (std::abs(out.potential[g.first[b]]) + std::abs(out.potential[g.second[b]]));
+      }
+    return gross / std::abs(I);
+  };
+  if (bc.potentials.size() == 2 && bc.potentials[0].value != bc.potentials[1].value) {
+    const double dv = bc.potentials[0].value - bc.potentials[1].value;
+    const bool second = roundoff(bc.potentials[1], out.electrode_current[1]) <
+                        roundoff(bc.potentials[0], out.electrode_current[0]);
+    out.resistance = out.open_circuit ? std::numeric_limits<double>::infinity()
+                     : second         ? -dv / out.electrode_current[1]
+                                      : dv / out.electrode_current[0];
+  }
   return out;
 }
 

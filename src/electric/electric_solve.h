@@ -32,11 +32,19 @@ struct ElectricSolution {
   std::vector<double> voltage_drop;       // V per bond, u_first - u_second
   std::vector<double> electrode_current;  // per potential condition: A from the electrode into the domain
   std::vector<double> injected_potential; // per current condition: mean potential of its elements, V
-  // R = (V_a - V_b) / I_a when exactly two imposed potentials differ; NaN otherwise.
+  // R = (V_a - V_b) / I_a when exactly two imposed potentials differ (I_a
+  // or -I_b, whichever round-off spoils least); NaN otherwise. An open circuit (no bonded path joins the two electrodes) is
+  // found from the graph, not from a small current: open_circuit is set, R is
+  // +infinity and no bond carries current between them.
   double resistance = std::numeric_limits<double>::quiet_NaN();
+  bool open_circuit = false;
   // Largest current imbalance at a free element (sum of its bond currents
   // minus what is injected there), over the largest electrode current.
   double kirchhoff_residual = 0.0;
+  // Warm-started re-solves at a tighter tolerance that strong resistivity
+  // contrasts needed before Kirchhoff's law held to 100 x tolerance
+  // (iterative solvers; their iterations are counted in report).
+  int refinements = 0;
   SolveReport report;
   std::size_t floating_components = 0, floating_elements = 0;
   std::vector<index_t> floating_ids;  // the dropped elements

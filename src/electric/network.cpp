@@ -6,6 +6,7 @@
 namespace ohm {
 
 ElectricalNetwork build_network(const Domain& d, const SurfaceModel& surfaces, const std::vector<double>* temperature) {
+  require_bond_lengths(d, "the electrical network");
   ElectricalNetwork net;
   surfaces.compute(d, net.surface, net.volume_fraction);
   bool any_dependent = false;

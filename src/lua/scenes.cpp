@@ -264,6 +264,7 @@ int scene_solve(lua_State* L) {
   }
   lua_createtable(L, 0, 10);
   set_number(L, "resistance", r.resistance);
+  set_boolean(L, "open_circuit", r.open_circuit);
   set_number(L, "current", r.electrode_current.empty() ? 0.0 : r.electrode_current[0]);
   set_integer(L, "iterations", r.report.iterations);
   set_number(L, "residual", r.report.residual);

@@ -6,6 +6,7 @@
 namespace ohm {
 
 ThermalNetwork build_thermal_network(const Domain& d, const SurfaceModel& surfaces) {
+  require_bond_lengths(d, "the thermal network");
   std::vector<double> surface, volume_fraction;
   surfaces.compute(d, surface, volume_fraction);
   const std::size_t kinds = d.materials.size();
