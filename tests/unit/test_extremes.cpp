@@ -65,6 +65,15 @@ ElectricalConditions ends_of_chain(double v = 1.0) {
   return bc;
 }
 
+// A simple-cubic block of AISI 304L (spacing 0.1 mm).
+Domain steel_block(int nx, int ny, int nz) {
+  Domain d = test::cubic_block(nx, ny, nz, 1e-4, 0.73e-6);
+  d.materials[0].density = 7900;
+  d.materials[0].specific_heat = 500;
+  d.materials[0].conductivity = 15;
+  return d;
+}
+
 Domain scaled(const Domain& d, double f) {
   Domain out = d;
   for (std::size_t i = 0; i < d.count(); ++i) {
@@ -243,10 +252,7 @@ TEST_CASE("an element with one bond hangs at its neighbour's potential and carri
 TEST_CASE("explicit heat steps at 0.99 of the stable limit keep every temperature within the initial range") {
   // Adiabatic, no source: at or below dt_max each new temperature is a
   // weighted mean of old ones, so the range can only shrink.
-  Domain d = test::cubic_block(4, 4, 6, 1e-4, 1e-6);
-  d.materials[0].density = 7900;
-  d.materials[0].specific_heat = 500;
-  d.materials[0].conductivity = 15;
+  const Domain d = steel_block(4, 4, 6);
   const ThermalConditions none;
   const HeatConduction heat(d, build_thermal_network(d, terreros), none);
   std::vector<double> T(d.count());
@@ -265,10 +271,7 @@ TEST_CASE("a million explicit heat steps conserve the stored heat to round-off")
   // 3 x 3 x 4 steel elements, adiabatic, a heat source on one element.
   // sum C T must equal its start plus Q t; round-off is unbiased, so it
   // drifts as a random walk: ~sqrt(10^6) x 36 x 1e-16 ~ 1e-13 relative.
-  Domain d = test::cubic_block(3, 3, 4, 1e-4, 1e-6);
-  d.materials[0].density = 7900;
-  d.materials[0].specific_heat = 500;
-  d.materials[0].conductivity = 15;
+  const Domain d = steel_block(3, 3, 4);
   const ThermalConditions none;
   const HeatConduction heat(d, build_thermal_network(d, terreros), none);
   std::vector<double> T(d.count(), 300.0), Q(d.count(), 0.0);
