@@ -7,7 +7,8 @@
 // each with the Jacobi CG ("cg") and the multigrid one ("amg-cg", whose
 // setup is counted in its CG time).
 // While rank 0 runs alone, rank 1 waits in a sleeping poll (not a spinning
-// barrier), so it does not steal the second core.
+// barrier), so it does not steal the second core. The ways take turns over
+// three rounds and each keeps its best time.
 //
 // Run:    mpirun -np 2 ./build/benchmarks/bench_mpi [max_elements]      (default 1.1e6)
 //         (as root add --allow-run-as-root)
@@ -127,7 +128,7 @@ int main(int argc, char** argv) {
     const ohm::ThermalConditions tc;
     const ohm::HeatConduction heat(d, ohm::build_thermal_network(d, surfaces), tc);
     const std::size_t n = d.count(), m = d.bond_count();
-    const int repeats = n > 200000 ? 2 : 5, steps = n > 200000 ? 20 : 100;
+    const int repeats = n > 200000 ? 1 : 3, steps = n > 200000 ? 20 : 100;
 
     struct Way {
       const char* name;
@@ -138,13 +139,19 @@ int main(int argc, char** argv) {
     Way ways[] = {{"1 rank x 1 thread", "cg", 1, 1, {}},      {"1 rank x 2 threads", "cg", 1, 2, {}},
                   {"2 ranks x 1 thread", "cg", 2, 1, {}},     {"1 rank x 1 thread", "amg-cg", 1, 1, {}},
                   {"1 rank x 2 threads", "amg-cg", 1, 2, {}}, {"2 ranks x 1 thread", "amg-cg", 2, 1, {}}};
-    for (Way& w : ways) {
-      omp_set_num_threads(w.threads);
-      if (w.ranks == 1)
-        on_rank0_alone([&] { w.t = measure(d, net, bc, heat, ohm::Communicator::self(), w.solver, repeats, steps); });
-      else
-        w.t = measure(d, net, bc, heat, world, w.solver, repeats, steps);
-    }
+    // Three rounds through all the ways, keeping each one's best: a slow
+    // spell of this shared machine then hits every way, not just one.
+    for (int round = 0; round < 3; ++round)
+      for (Way& w : ways) {
+        omp_set_num_threads(w.threads);
+        Timing t;
+        if (w.ranks == 1)
+          on_rank0_alone([&] { t = measure(d, net, bc, heat, ohm::Communicator::self(), w.solver, repeats, steps); });
+        else
+          t = measure(d, net, bc, heat, world, w.solver, repeats, steps);
+        if (round == 0 || t.cg < w.t.cg) w.t.cg = t.cg, w.t.solve = t.solve, w.t.iterations = t.iterations;
+        if (round == 0 || t.step < w.t.step) w.t.step = t.step;
+      }
     // Communication of the distributed CG: per iteration one halo exchange
     // (values sent by each rank) and two reproducible reductions gathering
     // 1 + 2 series of block partials (values received by each rank).
@@ -175,14 +182,16 @@ int main(int argc, char** argv) {
 
       // What this predicts for P = 64 ranks and N = 10^8: compute per rank
       // scales with N/P (time per row per iteration measured here on one
-      // thread); ghosts of a compact subdomain of N/P elements ~ the halo
-      // measured here scaled by (N/P / (n/2))^(2/3); Jacobi iterations grow
-      // as h^-1 ~ N^(1/3); the reduction gathers 3 x ~1000 partials.
+      // thread); a subdomain of m = N/P elements of a simple-cubic lattice
+      // has ghosts on its 6 faces, 6 m^(2/3), times 1.5 because Morton
+      // ranges are less compact than cubes (the 2-rank halo measured here is
+      // one cross-section, no guide to that); Jacobi iterations grow as
+      // h^-1 ~ N^(1/3); the reductions gather 3 x ~1000 partials.
       if (n > 200000) {
         const double P = 64, N = 1e8, per_rank = N / P;
         const double row_iteration = base.cg / base.iterations / static_cast<double>(n);
         const double iterations = base.iterations * std::cbrt(N / static_cast<double>(n));
-        const double ghosts = static_cast<double>(halo_max) * std::pow(per_rank / (static_cast<double>(n) / 2), 2.0 / 3);
+        const double ghosts = 1.5 * 6 * std::pow(per_rank, 2.0 / 3);
         const double blocks_big = std::ceil(N / static_cast<double>(ohm::reduction_block(static_cast<std::size_t>(N))));
         const double compute = per_rank * row_iteration;
         // A cluster interconnect: ~10 GB/s, ~2 us per message; each
