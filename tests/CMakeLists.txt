@@ -92,3 +92,14 @@ ohmdem_mpi_script_test(mpi_one_rank_fails 3 ${S}/mpi_faults.lua fail "mpi_faults
 ohmdem_mpi_script_test(mpi_inconsistent_inputs 2 ${S}/mpi_faults.lua fail "the ranks disagree on the network" "fault=inputs")
 ohmdem_mpi_script_test(mpi_two_ranks_run 2 ${S}/mpi_faults.lua pass "mpi_faults: no fault raised" "fault=none")
 ohmdem_mpi_script_test(mpi_direct_solver_refused 2 ${S}/mpi_faults.lua fail "mpi_faults.lua:[0-9]+: ohm.scene: electric: solver 'lu' runs on one rank only" "fault=direct")
+
+# SIGINT and SIGTERM during sim:run: the last complete step is written and
+# the file loads (tests/interrupt.cmake).
+find_program(H5LS h5ls REQUIRED)
+foreach(signal INT TERM)
+  add_test(NAME run_interrupted_${signal}
+    COMMAND ${CMAKE_COMMAND} -DOHMDEM=$<TARGET_FILE:ohmdem> -DH5LS=${H5LS} -DSIGNAL=${signal} -DS=${S}
+            -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/interrupt.cmake)
+  set_tests_properties(run_interrupted_${signal} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"
+    PASS_REGULAR_EXPRESSION "interrupted by SIG${signal}: the file loads" TIMEOUT 60)
+endforeach()

@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "io/state_file.h"
+#include "scene/interruption.h"
 
 namespace ohm {
 
@@ -101,6 +102,7 @@ RunReport run(Scene& s, const RunSettings& r) {
   }
   bool shown = false;
   auto last_shown = start;
+  const InterruptGuard guard;
   for (std::size_t k = 0; k < steps; ++k) {
     // 1-2. The electrical problem, only if its network changed, and its heat.
     if (s.electric && s.electric_stale()) {
@@ -115,7 +117,22 @@ RunReport run(Scene& s, const RunSettings& r) {
     s.thermal->heat_in += source_power * out.dt;
     s.time += out.dt;
     ++out.thermal_steps;
-    if (series && (k + 1 == steps || (r.every > 0 && (k + 1) % r.every == 0))) series->write_step(s);
+    const bool written = k + 1 == steps || (r.every > 0 && (k + 1) % r.every == 0);
+    if (series && written) series->write_step(s);
+    // 4. SIGINT / SIGTERM: this step is complete; write it, close the
+    // output so that it loads, and stop.
+    if (const int signal = guard.received(); signal != 0 && k + 1 < steps) {
+      std::string where;
+      if (series) {
+        if (!written) series->write_step(s);
+        series->finish();
+        where = "; " + r.output + " holds " + std::to_string(series->steps()) + " steps up to this one and loads";
+      }
+      if (shown) std::fprintf(stderr, "\n");
+      throw Interrupted("sim:run: interrupted by " + std::string(signal_name(signal)) + " after step " +
+                        std::to_string(k + 1) + " of " + std::to_string(steps) + " (t = " + seconds_text(s.time) + ")" +
+                        where);
+    }
     const auto now = Clock::now();
     if (r.progress && now - start > std::chrono::seconds(2) && now - last_shown > std::chrono::milliseconds(500)) {
       show_progress(static_cast<double>(k + 1) / static_cast<double>(steps), s.time,

@@ -220,7 +220,7 @@ TEST_CASE("a whole 1000-element packing: ngspice agrees with imposed potentials 
     s.electric->conditions.potentials.erase(s.electric->conditions.potentials.begin());
     const SpiceCheck c = spice_check(s, {});
     require_agreement(c);
-    CHECK(c.current_scale == 5.0);
+    CHECK_THAT(c.current_scale, WithinRel(5.0, 1e-9));  // the imposed 5 A (the ground returns it to round-off)
   }
 }
 
