@@ -42,7 +42,9 @@ std::string type_of(lua_State* L, int index) {
 double check_number(lua_State* L, int index, const std::string& what) {
   if (lua_type(L, index) != LUA_TNUMBER)
     throw InputError(what + " must be a number, got " + type_of(L, index));
-  return lua_tonumber(L, index);
+  const double v = lua_tonumber(L, index);
+  if (!std::isfinite(v)) throw InputError(what + " must be a finite number, got " + std::to_string(v));
+  return v;
 }
 
 std::string check_string(lua_State* L, int index, const std::string& what) {
@@ -82,8 +84,15 @@ void TableReader::push(const char* key) { get(key); }
 double TableReader::number(const char* key, double fallback) {
   const int type = get(key);
   double v = fallback;
-  if (type == LUA_TNUMBER) v = lua_tonumber(L_, -1);
-  else if (type != LUA_TNIL) {
+  if (type == LUA_TNUMBER) {
+    v = lua_tonumber(L_, -1);
+    // NaN and infinities are never a physical value (and NaN is how an unset
+    // material property is stored): refused wherever a number is read.
+    if (!std::isfinite(v)) {
+      lua_pop(L_, 1);
+      throw InputError(context(key) + " must be a finite number, got " + std::to_string(v));
+    }
+  } else if (type != LUA_TNIL) {
     const std::string got = type_of(L_, -1);
     lua_pop(L_, 1);
     throw InputError(context(key) + " must be a number, got " + got);
