@@ -38,6 +38,14 @@ target_compile_options(ohmdem_core PUBLIC -Wall -Wextra -Wpedantic)
 if(OHMDEM_NATIVE)
   target_compile_options(ohmdem_core PUBLIC -march=native)
 endif()
+# Sanitizers for the whole build, e.g. -DOHMDEM_SANITIZE=address,undefined
+# (the test "sanitizers" builds such a copy and runs a subset of the tests).
+set(OHMDEM_SANITIZE "" CACHE STRING "comma-separated -fsanitize= list (empty: none)")
+if(OHMDEM_SANITIZE)
+  target_compile_options(ohmdem_core PUBLIC -fsanitize=${OHMDEM_SANITIZE} -fno-omit-frame-pointer
+                                            -fno-sanitize-recover=all)
+  target_link_options(ohmdem_core PUBLIC -fsanitize=${OHMDEM_SANITIZE})
+endif()
 
 add_executable(ohmdem src/app/main.cpp)
 target_link_libraries(ohmdem PRIVATE ohmdem_core)
