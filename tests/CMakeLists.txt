@@ -31,6 +31,8 @@ ohmdem_script_test(script_missing_file   ${S}/does_not_exist.lua fail "cannot op
 ohmdem_script_test(script_lua_api        ${S}/lua_api.lua        pass "lua_api: all checks passed")
 ohmdem_script_test(script_bad_numbers    ${S}/bad_numbers.lua    pass "bad_numbers: [0-9]+ values in [0-9]+ parameters checked")
 ohmdem_script_test(script_bad_outputs    ${S}/bad_outputs.lua    pass "bad_outputs: all checks passed" "dir=${CMAKE_CURRENT_BINARY_DIR}")
+# Random calls into the whole Lua API for 10 s (seeded): no crash, every failure a Lua error.
+ohmdem_script_test(script_fuzz_api       ${S}/fuzz_api.lua       pass "fuzz_api: [0-9]+ calls .* no crash" "seed=1,seconds=10,dir=${CMAKE_CURRENT_BINARY_DIR}")
 ohmdem_script_test(script_arguments      ${S}/arguments.lua      pass "spacing=0.0002 number, name=bar string" "spacing=2e-4,name=bar")
 ohmdem_script_test(default_case          ""                      pass "analytic resistance rho_e l / A = 1\\.1618[0-9]+e-03 ohm.*DEM resistance +R = 1\\.[0-9]+e-03 ohm")
 ohmdem_script_test(case_cylinder_uniform_lattice ${CMAKE_SOURCE_DIR}/lua/cases/cylinder_uniform.lua pass
