@@ -211,8 +211,7 @@ ElectricSolution solve_electric(const Domain& d, const ElectricalNetwork& net, c
   // by tol x contrast. An iterative solve is tightened, warm-started, until
   // Kirchhoff's law holds to 100 x tol relative to the electrode current,
   // or until round-off stops the gain (each round must halve the imbalance).
-  const bool iterative = settings.solver.name == "cg" || settings.solver.name == "amg-cg" ||
-                         settings.solver.name == "eigen-cg";
+  const bool iterative = is_iterative(settings.solver.name);
   const double target = 100 * settings.solver.tolerance;
   SolverSettings tighter = settings.solver;
   tighter.max_iterations = 2 * out.report.iterations + 100;

@@ -153,23 +153,16 @@ Eigen::SparseMatrix<double> NetworkLaplacian::assemble(std::vector<std::int64_t>
   if (halo_)
     throw InputError("the assembled matrix (direct solvers, eigen-cg) is built on one rank only; with " +
                      std::to_string(communicator_.size()) + " ranks use \"cg\" or \"amg-cg\"");
-  const std::size_t n = free_.size();
-  compact.assign(n, -1);
-  std::int64_t rows = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    if (free_[i]) compact[i] = rows++;
+  // One rank holds every row: the CSR of compact_rows() is the whole block.
+  CompactRows rows = compact_rows();
   std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(static_cast<std::size_t>(rows) + graph_.neighbor.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!free_[i]) continue;
-    entries.emplace_back(compact[i], compact[i], diagonal_[i]);
-    for (std::int64_t k = graph_.offset[i]; k < graph_.offset[i + 1]; ++k) {
-      const index_t j = graph_.neighbor[k];
-      if (free_[j]) entries.emplace_back(compact[i], compact[j], -conductance_[graph_.bond[k]]);
-    }
-  }
-  Eigen::SparseMatrix<double> K(rows, rows);
+  entries.reserve(rows.column.size());
+  for (std::size_t r = 0; r + 1 < rows.offset.size(); ++r)
+    for (std::int64_t k = rows.offset[r]; k < rows.offset[r + 1]; ++k)
+      entries.emplace_back(static_cast<std::int64_t>(r), rows.column[k], rows.value[k]);
+  Eigen::SparseMatrix<double> K(rows.total, rows.total);
   K.setFromTriplets(entries.begin(), entries.end());
+  compact = std::move(rows.compact);
   return K;
 }
 

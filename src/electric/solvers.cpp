@@ -116,18 +116,35 @@ using SolveFunction = SolveReport (*)(const NetworkLaplacian&, const std::vector
 struct SolverEntry {
   const char* name;
   SolveFunction solve;
+  bool iterative;    // stops at a tolerance
+  bool distributed;  // runs on several ranks
 };
 const SolverEntry registry[] = {
-    {"cg", matrix_free_cg}, {"amg-cg", multigrid_cg}, {"cholesky", cholesky},
-    {"ldlt", ldlt},         {"lu", lu},               {"eigen-cg", eigen_cg},
+    {"cg", matrix_free_cg, true, true},   {"amg-cg", multigrid_cg, true, true}, {"cholesky", cholesky, false, false},
+    {"ldlt", ldlt, false, false},         {"lu", lu, false, false},             {"eigen-cg", eigen_cg, true, false},
 };
+
+const SolverEntry* find_solver(const std::string& name) {
+  for (const auto& e : registry)
+    if (name == e.name) return &e;
+  return nullptr;
+}
 }  // namespace
 
-bool runs_distributed(const std::string& name) { return name == "cg" || name == "amg-cg"; }
+void check_runs_on(const std::string& name, const Communicator& ranks) {
+  const SolverEntry* e = find_solver(name);
+  if (ranks.distributed() && e && !e->distributed)
+    throw InputError("solver '" + name + "' runs on one rank only; with " + std::to_string(ranks.size()) +
+                     " ranks use \"cg\" or \"amg-cg\"");
+}
+
+bool is_iterative(const std::string& name) {
+  const SolverEntry* e = find_solver(name);
+  return e && e->iterative;
+}
 
 void check_solver_name(const std::string& name) {
-  for (const auto& e : registry)
-    if (name == e.name) return;
+  if (find_solver(name)) return;
   std::string known;
   for (const auto& e : registry) known += (known.empty() ? "" : ", ") + std::string(e.name);
   throw InputError("unknown solver '" + name + "' (solvers: " + known + ")");
@@ -135,12 +152,9 @@ void check_solver_name(const std::string& name) {
 
 SolveReport solve_network(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                           const SolverSettings& settings) {
-  if (K.distributed() && !runs_distributed(settings.name))
-    throw InputError("solver '" + settings.name + "' runs on one rank only; with " +
-                     std::to_string(K.communicator().size()) + " ranks use \"cg\" or \"amg-cg\"");
+  check_runs_on(settings.name, K.communicator());
   x.resize(K.free().size(), 0.0);
-  for (const auto& e : registry)
-    if (settings.name == e.name) return e.solve(K, rhs, x, settings);
+  if (const SolverEntry* e = find_solver(settings.name)) return e->solve(K, rhs, x, settings);
   check_solver_name(settings.name);  // throws, naming the known solvers
   return {};
 }

@@ -37,8 +37,11 @@ struct SolverSettings {
 SolveReport solve_network(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                           const SolverSettings& settings);
 
-// "cg" and "amg-cg" run on several ranks; the others assemble K on one.
-bool runs_distributed(const std::string& name);
+// Throws InputError unless solver `name` can run on these ranks ("cg" and
+// "amg-cg" run on several; the others assemble K on one).
+void check_runs_on(const std::string& name, const Communicator& ranks);
+// Iterative solvers stop at a tolerance (and can be tightened); direct ones do not.
+bool is_iterative(const std::string& name);
 
 // Throws InputError naming the known solvers if `name` is not one of them.
 void check_solver_name(const std::string& name);

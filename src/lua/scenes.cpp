@@ -40,12 +40,10 @@ std::shared_ptr<const SurfaceModel> read_surfaces(lua_State* L, TableReader& t) 
   return std::make_shared<TableSurfaces>(std::move(rows));
 }
 
-// Scenes solve on every rank of the job (mpirun); only "cg" and "amg-cg" run distributed.
+// Scenes solve on every rank of the job (mpirun).
 const Communicator& on_all_ranks(const std::string& solver) {
   const Communicator& world = Communicator::world();
-  if (world.distributed() && !runs_distributed(solver))
-    throw InputError("solver '" + solver + "' runs on one rank only; with " + std::to_string(world.size()) +
-                     " ranks use \"cg\" or \"amg-cg\"");
+  check_runs_on(solver, world);
   return world;
 }
 
@@ -117,7 +115,6 @@ SetCondition read_set_condition(lua_State* L, const char* what, std::size_t exis
   lua_pop(L, 1);
   SetCondition c{set->elements, t.required_number("value"), t.string("name", "")};
   t.finish();
-  if (!std::isfinite(c.value)) throw InputError(t.context("value") + " must be finite");
   if (c.elements.empty()) throw InputError(std::string(what) + ": the element set (" + set->origin + ") is empty");
   if (c.name.empty()) c.name = std::string(what + 4) + std::to_string(existing + 1);
   return c;

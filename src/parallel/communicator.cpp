@@ -36,12 +36,17 @@ void Communicator::ordered_sums(const double* partials, const Partition& p, int 
     }
     return;
   }
-  std::vector<int> counts(size_), offsets(size_ + 1, 0);
+  // Reused buffers: this runs twice per CG iteration.
+  std::vector<int>& counts = counts_;
+  std::vector<int>& offsets = offsets_;
+  counts.resize(size_);
+  offsets.assign(size_ + 1, 0);
   for (int r = 0; r < size_; ++r) {
     counts[r] = blocks_of(r) * k;
     offsets[r + 1] = offsets[r] + counts[r];
   }
-  std::vector<double> all(static_cast<std::size_t>(offsets[size_]));
+  std::vector<double>& all = gathered_;
+  all.resize(static_cast<std::size_t>(offsets[size_]));
   MPI_Allgatherv(partials, counts[rank_], MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, comm_);
   for (int s = 0; s < k; ++s) {
     double t = 0.0;
@@ -58,7 +63,10 @@ void Communicator::allgather(const double* local, const Partition& p, double* fu
     if (full + p.begin(0) != local) std::copy(local, local + p.count(0), full + p.begin(0));
     return;
   }
-  std::vector<int> counts(size_), offsets(size_);
+  std::vector<int>& counts = counts_;
+  std::vector<int>& offsets = offsets_;
+  counts.resize(size_);
+  offsets.resize(size_);
   for (int r = 0; r < size_; ++r) {
     counts[r] = static_cast<int>(p.count(r));
     offsets[r] = static_cast<int>(p.begin(r));

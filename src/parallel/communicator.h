@@ -57,6 +57,10 @@ class Communicator {
   Communicator(MPI_Comm comm, int rank, int size) : comm_(comm), rank_(rank), size_(size) {}
   MPI_Comm comm_;
   int rank_, size_;
+  // Gather layouts and buffer, kept between calls (collectives run on the
+  // master thread only: MPI_THREAD_FUNNELED).
+  mutable std::vector<int> counts_, offsets_;
+  mutable std::vector<double> gathered_;
 };
 
 }  // namespace ohm

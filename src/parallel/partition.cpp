@@ -10,13 +10,16 @@ std::size_t reduction_block(std::size_t n) {
   return b;
 }
 
+std::size_t partition_start(std::size_t n, int ranks, int r) {
+  const std::size_t block = reduction_block(n), blocks = (n + block - 1) / block;
+  return std::min(n, block * (blocks * static_cast<std::size_t>(r) / static_cast<std::size_t>(ranks)));
+}
+
 Partition make_partition(std::size_t n, int ranks) {
   Partition p;
   p.block = reduction_block(n);
-  const std::size_t blocks = (n + p.block - 1) / p.block;
   p.start.resize(static_cast<std::size_t>(ranks) + 1);
-  for (int r = 0; r <= ranks; ++r)
-    p.start[r] = std::min(n, p.block * (blocks * static_cast<std::size_t>(r) / static_cast<std::size_t>(ranks)));
+  for (int r = 0; r <= ranks; ++r) p.start[r] = partition_start(n, ranks, r);
   return p;
 }
 

@@ -28,5 +28,8 @@ struct Partition {
 // n elements over `ranks` ranks: whole blocks, as even as they can be (a
 // rank gets none only when there are fewer blocks than ranks).
 Partition make_partition(std::size_t n, int ranks);
+// The first element of rank r in that partition (r = ranks: n), without
+// building it.
+std::size_t partition_start(std::size_t n, int ranks, int r);
 
 }  // namespace ohm

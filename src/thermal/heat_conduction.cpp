@@ -82,9 +82,10 @@ void HeatConduction::step_explicit(std::vector<double>& T, const std::vector<dou
   const std::size_t n = d_.count();
   std::vector<double>& next = next_;
   next.resize(n);
-  // Each rank updates the elements it owns, then all hold all of them.
-  const Partition part = ranks.partition(n);
-  const std::size_t first = part.begin(ranks.rank()), last = part.end(ranks.rank());
+  // Each rank updates the elements it owns, then all hold all of them (the
+  // range is computed, not a partition built: this runs every step).
+  const std::size_t first = partition_start(n, ranks.size(), ranks.rank());
+  const std::size_t last = partition_start(n, ranks.size(), ranks.rank() + 1);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = first; i < last; ++i) {
     if (!free_[i]) {
@@ -96,7 +97,7 @@ void HeatConduction::step_explicit(std::vector<double>& T, const std::vector<dou
       flow += net_.conductance[g.bond[k]] * (T[g.neighbor[k]] - T[i]);
     next[i] = T[i] + dt * flow / net_.capacity[i];
   }
-  if (ranks.distributed()) ranks.allgather(next.data() + first, part, next.data());
+  if (ranks.distributed()) ranks.allgather(next.data() + first, ranks.partition(n), next.data());
   T.swap(next);
 }
 
