@@ -19,6 +19,9 @@ pkg_check_modules(LUA REQUIRED IMPORTED_TARGET lua5.4)
 # hypre (libhypre-dev) ships neither a CMake package nor a .pc file.
 find_path(HYPRE_INCLUDE_DIR HYPRE.h PATH_SUFFIXES hypre REQUIRED)
 find_library(HYPRE_LIBRARY HYPRE REQUIRED)
+# voro++ (voro++-dev): Laguerre cells for surfaces = "voronoi"; no CMake package either.
+find_path(VORO_INCLUDE_DIR voro++/voro++.hh REQUIRED)
+find_library(VORO_LIBRARY voro++ REQUIRED)
 
 # One core library: everything but main(). The executable, the tests and the
 # benchmarks link it.
@@ -27,9 +30,9 @@ file(GLOB_RECURSE OHMDEM_CORE_SOURCES CONFIGURE_DEPENDS
 list(FILTER OHMDEM_CORE_SOURCES EXCLUDE REGEX "/src/app/")
 add_library(ohmdem_core STATIC ${OHMDEM_CORE_SOURCES})
 target_include_directories(ohmdem_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${HDF5_INCLUDE_DIRS})
-target_include_directories(ohmdem_core PRIVATE ${HYPRE_INCLUDE_DIR})
+target_include_directories(ohmdem_core PRIVATE ${HYPRE_INCLUDE_DIR} ${VORO_INCLUDE_DIR})
 target_link_libraries(ohmdem_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX MPI::MPI_CXX
-  PkgConfig::LUA ${HDF5_C_LIBRARIES} ${HYPRE_LIBRARY})
+  PkgConfig::LUA ${HDF5_C_LIBRARIES} ${HYPRE_LIBRARY} ${VORO_LIBRARY})
 target_compile_definitions(ohmdem_core PUBLIC
   OHMDEM_VERSION="${PROJECT_VERSION}"
   OHMDEM_CASES_DIR="${CMAKE_SOURCE_DIR}/lua/cases"

@@ -12,6 +12,7 @@ packages=(
   libeigen3-dev                      # sparse/dense linear algebra, direct solvers
   libopenmpi-dev openmpi-bin         # distributed runs
   libhypre-dev                       # algebraic multigrid preconditioner (solver "amg-cg")
+  voro++-dev                         # Laguerre (radical Voronoi) cells: surfaces = "voronoi"
   liblua5.4-dev                      # case scripts
   libhdf5-dev                        # state files (C API)
   hdf5-tools                         # h5diff: the tests compare files written on 1 and k ranks

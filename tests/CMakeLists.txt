@@ -31,6 +31,9 @@ ohmdem_script_test(script_missing_file   ${S}/does_not_exist.lua fail "cannot op
 ohmdem_script_test(script_lua_api        ${S}/lua_api.lua        pass "lua_api: all checks passed")
 ohmdem_script_test(script_bad_numbers    ${S}/bad_numbers.lua    pass "bad_numbers: [0-9]+ values in [0-9]+ parameters checked")
 ohmdem_script_test(script_bad_outputs    ${S}/bad_outputs.lua    pass "bad_outputs: all checks passed" "dir=${CMAKE_CURRENT_BINARY_DIR}")
+ohmdem_script_test(script_voronoi_api ${S}/voronoi_api.lua pass "voronoi_api: .*all checks passed" "dir=${CMAKE_CURRENT_BINARY_DIR}")
+ohmdem_script_test(script_checkpoint_restart ${S}/checkpoint_restart.lua pass
+  "checkpoint_restart: 2 steppings continued bit for bit; all checks passed" "dir=${CMAKE_CURRENT_BINARY_DIR}")
 # Random calls into the whole Lua API for 10 s (seeded): no crash, every failure a Lua error.
 ohmdem_script_test(script_fuzz_api       ${S}/fuzz_api.lua       pass "fuzz_api: [0-9]+ calls .* no crash" "seed=1,seconds=10,dir=${CMAKE_CURRENT_BINARY_DIR}")
 ohmdem_script_test(script_arguments      ${S}/arguments.lua      pass "spacing=0.0002 number, name=bar string" "spacing=2e-4,name=bar")
@@ -106,4 +109,11 @@ foreach(signal INT TERM)
             -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/interrupt.cmake)
   set_tests_properties(run_interrupted_${signal} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"
     PASS_REGULAR_EXPRESSION "interrupted by SIG${signal}: the file loads" TIMEOUT 60)
+  # ... and a run with a checkpoint, stopped and resumed with ohm.restart,
+  # ends in the same state as one never stopped (tests/checkpoint_resume.cmake).
+  add_test(NAME run_resumed_${signal}
+    COMMAND ${CMAKE_COMMAND} -DOHMDEM=$<TARGET_FILE:ohmdem> -DH5DIFF=${H5DIFF} -DSIGNAL=${signal} -DS=${S}
+            -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint_resume.cmake)
+  set_tests_properties(run_resumed_${signal} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"
+    PASS_REGULAR_EXPRESSION "interrupted by SIG${signal} and resumed: the end state is identical" TIMEOUT 120)
 endforeach()

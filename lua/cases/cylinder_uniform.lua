@@ -8,6 +8,7 @@
 --         ohmdem lua/cases/cylinder_uniform.lua domain=lattice spacing=50e-6
 --         (an FCC lattice needs a spacing whose layers, spacing / sqrt 2 apart, reach both ends)
 --         ohmdem lua/cases/cylinder_uniform.lua output=cylinder.h5    (state for ParaView)
+--         ohmdem lua/cases/cylinder_uniform.lua surfaces=voronoi      (Laguerre cells instead of the table)
 -- Prints: the domain report, the electrode sizes, the solver's iterations,
 --         residual and time, and R_DEM beside R_th with the relative error.
 --         The paper reports 6-10 % at 1000 elements, 4-6 % at 5000, 2.6-3 % at 20000.
@@ -26,13 +27,15 @@ else
 end
 d:report()
 
-local sim = ohm.scene{ domain = d, electric = { solver = arg.solver or "cg", tolerance = 1e-10 } }
+local sim = ohm.scene{ domain = d,
+  electric = { solver = arg.solver or "cg", tolerance = 1e-10, surfaces = arg.surfaces or "table" } }
 local top, bottom = d:face("zmin"), d:face("zmax")
 sim:potential{ elements = top, value = 1.0, name = "top" }
 sim:potential{ elements = bottom, value = 0.0, name = "bottom" }
 print(string.format("electrodes: zmin %d elements, zmax %d elements", #top, #bottom))
 
 local r = sim:solve()
+print("surfaces: " .. r.surfaces)
 print(string.format("solver %s: %d iterations, residual %.2e, %.4f s", r.solver, r.iterations, r.residual, r.seconds))
 local r_th = steel.resistivity * length / (math.pi * radius ^ 2)
 print(string.format("analytic resistance rho_e l / A = %.6e ohm", r_th))

@@ -27,6 +27,10 @@ struct Domain {
   // (for the packing fraction).
   Aabb container_bounds;
   double container_volume = 0.0;
+  // The container's shape when the domain was made here (ohm.pack,
+  // ohm.lattice); null for a domain loaded from a file (state files keep the
+  // bounds and volume, not the shape). Voronoi surfaces clip cells by it.
+  ShapePtr container;
 
   // Figures measured when the domain was generated (packing quality), kept
   // with it in state files: (name, value) in a fixed order.

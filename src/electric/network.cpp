@@ -8,7 +8,10 @@ namespace ohm {
 ElectricalNetwork build_network(const Domain& d, const SurfaceModel& surfaces, const std::vector<double>* temperature) {
   require_bond_lengths(d, "the electrical network");
   ElectricalNetwork net;
-  surfaces.compute(d, net.surface, net.volume_fraction);
+  SurfaceFields fields = surfaces.compute(d);
+  net.surface = std::move(fields.element);
+  net.volume_fraction = std::move(fields.volume_fraction);
+  net.bond_surface = std::move(fields.bond);
   bool any_dependent = false;
   for (const Material& m : d.materials) {
     m.require(&Material::resistivity, "resistivity", "the electrical model");
@@ -22,17 +25,14 @@ ElectricalNetwork build_network(const Domain& d, const SurfaceModel& surfaces, c
   }
   const BondGraph& g = d.bonds;
   const std::size_t m = g.bond_count();
-  net.bond_surface.resize(m);
   net.conductance.resize(m);
   net.first_share.resize(m);
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < m; ++b) {
     const index_t i = g.first[b], j = g.second[b];
-    const double s = std::sqrt(net.surface[i] * net.surface[j]);
-    const double ri = d.radius[i], rj = d.radius[j], l = g.length[b];
-    const double first = resistivity[i] * l * ri / (ri + rj);
-    const double second = resistivity[j] * l * rj / (ri + rj);
-    net.bond_surface[b] = s;
+    const double s = net.bond_surface[b], l = g.length[b], cut = fields.first_fraction[b];
+    const double first = resistivity[i] * l * cut;
+    const double second = resistivity[j] * l * (1.0 - cut);
     net.conductance[b] = 1.0 / ((first + second) / s);
     net.first_share[b] = first / (first + second);
   }

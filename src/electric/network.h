@@ -14,7 +14,7 @@ namespace ohm {
 struct ElectricalNetwork {
   std::vector<double> surface;          // S_i, m^2
   std::vector<double> volume_fraction;  // f_v,i
-  std::vector<double> bond_surface;     // S_ij = sqrt(S_i S_j), m^2
+  std::vector<double> bond_surface;     // S_ij from the surface model (table: sqrt(S_i S_j)), m^2
   std::vector<double> conductance;      // c_b = 1 / R_b, siemens
   std::vector<double> first_share;      // rho_i l_i / (rho_i l_i + rho_j l_j): the first half-bond's part of R_b
 };

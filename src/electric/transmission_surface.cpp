@@ -35,16 +35,27 @@ SurfaceRow TableSurfaces::at(double n) const {
   return {n, a.alpha + t * (b.alpha - a.alpha), a.fv + t * (b.fv - a.fv)};
 }
 
-void TableSurfaces::compute(const Domain& d, std::vector<double>& surface, std::vector<double>& volume_fraction) const {
-  const std::size_t n = d.count();
-  surface.resize(n);
-  volume_fraction.resize(n);
+SurfaceFields TableSurfaces::compute(const Domain& d) const {
+  const std::size_t n = d.count(), m = d.bond_count();
+  SurfaceFields f;
+  f.element.resize(n);
+  f.volume_fraction.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const SurfaceRow row = at(d.bonds.degree(static_cast<index_t>(i)));
-    surface[i] = row.alpha * d.radius[i] * d.radius[i];
-    volume_fraction[i] = row.fv;
+    f.element[i] = row.alpha * d.radius[i] * d.radius[i];
+    f.volume_fraction[i] = row.fv;
   }
+  f.bond.resize(m);
+  f.first_fraction.resize(m);
+  const BondGraph& g = d.bonds;
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < m; ++b) {
+    const index_t i = g.first[b], j = g.second[b];
+    f.bond[b] = std::sqrt(f.element[i] * f.element[j]);
+    f.first_fraction[b] = d.radius[i] / (d.radius[i] + d.radius[j]);
+  }
+  return f;
 }
 
 std::string TableSurfaces::describe() const {

@@ -6,7 +6,7 @@
 //
 // One interface, one implementation per model, chosen by name:
 //   "table"    alpha and f_v interpolated in n from a table (Terreros), default
-//   (issue 8 adds "voronoi": faces and volumes of the Laguerre tessellation)
+//   "voronoi"  faces and volumes of the Laguerre tessellation (voronoi_surfaces.h)
 #include <memory>
 #include <string>
 #include <vector>
@@ -15,12 +15,24 @@
 
 namespace ohm {
 
+// What a surface model gives the networks: the section of each bond and
+// where it is cut between its two elements (two materials: half-bonds in
+// series, the first of length first_fraction x l), and the share of its cell
+// each element fills (its heat capacity is rho c V_i / f_v,i).
+struct SurfaceFields {
+  std::vector<double> element;          // S_i, m^2 (per element; informative for "voronoi")
+  std::vector<double> volume_fraction;  // f_v,i
+  std::vector<double> bond;             // S_ij, m^2, per bond
+  std::vector<double> first_fraction;   // per bond, in (0, 1)
+};
+
 class SurfaceModel {
  public:
   virtual ~SurfaceModel() = default;
-  // surface[i] = S_i (m^2), volume_fraction[i] = f_v,i, for every element.
-  virtual void compute(const Domain& d, std::vector<double>& surface, std::vector<double>& volume_fraction) const = 0;
+  virtual SurfaceFields compute(const Domain& d) const = 0;
   virtual std::string describe() const = 0;
+  // The scene keyword of the model ("table", ...): checkpoints name it.
+  virtual std::string name() const = 0;
 };
 
 struct SurfaceRow {
@@ -46,8 +58,11 @@ class TableSurfaces final : public SurfaceModel {
  public:
   // Rows sorted by n, with n, alpha > 0 and 0 < fv <= 1 (checked).
   explicit TableSurfaces(std::vector<SurfaceRow> rows);
-  void compute(const Domain& d, std::vector<double>& surface, std::vector<double>& volume_fraction) const override;
+  // S_ij = sqrt(S_i S_j), cut at the contact point: first_fraction = r_i / (r_i + r_j).
+  SurfaceFields compute(const Domain& d) const override;
   std::string describe() const override;
+  std::string name() const override { return "table"; }
+  const std::vector<SurfaceRow>& rows() const { return rows_; }
   // Interpolated alpha and f_v for n bonds.
   SurfaceRow at(double n) const;
 

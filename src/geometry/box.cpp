@@ -18,6 +18,15 @@ double Box::distance(const Vec3& p) const {
   return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
 }
 
+void Box::tangent_planes(const Vec3& p, double reach, std::vector<HalfSpace>& out) const {
+  for (int k = 0; k < 3; ++k) {
+    Vec3 e = Vec3::Zero();
+    e[k] = 1.0;
+    if (max_[k] - p[k] <= reach) out.push_back({e, max_[k]});
+    if (p[k] - min_[k] <= reach) out.push_back({Vec3(-e), -min_[k]});
+  }
+}
+
 std::string Box::describe() const {
   std::ostringstream s;
   s << "box [" << min_.transpose() << "] - [" << max_.transpose() << "]";

@@ -11,6 +11,7 @@ class Box final : public Shape {
   Aabb bounds() const override { return {min_, max_}; }
   std::string describe() const override;
   double volume() const override { return (max_ - min_).prod(); }
+  void tangent_planes(const Vec3& p, double reach, std::vector<HalfSpace>& out) const override;
 
  private:
   Vec3 min_, max_;

@@ -56,6 +56,10 @@ Aabb Intersection::bounds() const {
   return b;
 }
 
+void Intersection::tangent_planes(const Vec3& p, double reach, std::vector<HalfSpace>& out) const {
+  for (const auto& s : parts_) s->tangent_planes(p, reach, out);
+}
+
 std::string Intersection::describe() const { return "intersection(" + list(parts_) + ")"; }
 
 Difference::Difference(ShapePtr kept, ShapePtr removed)
@@ -63,6 +67,11 @@ Difference::Difference(ShapePtr kept, ShapePtr removed)
 
 double Difference::distance(const Vec3& p) const {
   return std::max(kept_->distance(p), -removed_->distance(p));
+}
+
+void Difference::tangent_planes(const Vec3& p, double reach, std::vector<HalfSpace>& out) const {
+  kept_->tangent_planes(p, reach, out);
+  nearest_tangent_plane(*removed_, p, reach, false, out);
 }
 
 std::string Difference::describe() const {

@@ -23,6 +23,8 @@ class Intersection final : public Shape {
  public:
   explicit Intersection(std::vector<ShapePtr> parts);
   double distance(const Vec3& p) const override;
+  // Every part's planes: each part holds the intersection.
+  void tangent_planes(const Vec3& p, double reach, std::vector<HalfSpace>& out) const override;
   Aabb bounds() const override;
   std::string describe() const override;
 
@@ -34,6 +36,9 @@ class Difference final : public Shape {
  public:
   Difference(ShapePtr kept, ShapePtr removed);
   double distance(const Vec3& p) const override;
+  // The kept shape's planes, and the plane tangent to the removed one at its
+  // point nearest p, facing away from it.
+  void tangent_planes(const Vec3& p, double reach, std::vector<HalfSpace>& out) const override;
   Aabb bounds() const override { return kept_->bounds(); }
   std::string describe() const override;
 

@@ -1,5 +1,7 @@
 #include "geometry/cylinder.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -35,6 +37,30 @@ Aabb Cylinder::bounds() const {
   b.min[axis_] = origin_[axis_];
   b.max[axis_] = origin_[axis_] + length_;
   return b;
+}
+
+void Cylinder::tangent_planes(const Vec3& p, double reach, std::vector<HalfSpace>& out) const {
+  const Vec3 rel = p - origin_;
+  Vec3 axis = Vec3::Zero();
+  axis[axis_] = 1.0;
+  const double along = rel[axis_];
+  const Vec3 radial = rel - along * axis;
+  const double r = radial.norm();
+  // The side: the plane tangent at the nearest point of the circle, and at
+  // points a twelfth and a sixth of the reach around it on either side (the
+  // cylinder is convex, so every tangent plane holds it; five of them follow
+  // the curve across a boundary cell far better than one).
+  if (radius_ - r <= reach && r > 0) {
+    const Vec3 u = radial / r, v = axis.cross(u);
+    const double step = std::min(reach / (12.0 * radius_), 0.5);  // rad
+    for (int k = -2; k <= 2; ++k) {
+      const Vec3 n = std::cos(k * step) * u + std::sin(k * step) * v;
+      out.push_back({n, n.dot(origin_) + radius_});
+    }
+  }
+  // The caps.
+  if (along <= reach) out.push_back({Vec3(-axis), -origin_[axis_]});
+  if (length_ - along <= reach) out.push_back({axis, origin_[axis_] + length_});
 }
 
 double Cylinder::volume() const { return std::numbers::pi * radius_ * radius_ * length_; }

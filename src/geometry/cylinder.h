@@ -13,6 +13,7 @@ class Cylinder final : public Shape {
   Aabb bounds() const override;
   std::string describe() const override;
   double volume() const override;
+  void tangent_planes(const Vec3& p, double reach, std::vector<HalfSpace>& out) const override;
 
  private:
   Vec3 origin_;

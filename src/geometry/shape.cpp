@@ -8,6 +8,31 @@ namespace ohm {
 
 double Shape::volume() const { return integrate_volume(*this); }
 
+void Shape::tangent_planes(const Vec3& p, double reach, std::vector<HalfSpace>& out) const {
+  nearest_tangent_plane(*this, p, reach, true, out);
+}
+
+void nearest_tangent_plane(const Shape& shape, const Vec3& p, double reach, bool inside,
+                           std::vector<HalfSpace>& out) {
+  const double d = shape.distance(p);
+  if (std::abs(d) > reach) return;
+  const double step = 1e-6 * reach;
+  Vec3 gradient;
+  for (int k = 0; k < 3; ++k) {
+    Vec3 e = Vec3::Zero();
+    e[k] = step;
+    gradient[k] = shape.distance(p + e) - shape.distance(p - e);
+  }
+  const double length = gradient.norm();
+  if (!(length > 0)) return;  // no direction to the boundary
+  gradient /= length;
+  // Nearest boundary point q = p - d grad; the shape lies on the side the
+  // gradient points away from.
+  const Vec3 q = p - d * gradient;
+  const Vec3 normal = inside ? gradient : Vec3(-gradient);
+  out.push_back({normal, normal.dot(q)});
+}
+
 namespace {
 double cell_volume(const Shape& shape, const Vec3& centre, const Vec3& size, int depth) {
   const double half_diagonal = 0.5 * size.norm();

@@ -6,6 +6,7 @@
 // that inside tests, wall contacts and the volume quadrature below rely on.
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/vec3.h"
 
@@ -16,6 +17,12 @@ struct Aabb {
   Vec3 max = Vec3::Zero();
   Vec3 extent() const { return max - min; }
   bool empty() const { return (max.array() <= min.array()).any(); }
+};
+
+// The half-space normal . x <= offset (normal of unit length).
+struct HalfSpace {
+  Vec3 normal;
+  double offset;
 };
 
 class Shape {
@@ -29,7 +36,21 @@ class Shape {
   virtual double volume() const;
 
   bool contains(const Vec3& p) const { return distance(p) <= 0.0; }
+
+  // Half-spaces that hold the shape near the inside point p: the planes
+  // tangent to its surfaces where they pass within `reach` of p. Laguerre
+  // cells are clipped by them (electric/voronoi_surfaces.h). Box, cylinder
+  // and intersection give every face in reach (exact at edges and corners);
+  // the default gives the plane tangent at the nearest boundary point, from
+  // distance() and its gradient (exact for a sphere or a torus alone).
+  virtual void tangent_planes(const Vec3& p, double reach, std::vector<HalfSpace>& out) const;
 };
+
+// The half-space tangent to {distance <= 0} (inside = true) or to its
+// complement (inside = false) at the boundary point nearest p, if that lies
+// within reach; from the gradient of the distance by central differences.
+void nearest_tangent_plane(const Shape& shape, const Vec3& p, double reach, bool inside,
+                           std::vector<HalfSpace>& out);
 
 using ShapePtr = std::shared_ptr<const Shape>;
 

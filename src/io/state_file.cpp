@@ -111,10 +111,6 @@ void save_state(const Domain& d, const std::string& path, double time, Extra&& e
 }
 }  // namespace
 
-namespace {
-void write_scene(const Scene& s, const std::string& path);
-}  // namespace
-
 // Every rank holds the whole state, so rank 0 writes it for all: the file is
 // the same whatever the rank count.
 void save_domain(const Domain& d, const std::string& path) {
@@ -122,12 +118,12 @@ void save_domain(const Domain& d, const std::string& path) {
 }
 
 void save_scene(const Scene& s, const std::string& path) {
-  Communicator::world().on_first_rank([&] { write_scene(s, path); });
+  Communicator::world().on_first_rank([&] { write_scene_file(s, path, [](h5::File&) {}); });
 }
 
-namespace {
-void write_scene(const Scene& s, const std::string& path) {
+void write_scene_file(const Scene& s, const std::string& path, const std::function<void(h5::File&)>& more) {
   save_state(*s.domain, path, s.time, [&](h5::File& f, XdmfGrid& grid) {
+    more(f);
     const std::size_t n = s.domain->count(), m = s.domain->bond_count();
     // Each field is written once and listed once in the XDMF grid.
     auto element_field = [&](const char* name, const std::vector<double>& v) {
@@ -161,7 +157,6 @@ void write_scene(const Scene& s, const std::string& path) {
     f.attribute("/", "resistance", r.resistance);
   });
 }
-}  // namespace
 
 struct TimeSeriesWriter::Impl {
   AtomicOutput h5_out, xdmf_out;

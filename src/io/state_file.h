@@ -14,6 +14,7 @@
 //
 // Both files are written to temporaries and renamed into place, so a failed
 // save never replaces a good file.
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -32,6 +33,10 @@ void save_domain(const Domain& d, const std::string& path);
 // attributes potential and current, and the root attribute resistance.
 struct Scene;
 void save_scene(const Scene& s, const std::string& path);
+// The same, with `more` adding its own groups before the file is committed
+// (io/checkpoint.h). Called on rank 0 only: the caller chooses the rank.
+namespace h5 { class File; }
+void write_scene_file(const Scene& s, const std::string& path, const std::function<void(h5::File&)>& more);
 // Throws FileError naming the file and what is wrong with it (not HDF5, not
 // an ohmdem state, missing or inconsistent data, failed checksum).
 Domain load_domain(const std::string& path);

@@ -42,6 +42,7 @@ std::shared_ptr<Domain> check_domain(lua_State* L, int index, const std::string&
 
 // scenes.cpp
 int scene(lua_State* L);
+int restart(lua_State* L);
 void register_scene_type(lua_State* L);
 std::shared_ptr<Scene> to_scene(lua_State* L, int index);  // null if not a scene
 

@@ -19,6 +19,7 @@ const luaL_Reg ohm_functions[] = {
     {"scene", guarded<scene>},
     {"save", guarded<save>},
     {"load", guarded<load>},
+    {"restart", guarded<restart>},
     {"export_spice", guarded<export_spice>},
     {"spice_check", guarded<spice_check>},
     {"read_spice", guarded<read_spice>},

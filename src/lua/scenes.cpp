@@ -2,6 +2,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "electric/voronoi_surfaces.h"
+#include "io/checkpoint.h"
 #include "lua/api.h"
 #include "parallel/communicator.h"
 #include "scene/scene.h"
@@ -16,13 +18,36 @@ ElectricModel& electric_of(Scene& s, const char* what) {
   return *s.electric;
 }
 
-// surfaces = "table" (default) or a list of rows {n =, alpha =, fv =}.
-std::shared_ptr<const SurfaceModel> read_surfaces(lua_State* L, TableReader& t) {
+// The Laguerre model of a scene, made on first use and shared by its
+// models: they conduct through the faces of the tessellation, so the scene
+// works on the face-bonded copy of its domain (electric/voronoi_surfaces.h).
+struct LaguerreScene {
+  std::shared_ptr<Domain> domain;
+  std::shared_ptr<const SurfaceModel> surfaces;
+};
+
+// surfaces = "table" (default), "voronoi", or a list of rows {n =, alpha =, fv =}.
+std::shared_ptr<const SurfaceModel> read_surfaces(lua_State* L, TableReader& t, const Domain& d,
+                                                  LaguerreScene& voronoi) {
   t.push("surfaces");
   std::vector<SurfaceRow> rows = terreros_table();
   if (lua_type(L, -1) == LUA_TSTRING) {
     const std::string name = lua_tostring(L, -1);
-    if (name != "table") throw InputError(t.context("surfaces") + ": unknown surface model '" + name + "' (models: table)");
+    if (name == "voronoi") {
+      lua_pop(L, 1);
+      try {
+        if (!voronoi.surfaces) {
+          const LaguerreCells cells = laguerre_cells(d);
+          voronoi.domain = std::make_shared<Domain>(face_bonded(d, cells));
+          voronoi.surfaces = std::make_shared<VoronoiSurfaces>(*voronoi.domain, cells);
+        }
+      } catch (const InputError& error) {
+        throw InputError(t.context("surfaces") + ": " + error.what());
+      }
+      return voronoi.surfaces;
+    }
+    if (name != "table")
+      throw InputError(t.context("surfaces") + ": unknown surface model '" + name + "' (models: table, voronoi)");
   } else if (lua_type(L, -1) == LUA_TTABLE) {
     rows.clear();
     const int table = lua_gettop(L);
@@ -34,7 +59,7 @@ std::shared_ptr<const SurfaceModel> read_surfaces(lua_State* L, TableReader& t) 
       lua_pop(L, 1);
     }
   } else if (!lua_isnil(L, -1)) {
-    throw InputError(t.context("surfaces") + " must be \"table\" or a list of {n =, alpha =, fv =} rows");
+    throw InputError(t.context("surfaces") + " must be \"table\", \"voronoi\" or a list of {n =, alpha =, fv =} rows");
   }
   lua_pop(L, 1);
   return std::make_shared<TableSurfaces>(std::move(rows));
@@ -48,7 +73,7 @@ const Communicator& on_all_ranks(const std::string& solver) {
 }
 
 // electric = { solver =, tolerance =, max_iterations =, floating =, surfaces =, resolve_tolerance = }
-ElectricModel read_electric(lua_State* L, int index) {
+ElectricModel read_electric(lua_State* L, int index, const Domain& d, LaguerreScene& voronoi) {
   TableReader t(L, index, "ohm.scene: electric");
   ElectricModel e;
   e.settings.solver.name = t.string("solver", "cg");
@@ -60,7 +85,7 @@ ElectricModel read_electric(lua_State* L, int index) {
   lua_pop(L, 1);
   e.settings.floating = parse_floating_policy(t.string("floating", "drop"));
   e.resolve_tolerance = t.positive("resolve_tolerance", 1e-3);
-  e.surfaces = read_surfaces(L, t);
+  e.surfaces = read_surfaces(L, t, d, voronoi);
   t.finish();
   try {
     check_solver_name(e.settings.solver.name);
@@ -72,7 +97,7 @@ ElectricModel read_electric(lua_State* L, int index) {
 }
 
 // thermal = { initial =, eta =, stepping =, solver =, tolerance =, surfaces = }
-ThermalModel read_thermal(lua_State* L, int index) {
+ThermalModel read_thermal(lua_State* L, int index, const Domain& d, LaguerreScene& voronoi) {
   TableReader t(L, index, "ohm.scene: thermal");
   ThermalModel m;
   m.settings.initial = t.positive("initial", 293.15);
@@ -82,7 +107,7 @@ ThermalModel read_thermal(lua_State* L, int index) {
   m.settings.stepping = parse_stepping(t.string("stepping", "explicit"));
   m.settings.solver.name = t.string("solver", "cg");
   m.settings.solver.tolerance = t.positive("tolerance", 1e-12);
-  m.surfaces = read_surfaces(L, t);
+  m.surfaces = read_surfaces(L, t, d, voronoi);
   t.finish();
   try {
     check_solver_name(m.settings.solver.name);
@@ -171,12 +196,16 @@ int scene_heat_flux(lua_State* L) {
   return 0;
 }
 
-// sim:run{duration =, dt =, force_step =, progress =, output =, every =} -> report
+// sim:run{duration = | end_time =, dt =, force_step =, progress =, output =, every =,
+//         checkpoint =, checkpoint_every =} -> report
 int scene_run(lua_State* L) {
   Scene& s = *check_scene(L, 1, "sim:run");
   TableReader t(L, 2, "sim:run");
   RunSettings r;
-  r.duration = t.required_positive("duration");
+  r.duration = t.positive("duration", 0.0);
+  r.end_time = t.positive("end_time", 0.0);
+  if ((r.duration == 0) == (r.end_time == 0))
+    throw InputError("sim:run: give exactly one of duration = (s) and end_time = (s)");
   r.dt = t.positive("dt", 0.0);
   r.force_step = t.boolean("force_step", false);
   r.progress = t.boolean("progress", true);
@@ -184,13 +213,22 @@ int scene_run(lua_State* L) {
   t.push("every");
   if (!lua_isnil(L, -1)) r.every = static_cast<std::size_t>(check_integer(L, -1, t.context("every"), 0, 1'000'000'000));
   lua_pop(L, 1);
+  r.checkpoint = t.string("checkpoint", "");
+  t.push("checkpoint_every");
+  if (!lua_isnil(L, -1)) {
+    if (r.checkpoint.empty()) throw InputError(t.context("checkpoint_every") + " needs checkpoint = path");
+    r.checkpoint_every =
+        static_cast<std::size_t>(check_integer(L, -1, t.context("checkpoint_every"), 1, 1'000'000'000));
+  }
+  lua_pop(L, 1);
   t.finish();
   const RunReport report = run(s, r);
-  lua_createtable(L, 0, 9);
+  lua_createtable(L, 0, 10);
   set_integer(L, "steps", static_cast<long long>(report.thermal_steps));
   set_integer(L, "mechanical_steps", static_cast<long long>(report.mechanical_steps));
   set_integer(L, "electric_solves", static_cast<long long>(report.electric_solves));
   set_integer(L, "outputs", static_cast<long long>(report.outputs));
+  set_integer(L, "checkpoints", static_cast<long long>(report.checkpoints));
   set_number(L, "dt", report.dt);
   set_number(L, "step_limit", report.step_limit);
   set_number(L, "seconds", report.seconds);
@@ -259,7 +297,7 @@ int scene_solve(lua_State* L) {
     std::fprintf(stderr, "%s electric: %s; dropped from the solve (elements %s): potential NaN, no current\n",
                  where(L).c_str(), r.floating_message.c_str(), ids.c_str());
   }
-  lua_createtable(L, 0, 10);
+  lua_createtable(L, 0, 12);
   set_number(L, "resistance", r.resistance);
   set_boolean(L, "open_circuit", r.open_circuit);
   set_number(L, "current", r.electrode_current.empty() ? 0.0 : r.electrode_current[0]);
@@ -271,6 +309,7 @@ int scene_solve(lua_State* L) {
   set_boolean(L, "converged", r.report.converged);
   set_integer(L, "floating_elements", r.floating_elements);
   set_integer(L, "floating_components", r.floating_components);
+  set_string(L, "surfaces", s.electric->surfaces->describe());
   return 1;
 }
 
@@ -322,6 +361,19 @@ int scene_electrode(lua_State* L) {
   throw InputError("sim:electrode: no electrode named '" + name + "'");
 }
 
+// sim:checkpoint(path): everything a run needs to continue (io/checkpoint.h).
+int scene_checkpoint(lua_State* L) {
+  const Scene& s = *check_scene(L, 1, "sim:checkpoint");
+  save_checkpoint(s, check_string(L, 2, "sim:checkpoint: path"));
+  return 0;
+}
+
+// sim:time() -> s, the time the scene's runs have reached
+int scene_time(lua_State* L) {
+  lua_pushnumber(L, check_scene(L, 1, "sim:time")->time);
+  return 1;
+}
+
 int scene_domain(lua_State* L) {
   push_object(L, check_scene(L, 1, "sim:domain")->domain);
   return 1;
@@ -341,15 +393,39 @@ int scene(lua_State* L) {
   t.push("domain");
   s->domain = check_domain(L, -1, t.context("domain"));
   lua_pop(L, 1);
+  LaguerreScene voronoi;
   t.push("electric");
-  if (!lua_isnil(L, -1)) s->electric = read_electric(L, -1);
+  if (!lua_isnil(L, -1)) s->electric = read_electric(L, -1, *s->domain, voronoi);
   lua_pop(L, 1);
   t.push("thermal");
-  if (!lua_isnil(L, -1)) s->thermal = read_thermal(L, -1);
+  if (!lua_isnil(L, -1)) s->thermal = read_thermal(L, -1, *s->domain, voronoi);
   lua_pop(L, 1);
+  if (voronoi.surfaces) {
+    if ((s->electric && s->electric->surfaces != voronoi.surfaces) ||
+        (s->thermal && s->thermal->surfaces != voronoi.surfaces))
+      throw InputError("ohm.scene: surfaces = \"voronoi\" must be given to both electric and thermal (the "
+                       "Laguerre model conducts through the faces of the tessellation, which become the scene's "
+                       "bonds, shared by both networks)");
+    s->domain = voronoi.domain;
+  }
   if (t.has("mechanics"))
     throw InputError("ohm.scene: the mechanics model is not available in this version of ohmdem");
   t.finish();
+  push_object(L, std::move(s));
+  return 1;
+}
+
+// ohm.restart(path) -> scene, as sim:checkpoint(path) wrote it, solving on
+// every rank of this job.
+int restart(lua_State* L) {
+  const std::string path = check_string(L, 1, "ohm.restart: path");
+  auto s = std::make_shared<Scene>(load_checkpoint(path));
+  try {
+    if (s->electric) s->electric->settings.solver.communicator = &on_all_ranks(s->electric->settings.solver.name);
+    if (s->thermal) s->thermal->settings.solver.communicator = &on_all_ranks(s->thermal->settings.solver.name);
+  } catch (const InputError& error) {
+    throw InputError("ohm.restart: " + path + ": " + error.what());
+  }
   push_object(L, std::move(s));
   return 1;
 }
@@ -365,6 +441,8 @@ void register_scene_type(lua_State* L) {
                                      {"bond_current", guarded<scene_bond_current>},
                                      {"electrode", guarded<scene_electrode>},
                                      {"domain", guarded<scene_domain>},
+                                     {"checkpoint", guarded<scene_checkpoint>},
+                                     {"time", guarded<scene_time>},
                                      {"temperature", guarded<scene_temperature>},
                                      {"heat_flux", guarded<scene_heat_flux>},
                                      {"run", guarded<scene_run>},

@@ -213,6 +213,7 @@ PackResult pack(const PackParameters& p) {
   d.bond_tolerance = p.bond_tolerance;
   d.container_bounds = box;
   d.container_volume = volume;
+  d.container = p.shape;
   for (std::size_t i = 0; i < n; ++i) d.add_element(Vec3(dem.x[i], dem.y[i], dem.z[i]) * unit, dem.radius[i] * unit, 0);
   detect_bonds(d);
   renumber_along_curve(d);

@@ -50,6 +50,7 @@ Domain make_lattice(const LatticeParameters& p) {
   d.bond_tolerance = p.bond_tolerance;
   d.container_bounds = box;
   d.container_volume = p.shape->volume();
+  d.container = p.shape;
   const double inside_margin = -r + 1e-9 * p.spacing;
   for (long k = 0; k < cells[2]; ++k)
     for (long j = 0; j < cells[1]; ++j)

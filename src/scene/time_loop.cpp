@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "core/error.h"
+#include "io/checkpoint.h"
 #include "io/state_file.h"
 #include "scene/interruption.h"
 
@@ -31,8 +32,16 @@ void show_progress(double fraction, double time, double elapsed) {
 }  // namespace
 
 RunReport run(Scene& s, const RunSettings& r) {
-  if (!(r.duration > 0) || !std::isfinite(r.duration))
-    throw InputError("sim:run: duration must be positive, got " + std::to_string(r.duration));
+  double duration = r.duration;
+  if (r.end_time != 0) {
+    if (r.duration != 0) throw InputError("sim:run: give duration or end_time, not both");
+    if (!std::isfinite(r.end_time) || !(r.end_time > s.time))
+      throw InputError("sim:run: end_time = " + seconds_text(r.end_time) + " must come after the scene's time t = " +
+                       seconds_text(s.time));
+    duration = r.end_time - s.time;
+  }
+  if (!(duration > 0) || !std::isfinite(duration))
+    throw InputError("sim:run: duration must be positive, got " + std::to_string(duration));
   if (!s.thermal)
     throw InputError("sim:run: the scene has no model that evolves in time (add thermal = {...}); "
                      "for the electrical problem alone use sim:solve()");
@@ -65,8 +74,12 @@ RunReport run(Scene& s, const RunSettings& r) {
     if (dt == 0) throw InputError("sim:run: implicit stepping needs dt = (any size is stable)");
     why = "the scene's dt (implicit: any step is stable; explicit limit " + seconds_text(out.step_limit) + ")";
   }
-  const std::size_t steps = static_cast<std::size_t>(std::ceil(r.duration / dt * (1 - 1e-12)));
-  out.dt = r.duration / static_cast<double>(steps);  // equal steps ending at t + duration
+  // Whole steps of dt when the span holds a whole number of them (see
+  // RunSettings::dt), else equal steps ending at t + duration.
+  const double ratio = duration / dt, whole = std::round(ratio);
+  const bool whole_steps = whole >= 1 && std::abs(ratio - whole) <= 1e-6;
+  const std::size_t steps = static_cast<std::size_t>(whole_steps ? whole : std::ceil(ratio));
+  out.dt = whole_steps ? dt : duration / static_cast<double>(steps);
 
   bool dependent = false;  // does any resistivity follow the temperature?
   for (const Material& m : s.domain->materials) dependent = dependent || m.temperature_dependent();
@@ -76,7 +89,7 @@ RunReport run(Scene& s, const RunSettings& r) {
                            "element's resistivity has moved by more than " +
                                std::to_string(s.electric->resolve_tolerance) + " since the last solve), "
                          : "electric (network fixed during the run: solved once), ";
-  out.plan = "sim:run: " + seconds_text(r.duration) + " in " + std::to_string(steps) + " " +
+  out.plan = "sim:run: " + seconds_text(duration) + " in " + std::to_string(steps) + " " +
              stepping_name(ts.stepping) + " thermal steps of " + seconds_text(out.dt) + " (" + why + "); models: " +
              electric + "thermal" + (s.electric ? " with Joule heating" : "") + "; mechanics not modelled";
   if (r.progress) std::fprintf(stderr, "%s\n", out.plan.c_str());
@@ -119,14 +132,24 @@ RunReport run(Scene& s, const RunSettings& r) {
     ++out.thermal_steps;
     const bool written = k + 1 == steps || (r.every > 0 && (k + 1) % r.every == 0);
     if (series && written) series->write_step(s);
+    const bool checkpointed = !r.checkpoint.empty() &&
+                              (k + 1 == steps || (r.checkpoint_every > 0 && (k + 1) % r.checkpoint_every == 0));
+    if (checkpointed) {
+      save_checkpoint(s, r.checkpoint);
+      ++out.checkpoints;
+    }
     // 4. SIGINT / SIGTERM: this step is complete; write it, close the
-    // output so that it loads, and stop.
+    // output so that it loads, write the checkpoint, and stop.
     if (const int signal = guard.received(); signal != 0 && k + 1 < steps) {
       std::string where;
       if (series) {
         if (!written) series->write_step(s);
         series->finish();
         where = "; " + r.output + " holds " + std::to_string(series->steps()) + " steps up to this one and loads";
+      }
+      if (!r.checkpoint.empty()) {
+        if (!checkpointed) save_checkpoint(s, r.checkpoint);
+        where += "; checkpoint " + r.checkpoint + " holds this step (continue with ohm.restart)";
       }
       if (shown) std::fprintf(stderr, "\n");
       throw Interrupted("sim:run: interrupted by " + std::string(signal_name(signal)) + " after step " +

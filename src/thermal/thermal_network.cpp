@@ -7,8 +7,7 @@ namespace ohm {
 
 ThermalNetwork build_thermal_network(const Domain& d, const SurfaceModel& surfaces) {
   require_bond_lengths(d, "the thermal network");
-  std::vector<double> surface, volume_fraction;
-  surfaces.compute(d, surface, volume_fraction);
+  const SurfaceFields fields = surfaces.compute(d);
   const std::size_t kinds = d.materials.size();
   std::vector<double> lambda(kinds), rho_c(kinds);  // W/(m K); J/(m^3 K)
   for (std::size_t k = 0; k < kinds; ++k) {
@@ -23,16 +22,16 @@ ThermalNetwork build_thermal_network(const Domain& d, const SurfaceModel& surfac
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const double r = d.radius[i];
-    net.capacity[i] = rho_c[d.material[i]] * (4.0 / 3.0 * std::numbers::pi * r * r * r) / volume_fraction[i];
+    net.capacity[i] = rho_c[d.material[i]] * (4.0 / 3.0 * std::numbers::pi * r * r * r) / fields.volume_fraction[i];
   }
   const BondGraph& g = d.bonds;
   net.conductance.resize(m);
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < m; ++b) {
     const index_t i = g.first[b], j = g.second[b];
-    const double s = std::sqrt(surface[i] * surface[j]);
-    const double ri = d.radius[i], rj = d.radius[j], l = g.length[b];
-    const double resistance = (l * ri / (ri + rj) / lambda[d.material[i]] + l * rj / (ri + rj) / lambda[d.material[j]]) / s;
+    const double l = g.length[b], cut = fields.first_fraction[b];
+    const double resistance =
+        (l * cut / lambda[d.material[i]] + l * (1.0 - cut) / lambda[d.material[j]]) / fields.bond[b];
     net.conductance[b] = 1.0 / resistance;
   }
   return net;

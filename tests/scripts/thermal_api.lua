@@ -67,7 +67,7 @@ local function fails(pattern, fn, ...)
 end
 fails("exceeds the explicit step limit", sim.run, sim, { duration = 1, dt = 2 * limit, progress = false })
 fails("implicit stepping needs dt", flux.run, flux, { duration = 1e-3 })
-fails("missing key 'duration'", sim.run, sim, {})
+fails("give exactly one of duration = %(s%) and end_time = %(s%)", sim.run, sim, {})
 fails("unknown key 'stepin' %(did you mean 'stepping'%?%)", ohm.scene, { domain = d, thermal = { stepin = "implicit" } })
 fails("stepping must be \"explicit\" or \"implicit\"", ohm.scene, { domain = d, thermal = { stepping = "rk4" } })
 fails("key 'eta' must be in %[0, 1%]", ohm.scene, { domain = d, thermal = { eta = 2 } })
