@@ -1,6 +1,8 @@
 // The notched specimen against FEM (issue 6, validation c; the paper's
 // section 3.2 and Figures 6 to 8).
-// Usage:  OMP_NUM_THREADS=2 ./build/benchmarks/bench_notched [max_elements=40000] [seeds=1]
+// Usage:  OMP_NUM_THREADS=2 ./build/benchmarks/bench_notched [max_elements=40000] [seeds=1] [models]
+//         (models: each packing also with Laguerre surfaces, with centre and
+//         with face electrodes, written to benchmarks/results/notched_models.csv)
 // Prints: for ohm.pack domains of the notched cylinder (r = 1 mm, l = 5 mm
 //         less a torus of major radius 1 mm and minor radius 0.5 mm at
 //         mid-length) of 5000, 10000, 20000, 40000 elements, 1 V between the
@@ -27,6 +29,8 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "electric/face_electrode.h"
+#include "electric/voronoi_surfaces.h"
 #include "geometry/csg.h"
 #include "geometry/cylinder.h"
 #include "geometry/torus.h"
@@ -72,6 +76,12 @@ double fem_at(const std::vector<std::map<std::string, double>>& p, double z, con
 int main(int argc, char** argv) {
   const double max_elements = argc > 1 ? std::atof(argv[1]) : 40000;
   const int seeds = argc > 2 ? std::atoi(argv[2]) : 1;
+  // models: also Laguerre surfaces, with centre and with face electrodes.
+  struct Variant {
+    bool voronoi, face;
+  };
+  std::vector<Variant> variants = {{false, false}};
+  if (argc > 3 && std::string(argv[3]) == "models") variants = {{false, false}, {true, false}, {true, true}};
   const auto fem_rows = read_csv("benchmarks/fem/notched_fem.csv");
   const auto fem = fem_rows.back();
   const auto profile = read_csv("benchmarks/fem/notched_fem_profiles.csv");
@@ -85,14 +95,16 @@ int main(int argc, char** argv) {
               fem_gradient);
   std::printf("paper (Figure 6): R error 9.2 %% -> 6.7 %%, maximum temperature 11.6 %% -> 7.6 %% from 5000 to 40000 "
               "elements (100 -> 362 in the weakest section); gradient in the notch +14.5 %%\n");
-  std::printf("%8s %4s %7s %7s | %8s %8s %8s %9s | %7s %7s\n", "elements", "seed", "r um", "section", "R %", "centre %",
+  std::printf("%8s %4s %7s %7s %8s %8s | %8s %8s %8s %9s | %7s %7s\n", "elements", "seed", "r um", "section",
+              "surfaces", "electr.", "R %", "centre %",
               "max %", "grad %", "pack s", "run s");
   std::filesystem::create_directories("benchmarks/results");
-  std::ofstream csv("benchmarks/results/notched.csv");
+  const bool models = variants.size() > 1;  // their rows go to a CSV of their own (the plots read notched.csv)
+  std::ofstream csv(models ? "benchmarks/results/notched_models.csv" : "benchmarks/results/notched.csv");
   csv << "elements,seed,mean_radius_um,weakest_section,resistance_ohm,resistance_error_percent,centre_rise_K,"
          "centre_error_percent,max_rise_K,max_error_percent,gradient_V_per_m,gradient_error_percent,pack_seconds,"
-         "run_seconds\n";
-  std::ofstream prof("benchmarks/results/notched_profiles.csv");
+         "run_seconds,surfaces,electrodes\n";
+  std::ofstream prof(models ? "/dev/null" : "benchmarks/results/notched_profiles.csv");
   prof << "z_m,elements_in_bin,potential_V,temperature_K,fem_potential_V,fem_temperature_K\n";
   for (double count : {5000.0, 10000.0, 20000.0, 40000.0}) {
     if (count > max_elements) break;
@@ -106,15 +118,31 @@ int main(int argc, char** argv) {
       p.material = {"AISI 304L", 7900, 210e9, 0.3, 0.73e-6, 500, 15};
       p.progress = false;
       const ohm::PackResult packed = ohm::pack(p);
-      auto d = std::make_shared<ohm::Domain>(packed.domain);
+      const auto packed_domain = std::make_shared<ohm::Domain>(packed.domain);
 
+      // One variant: surface model and electrode definition.
+      for (const Variant& v : variants) {
       ohm::Scene s;
-      s.domain = d;
       s.electric.emplace();
       s.electric->settings.solver.tolerance = 1e-10;
-      s.electric->surfaces = std::make_shared<ohm::TableSurfaces>(ohm::terreros_table());
-      s.electric->conditions.potentials.push_back({"top", ohm::face_elements(*d, ohm::Face::zmin).elements, 1.0});
-      s.electric->conditions.potentials.push_back({"bottom", ohm::face_elements(*d, ohm::Face::zmax).elements, 0.0});
+      if (v.voronoi) {
+        const ohm::LaguerreCells cells = ohm::laguerre_cells(*packed_domain);
+        s.domain = std::make_shared<ohm::Domain>(ohm::face_bonded(*packed_domain, cells));
+        s.electric->surfaces = std::make_shared<ohm::VoronoiSurfaces>(*s.domain, cells);
+      } else {
+        s.domain = packed_domain;
+        s.electric->surfaces = std::make_shared<ohm::TableSurfaces>(ohm::terreros_table());
+      }
+      const auto d = s.domain;
+      const auto top = ohm::face_elements(*d, ohm::Face::zmin).elements;
+      const auto bottom = ohm::face_elements(*d, ohm::Face::zmax).elements;
+      if (v.face) {
+        s.electric->conditions.potentials.push_back(ohm::face_electrode(*d, *s.electric->surfaces, top, ohm::Face::zmin, 1.0, "top"));
+        s.electric->conditions.potentials.push_back(ohm::face_electrode(*d, *s.electric->surfaces, bottom, ohm::Face::zmax, 0.0, "bottom"));
+      } else {
+        s.electric->conditions.potentials.push_back(ohm::PotentialCondition{"top", top, 1.0, {}});
+        s.electric->conditions.potentials.push_back(ohm::PotentialCondition{"bottom", bottom, 0.0, {}});
+      }
       s.thermal.emplace();
       s.thermal->surfaces = s.electric->surfaces;
       ohm::RunSettings rs;
@@ -123,7 +151,6 @@ int main(int argc, char** argv) {
       const ohm::RunReport run = ohm::run(s, rs);
       const ohm::ElectricSolution& e = *s.electric->solution;
       const std::vector<double>& T = s.temperature();
-
       double mean_r = 0;
       for (double r : d->radius) mean_r += r / static_cast<double>(d->count());
       std::size_t section = 0, near = 0;
@@ -143,15 +170,16 @@ int main(int argc, char** argv) {
       centre = centre / static_cast<double>(near) - 293.15;
       const double gradient = -(m * szu - sz * su) / (m * szz - sz * sz);
       auto error = [](double ours, double ref) { return 100 * (ours / ref - 1); };
-      std::printf("%8zu %4d %7.1f %7zu | %+8.2f %+8.2f %+8.2f %+9.2f | %7.1f %7.3f\n", d->count(), seed, 1e6 * mean_r,
-                  section, error(e.resistance, fem.at("resistance_ohm")), error(centre, fem_centre),
+      std::printf("%8zu %4d %7.1f %7zu %8s %8s | %+8.2f %+8.2f %+8.2f %+9.2f | %7.1f %7.3f\n", d->count(), seed,
+                  1e6 * mean_r, section, v.voronoi ? "voronoi" : "table", v.face ? "faces" : "centres", error(e.resistance, fem.at("resistance_ohm")), error(centre, fem_centre),
                   error(hottest, fem_max), error(gradient, fem_gradient), packed.seconds, run.seconds);
       std::fflush(stdout);
       csv << d->count() << "," << seed << "," << 1e6 * mean_r << "," << section << "," << e.resistance << ","
           << error(e.resistance, fem.at("resistance_ohm")) << "," << centre << "," << error(centre, fem_centre) << ","
           << hottest << "," << error(hottest, fem_max) << "," << gradient << "," << error(gradient, fem_gradient)
-          << "," << packed.seconds << "," << run.seconds << "\n";
-      if (count == 10000 && seed == 1) {
+          << "," << packed.seconds << "," << run.seconds << "," << (v.voronoi ? "voronoi" : "table") << ","
+          << (v.face ? "faces" : "centres") << "\n";
+      if (count == 10000 && seed == 1 && &v == &variants[0]) {
         const int bins = 25;
         std::vector<double> u(bins, 0), t(bins, 0), n(bins, 0);
         for (std::size_t i = 0; i < d->count(); ++i) {
@@ -166,7 +194,9 @@ int main(int argc, char** argv) {
                << fem_at(profile, z, "potential_V") << "," << fem_at(profile, z, "temperature_K") << "\n";
         }
       }
+      }  // variants
     }
   }
-  std::printf("CSV: benchmarks/results/notched.csv, benchmarks/results/notched_profiles.csv\n");
+  std::printf(models ? "CSV: benchmarks/results/notched_models.csv\n"
+                     : "CSV: benchmarks/results/notched.csv, benchmarks/results/notched_profiles.csv\n");
 }

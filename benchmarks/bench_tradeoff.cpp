@@ -10,14 +10,16 @@
 //   count      (a, c, e) the uniform cylinder r = 1 mm, l = 5 mm, 1 V, packed
 //              at 1000 .. max_count elements x seeds: the error of R against
 //              rho_e l / A for the surface models "table" and "voronoi", with
-//              electrodes of element centres selected within 0.05 r and 0.5 r
-//              of each end face, and the error against rho_e l_c / A where
-//              l_c is the distance between the electrodes' mean centre planes
-//              (what the network actually spans); seconds for the packing, the
+//              three electrode definitions: element centres held, selected
+//              within 0.05 r or 0.5 r of each end face, and face electrodes
+//              (electric/face_electrode.h); also the error against
+//              rho_e l_c / A where l_c is the distance between the electrodes'
+//              mean centre planes (what held centres actually span); seconds for the packing, the
 //              surfaces (the tessellation for voronoi), the network and the
 //              solve; resident memory the row added.
-//   lattice    (a) the same cylinder as FCC lattices of ~10^5 and ~10^6
-//              elements (a packing of 10^6 takes hours on two cores).
+//   lattice    (a) the same cylinder as FCC lattices of ~2 10^4, ~1.7 10^5
+//              and ~1.3 10^6 elements (a packing of 10^6 takes hours on two
+//              cores).
 //   tolerance  (b) one packing: the CG tolerance from 1e-3 to 1e-12: error of
 //              R against the analytic answer and against the 1e-13 solution,
 //              iterations, solve seconds.
@@ -40,6 +42,7 @@
 #include <string>
 
 #include "electric/electric_solve.h"
+#include "electric/face_electrode.h"
 #include "electric/voronoi_surfaces.h"
 #include "geometry/cylinder.h"
 #include "packing/compaction.h"
@@ -80,17 +83,29 @@ struct Electrodes {
   ohm::ElectricalConditions bc;
   double span;  // distance between the mean centre planes of the two electrodes, m
 };
-Electrodes end_faces(const ohm::Domain& d, double tolerance) {
+// Electrodes on the end faces: the elements within `tolerance` x r of each
+// face, held at their centres, or (tolerance < 0) face electrodes.
+Electrodes end_faces(const ohm::Domain& d, const ohm::SurfaceModel& surfaces, double tolerance) {
   Electrodes e;
-  const auto top = ohm::face_elements(d, ohm::Face::zmin, tolerance).elements;
-  const auto bottom = ohm::face_elements(d, ohm::Face::zmax, tolerance).elements;
+  const auto top = ohm::face_elements(d, ohm::Face::zmin, std::max(tolerance, 0.05)).elements;
+  const auto bottom = ohm::face_elements(d, ohm::Face::zmax, std::max(tolerance, 0.05)).elements;
   double zt = 0, zb = 0;
   for (auto i : top) zt += d.z[i] / static_cast<double>(top.size());
   for (auto i : bottom) zb += d.z[i] / static_cast<double>(bottom.size());
-  e.bc.potentials.push_back({"top", top, 1.0});
-  e.bc.potentials.push_back({"bottom", bottom, 0.0});
-  e.span = zb - zt;
+  if (tolerance < 0) {
+    e.bc.potentials.push_back(ohm::face_electrode(d, surfaces, top, ohm::Face::zmin, 1.0, "top"));
+    e.bc.potentials.push_back(ohm::face_electrode(d, surfaces, bottom, ohm::Face::zmax, 0.0, "bottom"));
+    e.span = length;
+  } else {
+    e.bc.potentials.push_back(ohm::PotentialCondition{"top", top, 1.0, {}});
+    e.bc.potentials.push_back(ohm::PotentialCondition{"bottom", bottom, 0.0, {}});
+    e.span = zb - zt;
+  }
   return e;
+}
+
+const char* electrode_name(double tolerance) {
+  return tolerance < 0 ? "faces" : tolerance < 0.1 ? "centres" : "centres-0.5r";
 }
 
 struct Outcome {
@@ -120,7 +135,7 @@ Outcome evaluate(const ohm::Domain& d, const std::string& model, double toleranc
   t0 = Clock::now();
   const ohm::ElectricalNetwork net = ohm::build_network(*net_domain, *surfaces);
   o.network_s = since(t0);
-  const Electrodes e = end_faces(*net_domain, electrode_tolerance);
+  const Electrodes e = end_faces(*net_domain, *surfaces, electrode_tolerance);
   ohm::ElectricSettings settings;
   settings.solver.tolerance = tolerance;
   t0 = Clock::now();
@@ -150,13 +165,14 @@ std::ofstream open_csv(const std::string& study, const char* header) {
 // (a, c, e) element count x surface model x electrode layer.
 void count_study(double max_count, int seeds) {
   auto csv = open_csv("count",
-                      "elements,seed,mean_radius_um,surfaces,electrode_tolerance,bonds,resistance,error_percent,"
+                      "elements,seed,mean_radius_um,surfaces,electrodes,bonds,resistance,error_percent,"
                       "span_mm,error_span_percent,iterations,pack_seconds,surfaces_seconds,network_seconds,"
                       "solve_seconds,memory_mb");
   std::printf("(a, c, e) uniform cylinder, 1 V, OMP_NUM_THREADS=%d; error of R against rho_e l / A = %.6e ohm, "
               "and against rho_e l_c / A (l_c: between the electrodes' mean centre planes)\n",
               omp_get_max_threads(), r_th);
-  std::printf("%8s %4s %6s %8s %5s | %8s %8s | %6s %8s %8s %8s %8s\n", "elements", "seed", "r um", "surfaces", "tol",
+  std::printf("%8s %4s %6s %8s %12s | %8s %8s | %6s %8s %8s %8s %8s\n", "elements", "seed", "r um", "surfaces",
+              "electrodes",
               "err %", "err l_c %", "iter", "pack s", "surf s", "solve s", "mem MB");
   for (double n : {1000.0, 2000.0, 5000.0, 10000.0, 20000.0, 40000.0, 80000.0}) {
     if (n > max_count) break;
@@ -165,15 +181,16 @@ void count_study(double max_count, int seeds) {
       const ohm::Domain d = packed(static_cast<std::size_t>(n), static_cast<std::uint64_t>(seed));
       const double pack_s = since(t0);
       for (const char* model : {"table", "voronoi"})
-        for (double electrode : {0.05, 0.5}) {
+        for (double electrode : {0.05, 0.5, -1.0}) {
           const Outcome o = evaluate(d, model, 1e-10, electrode);
           const double error = 100 * (o.resistance / r_th - 1);
           const double error_span = 100 * (o.resistance / (rho_e * o.span / area) - 1);
-          std::printf("%8zu %4d %6.1f %8s %5.2f | %+8.2f %+8.2f | %6d %8.2f %8.3f %8.4f %8.1f\n", d.count(), seed,
-                      1e6 * mean_radius(d), model, electrode, error, error_span, o.iterations, pack_s, o.surfaces_s,
+          std::printf("%8zu %4d %6.1f %8s %12s | %+8.2f %+8.2f | %6d %8.2f %8.3f %8.4f %8.1f\n", d.count(), seed,
+                      1e6 * mean_radius(d), model, electrode_name(electrode), error, error_span, o.iterations, pack_s, o.surfaces_s,
                       o.solve_s, o.memory / 1e6);
           std::fflush(stdout);
-          csv << d.count() << "," << seed << "," << 1e6 * mean_radius(d) << "," << model << "," << electrode << ","
+          csv << d.count() << "," << seed << "," << 1e6 * mean_radius(d) << "," << model << ","
+              << electrode_name(electrode) << ","
               << o.bonds << "," << o.resistance << "," << error << "," << 1e3 * o.span << "," << error_span << ","
               << o.iterations << "," << pack_s << "," << o.surfaces_s << "," << o.network_s << "," << o.solve_s
               << "," << o.memory / 1e6 << "\n";
@@ -185,12 +202,16 @@ void count_study(double max_count, int seeds) {
 // (a) large counts on FCC lattices.
 void lattice_study(double max_elements) {
   auto csv = open_csv("lattice",
-                      "elements,spacing_um,surfaces,bonds,resistance,error_percent,span_mm,error_span_percent,"
+                      "elements,spacing_um,surfaces,electrodes,bonds,resistance,error_percent,span_mm,error_span_percent,"
                       "iterations,lattice_seconds,surfaces_seconds,network_seconds,solve_seconds,memory_mb");
   std::printf("(a) uniform cylinder as FCC lattices, 1 V, OMP_NUM_THREADS=%d\n", omp_get_max_threads());
-  std::printf("%9s %8s %8s | %8s %9s | %6s %8s %8s %8s %8s\n", "elements", "s um", "surfaces", "err %", "err l_c %",
+  std::printf("%9s %8s %8s %8s | %8s %9s | %6s %8s %8s %8s %8s\n", "elements", "s um", "surfaces", "electr.",
+              "err %", "err l_c %",
               "iter", "build s", "surf s", "solve s", "mem MB");
-  for (double spacing : {100e-6, 50e-6, 25e-6}) {
+  // FCC layers lie spacing / sqrt 2 apart from z = r: spacings for which k
+  // layers reach the far end face exactly, r + k s / sqrt 2 = l - r.
+  for (int layers : {70, 140, 240}) {
+    const double spacing = length / (layers / std::numbers::sqrt2 + 1.0);
     ohm::LatticeParameters p;
     p.shape = cylinder();
     p.spacing = spacing;
@@ -200,14 +221,17 @@ void lattice_study(double max_elements) {
     const ohm::Domain d = ohm::make_lattice(p);
     const double build_s = since(t0);
     if (static_cast<double>(d.count()) > max_elements) break;
-    for (const char* model : {"table", "voronoi"}) {
-      const Outcome o = evaluate(d, model, 1e-10, 0.05);
+    for (const char* model : {"table", "voronoi"})
+      for (double electrode : {0.05, -1.0}) {
+      const Outcome o = evaluate(d, model, 1e-10, electrode);
       const double error = 100 * (o.resistance / r_th - 1);
       const double error_span = 100 * (o.resistance / (rho_e * o.span / area) - 1);
-      std::printf("%9zu %8.1f %8s | %+8.2f %+9.2f | %6d %8.2f %8.3f %8.3f %8.1f\n", d.count(), 1e6 * spacing, model,
-                  error, error_span, o.iterations, build_s, o.surfaces_s, o.solve_s, o.memory / 1e6);
+      std::printf("%9zu %8.1f %8s %8s | %+8.2f %+9.2f | %6d %8.2f %8.3f %8.3f %8.1f\n", d.count(), 1e6 * spacing, model,
+                  electrode_name(electrode), error, error_span, o.iterations, build_s, o.surfaces_s, o.solve_s,
+                  o.memory / 1e6);
       std::fflush(stdout);
-      csv << d.count() << "," << 1e6 * spacing << "," << model << "," << o.bonds << "," << o.resistance << ","
+      csv << d.count() << "," << 1e6 * spacing << "," << model << "," << electrode_name(electrode) << "," << o.bonds
+          << "," << o.resistance << ","
           << error << "," << 1e3 * o.span << "," << error_span << "," << o.iterations << "," << build_s << ","
           << o.surfaces_s << "," << o.network_s << "," << o.solve_s << "," << o.memory / 1e6 << "\n";
     }

@@ -9,6 +9,7 @@
 --         (an FCC lattice needs a spacing whose layers, spacing / sqrt 2 apart, reach both ends)
 --         ohmdem lua/cases/cylinder_uniform.lua output=cylinder.h5    (state for ParaView)
 --         ohmdem lua/cases/cylinder_uniform.lua surfaces=voronoi      (Laguerre cells instead of the table)
+--         ohmdem lua/cases/cylinder_uniform.lua surfaces=voronoi electrodes=face   (about 0.5 % at 2000 elements)
 -- Prints: the domain report, the electrode sizes, the solver's iterations,
 --         residual and time, and R_DEM beside R_th with the relative error.
 --         The paper reports 6-10 % at 1000 elements, 4-6 % at 5000, 2.6-3 % at 20000.
@@ -30,8 +31,13 @@ d:report()
 local sim = ohm.scene{ domain = d,
   electric = { solver = arg.solver or "cg", tolerance = 1e-10, surfaces = arg.surfaces or "table" } }
 local top, bottom = d:face("zmin"), d:face("zmax")
-sim:potential{ elements = top, value = 1.0, name = "top" }
-sim:potential{ elements = bottom, value = 0.0, name = "bottom" }
+if arg.electrodes == "face" then  -- the potentials on the end faces themselves
+  sim:potential{ face = "zmin", value = 1.0, name = "top" }
+  sim:potential{ face = "zmax", value = 0.0, name = "bottom" }
+else                              -- held at the centres of the elements next to them (the paper's)
+  sim:potential{ elements = top, value = 1.0, name = "top" }
+  sim:potential{ elements = bottom, value = 0.0, name = "bottom" }
+end
 print(string.format("electrodes: zmin %d elements, zmax %d elements", #top, #bottom))
 
 local r = sim:solve()

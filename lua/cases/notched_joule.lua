@@ -8,6 +8,8 @@
 --         (DOLFINx, axisymmetric, committed as CSV so no FEM is needed here).
 -- Run:    ohmdem lua/cases/notched_joule.lua count=5000 seed=1
 --         ohmdem lua/cases/notched_joule.lua count=10000 profile=1   (profiles along the axis)
+--         ohmdem lua/cases/notched_joule.lua surfaces=voronoi        (Laguerre cells instead of the table)
+--         ohmdem lua/cases/notched_joule.lua surfaces=voronoi electrodes=face   (potentials on the faces, as FEM)
 -- Prints: R, the temperature at the centre (on the axis, in the notch plane) and the
 --         maximum temperature, each beside FEM with the error (centre: the
 --         mean over the elements within two mean radii of it); the number of
@@ -22,9 +24,16 @@ local shape = ohm.difference(ohm.cylinder{ radius = radius, length = length },
   ohm.torus{ center = {0, 0, length / 2}, major = radius, minor = 0.5e-3 })
 local d = ohm.pack{ shape = shape, count = arg.count or 5000, material = steel, seed = arg.seed or 1 }
 
-local sim = ohm.scene{ domain = d, electric = { tolerance = 1e-10 }, thermal = { initial = 293.15 } }
-sim:potential{ elements = d:face("zmin"), value = 1.0, name = "top" }
-sim:potential{ elements = d:face("zmax"), value = 0.0, name = "bottom" }
+local surfaces = arg.surfaces or "table"   -- or "voronoi"
+local sim = ohm.scene{ domain = d, electric = { tolerance = 1e-10, surfaces = surfaces },
+                      thermal = { initial = 293.15, surfaces = surfaces } }
+if arg.electrodes == "face" then  -- on the end faces, as the FEM model imposes them
+  sim:potential{ face = "zmin", value = 1.0, name = "top" }
+  sim:potential{ face = "zmax", value = 0.0, name = "bottom" }
+else
+  sim:potential{ elements = d:face("zmin"), value = 1.0, name = "top" }
+  sim:potential{ elements = d:face("zmax"), value = 0.0, name = "bottom" }
+end
 local run = sim:run{ duration = arg.duration or 0.5e-3, dt = arg.dt, output = arg.output, every = arg.every }
 local e = sim:solve()
 

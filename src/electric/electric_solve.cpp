@@ -34,6 +34,15 @@ std::vector<char> classify(const Domain& d, const ElectricalConditions& bc, cons
   for (const PotentialCondition& p : bc.potentials) {
     check_elements(p.elements, n, "potential '" + p.name + "'");
     if (!std::isfinite(p.value)) throw InputError("potential '" + p.name + "': value must be finite");
+    if (!p.held()) {  // a face electrode: its elements stay free, joined to it
+      if (p.contact.size() != p.elements.size())
+        throw InputError("potential '" + p.name + "': " + std::to_string(p.contact.size()) + " contact sections for " +
+                         std::to_string(p.elements.size()) + " elements");
+      for (double c : p.contact)
+        if (!(c > 0) || !std::isfinite(c))
+          throw InputError("potential '" + p.name + "': a contact section A / h must be positive and finite");
+      continue;
+    }
     for (index_t i : p.elements) {
       if (role[i] == fixed_element && imposed[i] != p.value)
         throw InputError("element " + std::to_string(i) + " has two imposed potentials (" + std::to_string(imposed[i]) +
@@ -47,6 +56,9 @@ std::vector<char> classify(const Domain& d, const ElectricalConditions& bc, cons
   std::vector<char> anchored(comp.count, 0);
   for (std::size_t i = 0; i < n; ++i)
     if (role[i] == fixed_element) anchored[comp.id[i]] = 1;
+  for (const PotentialCondition& p : bc.potentials)
+    if (!p.held())
+      for (index_t i : p.elements) anchored[comp.id[i]] = 1;
   std::vector<std::size_t> size(comp.count, 0);
   for (std::size_t i = 0; i < n; ++i) ++size[comp.id[i]];
   for (std::size_t c = 0; c < comp.count; ++c)
@@ -86,10 +98,17 @@ std::vector<char> classify(const Domain& d, const ElectricalConditions& bc, cons
   return role;
 }
 
-// 2. rhs = A^T C b + I_injected + (fixed neighbours' share of K u).
+// g_i = (A_i / h_i) / rho_i between element i and face electrode p.
+double contact_conductance(const ElectricalNetwork& net, const PotentialCondition& p, std::size_t m) {
+  return p.contact[m] / net.resistivity[p.elements[m]];
+}
+
+// 2. rhs = A^T C b + I_injected + (fixed neighbours' share of K u)
+//    + g_i V at the elements of face electrodes, whose g_i go to `shift`
+//    (K's diagonal).
 std::vector<double> right_hand_side(const Domain& d, const ElectricalNetwork& net, const ElectricalConditions& bc,
                                     const std::vector<char>& role, const std::vector<double>& u,
-                                    std::vector<double>& emf) {
+                                    std::vector<double>& emf, std::vector<double>& shift) {
   const std::size_t n = d.count();
   const BondGraph& g = d.bonds;
   std::vector<double> rhs(n, 0.0);
@@ -119,6 +138,18 @@ std::vector<double> right_hand_side(const Domain& d, const ElectricalNetwork& ne
     }
     rhs[i] = s;
   }
+  shift.clear();
+  for (const PotentialCondition& p : bc.potentials) {
+    if (p.held()) continue;
+    if (shift.empty()) shift.assign(n, 0.0);
+    for (std::size_t m = 0; m < p.elements.size(); ++m) {
+      const index_t i = p.elements[m];
+      if (role[i] != free_element) continue;
+      const double c = contact_conductance(net, p, m);
+      shift[i] += c;
+      rhs[i] += c * p.value;
+    }
+  }
   return rhs;
 }
 }  // namespace
@@ -132,12 +163,12 @@ ElectricSolution solve_electric(const Domain& d, const ElectricalNetwork& net, c
 
   std::vector<double> u;
   const std::vector<char> role = classify(d, bc, settings, u, out);
-  std::vector<double> emf;
-  const std::vector<double> rhs = right_hand_side(d, net, bc, role, u, emf);
+  std::vector<double> emf, shift;
+  const std::vector<double> rhs = right_hand_side(d, net, bc, role, u, emf, shift);
 
   std::vector<char> free(n);
   for (std::size_t i = 0; i < n; ++i) free[i] = role[i] == free_element;
-  const NetworkLaplacian K(g, net.conductance, free, {}, settings.solver.ranks());
+  const NetworkLaplacian K(g, net.conductance, free, shift, settings.solver.ranks());
   std::vector<double> x(n, 0.0);
   if (warm_start && warm_start->size() == n)
     for (std::size_t i = 0; i < n; ++i)
@@ -181,12 +212,30 @@ ElectricSolution solve_electric(const Domain& d, const ElectricalNetwork& net, c
       for (index_t i : elements) total += leaving_one(i);
       return total;
     };
-    out.electrode_current.clear();
-    for (const PotentialCondition& p : bc.potentials) out.electrode_current.push_back(leaving(p.elements));
-    // Kirchhoff's current law at the free elements, as solved.
+    // Kirchhoff's current law at the free elements, as solved: what
+    // current conditions and face electrodes inject.
     std::vector<double> injected(n, 0.0);
     for (const CurrentCondition& c : bc.currents)
       for (index_t i : c.elements) injected[i] += c.value / static_cast<double>(c.elements.size());
+    out.electrode_current.clear();
+    out.contact_power.clear();
+    for (const PotentialCondition& p : bc.potentials) {
+      if (p.held()) {
+        out.electrode_current.push_back(leaving(p.elements));
+        continue;
+      }
+      // A face electrode: its current enters through the elements' contacts.
+      if (out.contact_power.empty()) out.contact_power.assign(n, 0.0);
+      double total = 0.0;
+      for (std::size_t m = 0; m < p.elements.size(); ++m) {
+        const index_t i = p.elements[m];
+        const double c = contact_conductance(net, p, m), drop = p.value - out.potential[i];
+        total += c * drop;
+        injected[i] += c * drop;
+        out.contact_power[i] += c * drop * drop;
+      }
+      out.electrode_current.push_back(total);
+    }
     double imbalance = 0.0, scale = 0.0;
   #pragma omp parallel for schedule(static) reduction(max : imbalance)
     for (std::size_t i = 0; i < n; ++i)
@@ -239,6 +288,9 @@ ElectricSolution solve_electric(const Domain& d, const ElectricalNetwork& net, c
   // current is good to only eps x contrast, while the other's is exact.
   auto roundoff = [&](const PotentialCondition& p, double I) {
     double gross = 0.0;
+    for (std::size_t m = 0; m < p.contact.size(); ++m)
+      gross += contact_conductance(net, p, m) * (std::abs(p.value) + std::abs(out.potential[p.elements[m]]));
+    if (!p.held()) return gross / std::abs(I);
     for (index_t i : p.elements)
       for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {
         const index_t b = g.bond[k];

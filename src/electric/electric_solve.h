@@ -32,6 +32,7 @@ struct ElectricSolution {
   std::vector<double> voltage_drop;       // V per bond, u_first - u_second
   std::vector<double> electrode_current;  // per potential condition: A from the electrode into the domain
   std::vector<double> injected_potential; // per current condition: mean potential of its elements, V
+  std::vector<double> contact_power;      // W per element dissipated between it and face electrodes; empty if none
   // R = (V_a - V_b) / I_a when exactly two imposed potentials differ (I_a
   // or -I_b, whichever round-off spoils least); NaN otherwise. An open circuit (no bonded path joins the two electrodes) is
   // found from the graph, not from a small current: open_circuit is set, R is

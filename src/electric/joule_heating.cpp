@@ -17,6 +17,8 @@ std::vector<double> joule_power(const Domain& d, const ElectricalNetwork& net, c
       const double share = g.first[b] == static_cast<index_t>(i) ? net.first_share[b] : 1.0 - net.first_share[b];
       p += share * w * w / net.conductance[b];
     }
+    // The part of its cell between the element and a face electrode.
+    if (!solution.contact_power.empty()) p += solution.contact_power[i];
     power[i] = eta * p;
   }
   return power;

@@ -18,7 +18,8 @@ ElectricalNetwork build_network(const Domain& d, const SurfaceModel& surfaces, c
     any_dependent = any_dependent || m.temperature_dependent();
   }
   // Per element: rho_e of its material, at its temperature where that matters.
-  std::vector<double> resistivity(d.count());
+  std::vector<double>& resistivity = net.resistivity;
+  resistivity.resize(d.count());
   for (std::size_t i = 0; i < d.count(); ++i) {
     const Material& m = d.materials[d.material[i]];
     resistivity[i] = temperature && any_dependent ? m.resistivity_at((*temperature)[i]) : m.resistivity;

@@ -17,6 +17,7 @@ struct ElectricalNetwork {
   std::vector<double> bond_surface;     // S_ij from the surface model (table: sqrt(S_i S_j)), m^2
   std::vector<double> conductance;      // c_b = 1 / R_b, siemens
   std::vector<double> first_share;      // rho_i l_i / (rho_i l_i + rho_j l_j): the first half-bond's part of R_b
+  std::vector<double> resistivity;      // rho_e,i at the element's temperature (face electrodes), ohm m
 };
 
 // temperature (K per element, or null): materials with a resistivity

@@ -58,6 +58,10 @@ SurfaceFields TableSurfaces::compute(const Domain& d) const {
   return f;
 }
 
+double TableSurfaces::face_section(const Domain& d, index_t i, Face) const {
+  return at(d.bonds.degree(i)).alpha * d.radius[i] * d.radius[i];
+}
+
 std::string TableSurfaces::describe() const {
   std::string s = "table";
   for (const SurfaceRow& r : rows_)

@@ -30,6 +30,9 @@ class SurfaceModel {
  public:
   virtual ~SurfaceModel() = default;
   virtual SurfaceFields compute(const Domain& d) const = 0;
+  // A_i, m^2: element i's section on a face of the container (the
+  // face-electrode contact of boundary_conditions.h).
+  virtual double face_section(const Domain& d, index_t i, Face face) const = 0;
   virtual std::string describe() const = 0;
   // The scene keyword of the model ("table", ...): checkpoints name it.
   virtual std::string name() const = 0;
@@ -60,6 +63,8 @@ class TableSurfaces final : public SurfaceModel {
   explicit TableSurfaces(std::vector<SurfaceRow> rows);
   // S_ij = sqrt(S_i S_j), cut at the contact point: first_fraction = r_i / (r_i + r_j).
   SurfaceFields compute(const Domain& d) const override;
+  // The element's own section, alpha(n_i) r_i^2, as for its bonds.
+  double face_section(const Domain& d, index_t i, Face face) const override;
   std::string describe() const override;
   std::string name() const override { return "table"; }
   const std::vector<SurfaceRow>& rows() const { return rows_; }

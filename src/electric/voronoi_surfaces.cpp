@@ -66,6 +66,8 @@ LaguerreCells laguerre_cells(const Domain& d) {
 
   LaguerreCells cells;
   cells.volume.assign(n, 0.0);
+  cells.box_face_area.assign(6 * n, 0.0);
+  const double on_plane = 1e-9 * extent.norm();
   std::vector<std::vector<std::pair<index_t, double>>> faces(n);  // per element: (neighbour, area), sorted
   std::vector<char> computed(n, 0);
   // voro++ containers keep per-call state, so each thread has its own copy
@@ -79,8 +81,8 @@ LaguerreCells laguerre_cells(const Domain& d) {
     con.add_wall(wall);
     for (std::size_t i = 0; i < n; ++i) con.put(static_cast<int>(i), d.x[i], d.y[i], d.z[i], d.radius[i]);
     voro::voronoicell_neighbor cell;
-    std::vector<int> neighbours;
-    std::vector<double> areas;
+    std::vector<int> neighbours, face_vertices;
+    std::vector<double> areas, normals, vertices;
     const int block_count = blocks[0] * blocks[1] * blocks[2];
 #pragma omp for schedule(dynamic, 8)
     for (int ijk = 0; ijk < block_count; ++ijk) {
@@ -94,6 +96,22 @@ LaguerreCells laguerre_cells(const Domain& d) {
         for (std::size_t f = 0; f < neighbours.size(); ++f)
           if (neighbours[f] >= 0) faces[i].emplace_back(static_cast<index_t>(neighbours[f]), areas[f]);
         std::sort(faces[i].begin(), faces[i].end());
+        // Faces on the bounding box's planes (cut by the box or by the
+        // shape's own plane there): by their normal and one vertex.
+        cell.normals(normals);
+        cell.face_vertices(face_vertices);
+        cell.vertices(d.x[i], d.y[i], d.z[i], vertices);
+        for (std::size_t f = 0, at = 0; f < neighbours.size(); at += face_vertices[at] + 1, ++f) {
+          if (neighbours[f] >= 0) continue;
+          const int v = face_vertices[at + 1];
+          for (int k = 0; k < 3; ++k) {
+            const double nk = normals[3 * f + k];
+            if (std::abs(nk) < 1 - 1e-9) continue;
+            const bool high = nk > 0;
+            if (std::abs(vertices[3 * v + k] - (high ? box.max[k] : box.min[k])) <= on_plane)
+              cells.box_face_area[6 * i + 2 * k + (high ? 1 : 0)] += areas[f];
+          }
+        }
       }
     }
   }
@@ -171,14 +189,21 @@ VoronoiSurfaces::VoronoiSurfaces(const Domain& faces, const LaguerreCells& cells
     fields_.element[i] += fields_.bond[b] / g.degree(i);
     fields_.element[j] += fields_.bond[b] / g.degree(j);
   }
+  box_face_area_ = cells.box_face_area;
   statistics_.seconds = cells.seconds;
   statistics_.container_volume = faces.container_volume;
   statistics_.contact_face_share = cells.contact_face_share;
   statistics_.contact_bonds_without_face = cells.contact_bonds_without_face;
 }
 
-VoronoiSurfaces::VoronoiSurfaces(SurfaceFields fields, VoronoiStatistics statistics)
-    : fields_(std::move(fields)), statistics_(statistics) {}
+VoronoiSurfaces::VoronoiSurfaces(SurfaceFields fields, std::vector<double> box_face_area, VoronoiStatistics statistics)
+    : fields_(std::move(fields)), box_face_area_(std::move(box_face_area)), statistics_(statistics) {}
+
+double VoronoiSurfaces::face_section(const Domain& d, index_t i, Face face) const {
+  if (box_face_area_.size() != 6 * d.count())
+    throw InputError("surfaces = \"voronoi\": the tessellation was made for another domain");
+  return box_face_area_[6 * static_cast<std::size_t>(i) + static_cast<std::size_t>(face)];
+}
 
 SurfaceFields VoronoiSurfaces::compute(const Domain& d) const {
   if (d.count() != fields_.volume_fraction.size() || d.bond_count() != fields_.bond.size())

@@ -43,6 +43,9 @@ struct LaguerreCells {
   std::vector<double> volume;          // per element, m^3
   std::vector<index_t> first, second;  // elements that share a face, sorted by (first, second), first < second
   std::vector<double> area;            // that face, m^2
+  // [6 i + f]: the area of cell i on face f of the container's bounding box
+  // (Face order: xmin, xmax, ymin, ymax, zmin, zmax), m^2.
+  std::vector<double> box_face_area;
   double seconds = 0.0;                // to tessellate
   // Against the domain's own (contact) bonds: the share of the face area
   // between bonded elements, and the bonds whose elements share no face.
@@ -70,18 +73,22 @@ class VoronoiSurfaces final : public SurfaceModel {
   // For the domain face_bonded(d, cells).
   VoronoiSurfaces(const Domain& faces, const LaguerreCells& cells);
   // Fields computed before (a checkpoint), for the domain they fit.
-  VoronoiSurfaces(SurfaceFields fields, VoronoiStatistics statistics);
+  VoronoiSurfaces(SurfaceFields fields, std::vector<double> box_face_area, VoronoiStatistics statistics);
 
   // The tessellation's fields; throws InputError if d is not the domain
   // they were computed for (another element or bond count).
   SurfaceFields compute(const Domain& d) const override;
+  // The area of the element's cell on that face of the bounding box.
+  double face_section(const Domain& d, index_t i, Face face) const override;
   std::string describe() const override;
   std::string name() const override { return "voronoi"; }
   const SurfaceFields& fields() const { return fields_; }
+  const std::vector<double>& box_face_area() const { return box_face_area_; }
   const VoronoiStatistics& statistics() const { return statistics_; }
 
  private:
   SurfaceFields fields_;
+  std::vector<double> box_face_area_;
   VoronoiStatistics statistics_;
 };
 

@@ -52,6 +52,7 @@ void write_surfaces(h5::File& f, const std::string& group, const SurfaceModel& m
     f.write(c + "/volume_fraction", v.volume_fraction, {v.volume_fraction.size()});
     f.write(c + "/bond", v.bond, {v.bond.size()});
     f.write(c + "/first_fraction", v.first_fraction, {v.first_fraction.size()});
+    f.write(c + "/box_face_area", voronoi->box_face_area(), {voronoi->box_face_area().size()});
     const VoronoiStatistics& st = voronoi->statistics();
     f.attribute(c, "seconds", st.seconds);
     f.attribute(c, "cell_volume", st.cell_volume);
@@ -75,6 +76,10 @@ void write_electric(h5::File& f, const ElectricModel& e) {
   f.attribute(g, "resolve_tolerance", e.resolve_tolerance);
   write_surfaces(f, g, *e.surfaces);
   write_set_conditions(f, g + "/potentials", e.conditions.potentials);
+  for (std::size_t k = 0; k < e.conditions.potentials.size(); ++k)  // face electrodes: A_i / h_i
+    if (!e.conditions.potentials[k].held())
+      f.write(g + "/potentials/" + std::to_string(k) + "/contact", e.conditions.potentials[k].contact,
+              {e.conditions.potentials[k].contact.size()});
   write_set_conditions(f, g + "/currents", e.conditions.currents);
   f.create_group(g + "/emfs");
   for (std::size_t k = 0; k < e.conditions.emfs.size(); ++k) {
@@ -92,6 +97,7 @@ void write_electric(h5::File& f, const ElectricModel& e) {
   vector("voltage_drop", r.voltage_drop);
   vector("electrode_current", r.electrode_current);
   vector("injected_potential", r.injected_potential);
+  vector("contact_power", r.contact_power);
   write_indices(f, s + "/floating_ids", r.floating_ids);
   f.attribute(s, "resistance", r.resistance);
   f.attribute(s, "open_circuit", r.open_circuit ? 1.0 : 0.0);
@@ -204,7 +210,7 @@ std::shared_ptr<const SurfaceModel> read_surfaces(const Reader& in, const std::s
     st.container_volume = in.number(c, "container_volume");
     st.contact_face_share = in.number(c, "contact_face_share");
     st.contact_bonds_without_face = static_cast<std::size_t>(in.number(c, "contact_bonds_without_face"));
-    return std::make_shared<VoronoiSurfaces>(std::move(v), st);
+    return std::make_shared<VoronoiSurfaces>(std::move(v), in.doubles(c + "/box_face_area", 6 * d.count()), st);
   }
   if (model != "table") damaged(in.path(), group + ": unknown surface model '" + model + "'");
   std::vector<hsize_t> dims;
@@ -232,6 +238,11 @@ ElectricModel read_electric(const Reader& in, const Domain& d) {
   e.resolve_tolerance = in.number(g, "resolve_tolerance");
   e.surfaces = read_surfaces(in, g, d);
   e.conditions.potentials = read_set_conditions<PotentialCondition>(in, g + "/potentials", n);
+  for (std::size_t k = 0; k < e.conditions.potentials.size(); ++k) {
+    PotentialCondition& p = e.conditions.potentials[k];
+    const std::string contact = g + "/potentials/" + std::to_string(k) + "/contact";
+    if (in.file().exists(contact)) p.contact = in.doubles(contact, p.elements.size());
+  }
   e.conditions.currents = read_set_conditions<CurrentCondition>(in, g + "/currents", n);
   for (std::size_t k = 0, count = in.count(g + "/emfs"); k < count; ++k) {
     const std::string c = g + "/emfs/" + std::to_string(k);
@@ -248,6 +259,9 @@ ElectricModel read_electric(const Reader& in, const Domain& d) {
   r.voltage_drop = in.doubles(s + "/voltage_drop", m);
   r.electrode_current = in.doubles(s + "/electrode_current", e.conditions.potentials.size());
   r.injected_potential = in.doubles(s + "/injected_potential", e.conditions.currents.size());
+  r.contact_power = in.doubles(s + "/contact_power");
+  if (!r.contact_power.empty() && r.contact_power.size() != n)
+    damaged(in.path(), s + "/contact_power must be empty or hold one value per element");
   r.floating_ids = in.indices(s + "/floating_ids", n);
   r.resistance = in.number(s, "resistance");
   r.open_circuit = in.number(s, "open_circuit") != 0;

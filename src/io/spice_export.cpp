@@ -49,6 +49,7 @@ void describe(const Scene& s, const SpiceRegion* region, std::size_t floating, N
                 "); vcut_e<j> pin the cut nodes to ohmdem's potentials");
   c.push_back("nodes: e<i> = element i (0-based), 0 = ground; r<b> = bond b from e<first> to e<second>;");
   c.push_back("vset<k>_e<i> / iset<k>_e<i>: condition k on element i; vemf<b> + m<b>: EMF of bond b");
+  c.push_back("rc<k>_e<i> + node c<k>_e<i>: the contact of element i with face electrode k");
 }
 
 }  // namespace
@@ -117,6 +118,20 @@ SceneNetlist scene_netlist(Scene& s, const SpiceRegion* region) {
   std::vector<char> pinned(n, 0);
   for (std::size_t k = 0; k < e.conditions.potentials.size(); ++k) {
     const PotentialCondition& p = e.conditions.potentials[k];
+    if (!p.held()) {
+      // A face electrode: element -> rc<k>_e<i> (its contact) -> node c<k>_e<i> -> vset<k>_e<i> -> ground.
+      for (std::size_t m = 0; m < p.elements.size(); ++m) {
+        const index_t i = p.elements[m];
+        if (node_of[i] < 0 || !inside[i]) continue;
+        const int contact = net_out.node("c" + std::to_string(k) + "_" + node_name(i));
+        out.node_element.push_back(-1);
+        out.interior.push_back(0);
+        net_out.resistors.push_back({"rc" + std::to_string(k) + "_" + node_name(i), node_of[i], contact,
+                                     net.resistivity[i] / p.contact[m], 0});
+        net_out.voltage_sources.push_back({"vset" + std::to_string(k) + "_" + node_name(i), contact, 0, p.value, 0});
+      }
+      continue;
+    }
     for (index_t i : p.elements) {
       if (pinned[i] || node_of[i] < 0) continue;  // repeated, or outside the exported bonds
       pinned[i] = 1;

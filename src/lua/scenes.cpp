@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "electric/face_electrode.h"
 #include "electric/voronoi_surfaces.h"
 #include "io/checkpoint.h"
 #include "lua/api.h"
@@ -145,8 +146,32 @@ SetCondition read_set_condition(lua_State* L, const char* what, std::size_t exis
   return c;
 }
 
+// sim:potential{face = "zmin", value = V, name =, elements = set (default: domain:face(face))}:
+// a face electrode (electric/face_electrode.h).
+void read_face_electrode(lua_State* L, Scene& s, ElectricModel& e) {
+  TableReader t(L, 2, "sim:potential");
+  const Face face = parse_face(t.string("face", ""));
+  std::vector<index_t> elements;
+  t.push("elements");
+  if (lua_isnil(L, -1)) elements = face_elements(*s.domain, face).elements;
+  else elements = check_set(L, -1, t.context("elements"))->elements;
+  lua_pop(L, 1);
+  const double value = t.required_number("value");
+  std::string name = t.string("name", "");
+  t.finish();
+  if (name.empty()) name = "potential" + std::to_string(e.conditions.potentials.size() + 1);
+  e.conditions.potentials.push_back(face_electrode(*s.domain, *e.surfaces, elements, face, value, name));
+}
+
 int scene_potential(lua_State* L) {
-  ElectricModel& e = electric_of(*check_scene(L, 1, "sim:potential"), "sim:potential");
+  Scene& s = *check_scene(L, 1, "sim:potential");
+  ElectricModel& e = electric_of(s, "sim:potential");
+  if (lua_type(L, 2) == LUA_TTABLE && lua_getfield(L, 2, "face") != LUA_TNIL) {
+    lua_pop(L, 1);
+    read_face_electrode(L, s, e);
+    return 0;
+  }
+  if (lua_type(L, 2) == LUA_TTABLE) lua_pop(L, 1);
   SetCondition c = read_set_condition(L, "sim:potential", e.conditions.potentials.size());
   e.conditions.potentials.push_back({c.name, std::move(c.elements), c.value});
   return 0;

@@ -15,7 +15,7 @@ local function build(stepping)
     electric = { solver = "cg", tolerance = 1e-12, resolve_tolerance = 1e-3, surfaces = rows },
     thermal = { stepping = stepping, solver = "cg", tolerance = 1e-13, eta = 0.9 } }
   sim:potential{ elements = d:face("zmin"), value = 0.05, name = "top" }
-  sim:potential{ elements = d:face("zmax"), value = 0.0, name = "bottom" }
+  sim:potential{ face = "zmax", value = 0.0, name = "bottom" }  -- a face electrode: its contacts are restored too
   sim:temperature{ elements = d:face("xmin"), value = 293.15, name = "cold side" }
   sim:heat_flux{ elements = d:face("xmax"), value = 0.05, name = "heater" }
   return sim

@@ -30,6 +30,20 @@ assert(r.resistance < r_th and r.resistance > 0.8 * r_th, "R " .. r.resistance .
 local capacity = sim:thermal_state().capacity / (7900 * 500 * math.pi * radius ^ 2 * length)
 assert(capacity >= 1 - 1e-9 and capacity < 1.005, "capacity / (rho c V) = " .. capacity)
 
+-- Face electrodes: the potential on the end faces themselves, each face
+-- element joined to it by its half-cell; R is then the resistance between
+-- the faces, as rho l / A is (tests/unit/test_face_electrode.cpp has the
+-- exact lattice case). ngspice solves the same network, contacts included.
+local faced = ohm.scene{ domain = d, electric = { surfaces = "voronoi", tolerance = 1e-12 } }
+faced:potential{ face = "zmin", value = 0.1, name = "top" }
+faced:potential{ face = "zmax", value = 0.0, name = "bottom" }
+local rf = faced:solve()
+local face_error = rf.resistance / r_th - 1
+assert(math.abs(face_error) < 0.03, "face electrodes: R / (rho l / A) - 1 = " .. face_error)
+local check = ohm.spice_check(faced)
+assert(check.passed, "ngspice disagrees with the face electrodes")
+assert(faced:electrode("top").count <= #d:face("zmin"), "face electrode elements")
+
 -- A checkpoint carries the tessellation: the continuation is the same bits.
 local dt = 2e-6
 local whole = build()
@@ -57,5 +71,6 @@ ohm.save(d, state)
 fails("no container shape", ohm.scene, { domain = ohm.load(state), electric = { surfaces = "voronoi" } })
 fails("unknown surface model 'laguerre' (models: table, voronoi)", ohm.scene,
   { domain = d, electric = { surfaces = "laguerre" } })
-print(string.format("voronoi_api: %d faces for %d contact bonds, R / (rho l / A) = %.4f, capacity ratio %.5f; "
-  .. "all checks passed", faces:bond_count(), d:bond_count(), r.resistance / r_th, capacity))
+print(string.format("voronoi_api: %d faces for %d contact bonds, R / (rho l / A) = %.4f (centres), %.4f (faces), "
+  .. "capacity ratio %.5f; all checks passed", faces:bond_count(), d:bond_count(), r.resistance / r_th,
+  rf.resistance / r_th, capacity))
