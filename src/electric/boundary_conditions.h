@@ -21,7 +21,7 @@ struct PotentialCondition {
   std::vector<index_t> elements;
   double value = 0.0;
   // Face electrode: per element, A_i / h_i (m); empty: the elements are held.
-  std::vector<double> contact;
+  std::vector<double> contact = {};
   bool held() const { return contact.empty(); }
 };
 
