@@ -14,17 +14,9 @@ double DemSystem::wall_distance(const Vec3& p) const {
 }
 
 Vec3 DemSystem::wall_normal(const Vec3& p) const {
-  // Central differences; h small against an element, large against round-off.
-  const double h = 1e-4;
-  Vec3 g;
-  for (int a = 0; a < 3; ++a) {
-    Vec3 plus = p, minus = p;
-    plus[a] += h;
-    minus[a] -= h;
-    g[a] = wall_distance(plus) - wall_distance(minus);
-  }
-  const double norm = g.norm();
-  return norm > 0 ? Vec3(g / norm) : Vec3(0, 0, 1);
+  // h small against an element, large against round-off.
+  const Vec3 g = unit_gradient([this](const Vec3& q) { return wall_distance(q); }, p, 1e-4);
+  return g.isZero(0.0) ? Vec3(0, 0, 1) : g;
 }
 
 double DemSystem::stable_time_step(double safety) const {

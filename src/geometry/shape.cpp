@@ -16,16 +16,8 @@ void nearest_tangent_plane(const Shape& shape, const Vec3& p, double reach, bool
                            std::vector<HalfSpace>& out) {
   const double d = shape.distance(p);
   if (std::abs(d) > reach) return;
-  const double step = 1e-6 * reach;
-  Vec3 gradient;
-  for (int k = 0; k < 3; ++k) {
-    Vec3 e = Vec3::Zero();
-    e[k] = step;
-    gradient[k] = shape.distance(p + e) - shape.distance(p - e);
-  }
-  const double length = gradient.norm();
-  if (!(length > 0)) return;  // no direction to the boundary
-  gradient /= length;
+  const Vec3 gradient = unit_gradient([&](const Vec3& q) { return shape.distance(q); }, p, 1e-6 * reach);
+  if (gradient.isZero(0.0)) return;  // no direction to the boundary
   // Nearest boundary point q = p - d grad; the shape lies on the side the
   // gradient points away from.
   const Vec3 q = p - d * gradient;

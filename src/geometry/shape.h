@@ -46,6 +46,21 @@ class Shape {
   virtual void tangent_planes(const Vec3& p, double reach, std::vector<HalfSpace>& out) const;
 };
 
+// Unit gradient of `distance` at p by central differences of step h (the
+// outward normal of the nearest boundary), or zero where it is flat.
+template <class Distance>
+Vec3 unit_gradient(const Distance& distance, const Vec3& p, double h) {
+  Vec3 g;
+  for (int a = 0; a < 3; ++a) {
+    Vec3 plus = p, minus = p;
+    plus[a] += h;
+    minus[a] -= h;
+    g[a] = distance(plus) - distance(minus);
+  }
+  const double norm = g.norm();
+  return norm > 0 ? Vec3(g / norm) : Vec3(Vec3::Zero());
+}
+
 // The half-space tangent to {distance <= 0} (inside = true) or to its
 // complement (inside = false) at the boundary point nearest p, if that lies
 // within reach; from the gradient of the distance by central differences.

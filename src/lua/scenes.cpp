@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "electric/face_electrode.h"
 #include "electric/voronoi_surfaces.h"
@@ -66,11 +67,13 @@ std::shared_ptr<const SurfaceModel> read_surfaces(lua_State* L, TableReader& t, 
   return std::make_shared<TableSurfaces>(std::move(rows));
 }
 
-// Scenes solve on every rank of the job (mpirun).
-const Communicator& on_all_ranks(const std::string& solver) {
+// Scenes solve on every rank of the job (mpirun): binds the solver to them
+// (InputError for an unknown solver or one that runs on one rank only).
+void run_on_all_ranks(SolverSettings& solver) {
+  check_solver_name(solver.name);
   const Communicator& world = Communicator::world();
-  check_runs_on(solver, world);
-  return world;
+  check_runs_on(solver.name, world);
+  solver.communicator = &world;
 }
 
 // electric = { solver =, tolerance =, max_iterations =, floating =, surfaces =, resolve_tolerance = }
@@ -89,8 +92,7 @@ ElectricModel read_electric(lua_State* L, int index, const Domain& d, LaguerreSc
   e.surfaces = read_surfaces(L, t, d, voronoi);
   t.finish();
   try {
-    check_solver_name(e.settings.solver.name);
-    e.settings.solver.communicator = &on_all_ranks(e.settings.solver.name);
+    run_on_all_ranks(e.settings.solver);
   } catch (const InputError& error) {
     throw InputError(std::string("ohm.scene: electric: ") + error.what());
   }
@@ -111,8 +113,7 @@ ThermalModel read_thermal(lua_State* L, int index, const Domain& d, LaguerreScen
   m.surfaces = read_surfaces(L, t, d, voronoi);
   t.finish();
   try {
-    check_solver_name(m.settings.solver.name);
-    m.settings.solver.communicator = &on_all_ranks(m.settings.solver.name);
+    run_on_all_ranks(m.settings.solver);
   } catch (const InputError& error) {
     throw InputError(std::string("ohm.scene: thermal: ") + error.what());
   }
@@ -129,51 +130,42 @@ std::shared_ptr<Scene> check_scene(lua_State* L, int index, const std::string& w
 }
 
 // {elements = set, value = V, name = "..."}: shared by potential and current.
+// With `faces` (sim:potential), also face = "zmin" | ...: the elements then
+// default to faces->face(...).
 struct SetCondition {
   std::vector<index_t> elements;
   double value;
   std::string name;
+  std::optional<Face> face;
 };
-SetCondition read_set_condition(lua_State* L, const char* what, std::size_t existing) {
+SetCondition read_set_condition(lua_State* L, const char* what, std::size_t existing,
+                                const Domain* faces = nullptr) {
   TableReader t(L, 2, what);
+  SetCondition c;
+  if (faces && t.has("face")) c.face = parse_face(t.string("face", ""));
+  ElementSet set;
   t.push("elements");
-  const auto set = check_set(L, -1, t.context("elements"));
+  if (c.face && lua_isnil(L, -1)) set = face_elements(*faces, *c.face);
+  else set = *check_set(L, -1, t.context("elements"));
   lua_pop(L, 1);
-  SetCondition c{set->elements, t.required_number("value"), t.string("name", "")};
+  c.elements = std::move(set.elements);
+  c.value = t.required_number("value");
+  c.name = t.string("name", "");
   t.finish();
-  if (c.elements.empty()) throw InputError(std::string(what) + ": the element set (" + set->origin + ") is empty");
+  if (c.elements.empty()) throw InputError(std::string(what) + ": the element set (" + set.origin + ") is empty");
   if (c.name.empty()) c.name = std::string(what + 4) + std::to_string(existing + 1);
   return c;
 }
 
-// sim:potential{face = "zmin", value = V, name =, elements = set (default: domain:face(face))}:
+// sim:potential{elements = set, value = V, name =}: held at the elements'
+// centres; with face = "zmin" (elements then default to domain:face(face)):
 // a face electrode (electric/face_electrode.h).
-void read_face_electrode(lua_State* L, Scene& s, ElectricModel& e) {
-  TableReader t(L, 2, "sim:potential");
-  const Face face = parse_face(t.string("face", ""));
-  std::vector<index_t> elements;
-  t.push("elements");
-  if (lua_isnil(L, -1)) elements = face_elements(*s.domain, face).elements;
-  else elements = check_set(L, -1, t.context("elements"))->elements;
-  lua_pop(L, 1);
-  const double value = t.required_number("value");
-  std::string name = t.string("name", "");
-  t.finish();
-  if (name.empty()) name = "potential" + std::to_string(e.conditions.potentials.size() + 1);
-  e.conditions.potentials.push_back(face_electrode(*s.domain, *e.surfaces, elements, face, value, name));
-}
-
 int scene_potential(lua_State* L) {
   Scene& s = *check_scene(L, 1, "sim:potential");
   ElectricModel& e = electric_of(s, "sim:potential");
-  if (lua_type(L, 2) == LUA_TTABLE && lua_getfield(L, 2, "face") != LUA_TNIL) {
-    lua_pop(L, 1);
-    read_face_electrode(L, s, e);
-    return 0;
-  }
-  if (lua_type(L, 2) == LUA_TTABLE) lua_pop(L, 1);
-  SetCondition c = read_set_condition(L, "sim:potential", e.conditions.potentials.size());
-  e.conditions.potentials.push_back({c.name, std::move(c.elements), c.value});
+  SetCondition c = read_set_condition(L, "sim:potential", e.conditions.potentials.size(), s.domain.get());
+  if (c.face) e.conditions.potentials.push_back(face_electrode(*s.domain, *e.surfaces, c.elements, *c.face, c.value, c.name));
+  else e.conditions.potentials.push_back({c.name, std::move(c.elements), c.value});
   return 0;
 }
 
@@ -446,8 +438,8 @@ int restart(lua_State* L) {
   const std::string path = check_string(L, 1, "ohm.restart: path");
   auto s = std::make_shared<Scene>(load_checkpoint(path));
   try {
-    if (s->electric) s->electric->settings.solver.communicator = &on_all_ranks(s->electric->settings.solver.name);
-    if (s->thermal) s->thermal->settings.solver.communicator = &on_all_ranks(s->thermal->settings.solver.name);
+    if (s->electric) run_on_all_ranks(s->electric->settings.solver);
+    if (s->thermal) run_on_all_ranks(s->thermal->settings.solver);
   } catch (const InputError& error) {
     throw InputError("ohm.restart: " + path + ": " + error.what());
   }
