@@ -117,3 +117,14 @@ foreach(signal INT TERM)
   set_tests_properties(run_resumed_${signal} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"
     PASS_REGULAR_EXPRESSION "interrupted by SIG${signal} and resumed: the end state is identical" TIMEOUT 120)
 endforeach()
+
+# ASan and UBSan (issue 8, point 5): a second, sanitized build of ohmdem runs
+# the Lua-level subset (tests/sanitizers.cmake); -DOHMDEM_SANITIZE=... builds
+# the whole suite that way (README, "Sanitizers").
+if(NOT OHMDEM_SANITIZE)
+  add_test(NAME sanitizers
+    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DS=${S} -DFUZZ_SECONDS=10
+            -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/sanitizers.cmake)
+  set_tests_properties(sanitizers PROPERTIES PROCESSORS 2 TIMEOUT 1500
+    PASS_REGULAR_EXPRESSION "sanitizers: ohmdem built with -fsanitize=address,undefined")
+endif()
