@@ -48,6 +48,17 @@ if(OHMDEM_SANITIZE)
   target_compile_options(ohmdem_core PUBLIC -fsanitize=${OHMDEM_SANITIZE} -fno-omit-frame-pointer
                                             -fno-sanitize-recover=all)
   target_link_options(ohmdem_core PUBLIC -fsanitize=${OHMDEM_SANITIZE})
+  # The CI's sanitized copy builds at -O0 (a third less compile time) but
+  # optimises the loops that packing, Laguerre cells and CG spend their time
+  # in, so the scripts it runs stay quick (tests/sanitizers.cmake).
+  set(OHMDEM_HOT_SOURCE_FLAGS "" CACHE STRING "extra flags for the hot-loop sources (sanitized CI copy)")
+  if(OHMDEM_HOT_SOURCE_FLAGS)
+    file(GLOB hot_sources ${CMAKE_SOURCE_DIR}/src/dem/*.cpp ${CMAKE_SOURCE_DIR}/src/geometry/*.cpp
+         ${CMAKE_SOURCE_DIR}/src/packing/compaction.cpp ${CMAKE_SOURCE_DIR}/src/electric/conjugate_gradient.cpp
+         ${CMAKE_SOURCE_DIR}/src/electric/network_laplacian.cpp ${CMAKE_SOURCE_DIR}/src/electric/preconditioner.cpp
+         ${CMAKE_SOURCE_DIR}/src/electric/voronoi_surfaces.cpp ${CMAKE_SOURCE_DIR}/src/thermal/*.cpp)
+    set_source_files_properties(${hot_sources} PROPERTIES COMPILE_OPTIONS "${OHMDEM_HOT_SOURCE_FLAGS}")
+  endif()
 endif()
 
 add_executable(ohmdem src/app/main.cpp)

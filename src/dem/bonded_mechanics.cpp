@@ -1,0 +1,175 @@
+#include "dem/bonded_mechanics.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/error.h"
+
+namespace ohm {
+
+namespace {
+Eigen::Quaterniond orientation(const BondedMechanics& m, std::size_t i) {
+  return Eigen::Quaterniond(m.qw[i], m.qx[i], m.qy[i], m.qz[i]);
+}
+}  // namespace
+
+BondedMechanics::BondedMechanics(const Domain& d, const BeamModel& beams)
+    : x(d.x), y(d.y), z(d.z), bonds_(d.bonds), x0_(d.x), y0_(d.y), z0_(d.z) {
+  beams.validate();
+  require_bond_lengths(d, "beam bonds");
+  const std::size_t n = d.count(), m = d.bond_count();
+  for (auto* v : {&vx, &vy, &vz, &qx, &qy, &qz, &wx, &wy, &wz, &applied_fx, &applied_fy, &applied_fz, &fx,
+                  &fy, &fz, &mx, &my, &mz})
+    v->assign(n, 0.0);
+  qw.assign(n, 1.0);
+  driven_.assign(n, 0);
+  mass.resize(n);
+  inertia.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double density = d.materials[d.material[i]].require(&Material::density, "density", "mechanics");
+    mass[i] = density * d.element_volume(i);
+    inertia[i] = 0.4 * mass[i] * d.radius[i] * d.radius[i];
+  }
+  stiffness_.resize(m);
+  for (std::size_t b = 0; b < m; ++b)
+    stiffness_[b] = beam_stiffness(beams, d.radius[bonds_.first[b]], d.radius[bonds_.second[b]],
+                                   bonds_.length[b]);
+  for (int c = 0; c < 3; ++c) {
+    bond_f_[c].assign(m, 0.0);
+    bond_m_first_[c].assign(m, 0.0);
+    bond_m_second_[c].assign(m, 0.0);
+  }
+  sums_.resize(n);
+
+  // Stable step: omega_max^2 <= max over elements of the sum of their bonds' bounds.
+  std::vector<double> bound(m);
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < m; ++b) {
+    const index_t i = bonds_.first[b], j = bonds_.second[b];
+    bound[b] = beam_frequency_bound(stiffness_[b], mass[i], inertia[i], mass[j], inertia[j]);
+  }
+  double omega2 = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double s = 0.0;
+    for (auto k = bonds_.offset[i]; k < bonds_.offset[i + 1]; ++k) s += bound[bonds_.bond[k]];
+    omega2 = std::max(omega2, s);
+  }
+  stable_step_ = omega2 > 0.0 ? 2.0 / std::sqrt(omega2) : HUGE_VAL;
+  compute_forces();
+}
+
+void BondedMechanics::drive(const ElementSet& set, const Vec3& v, const Vec3& w) {
+  for (index_t i : set.elements) {
+    if (i < 0 || static_cast<std::size_t>(i) >= count())
+      throw InputError("mechanics: element " + std::to_string(i) + " of " + set.origin +
+                       " is not in the domain");
+    driven_[i] = 1;
+    vx[i] = v.x(), vy[i] = v.y(), vz[i] = v.z();
+    wx[i] = w.x(), wy[i] = w.y(), wz[i] = w.z();
+  }
+}
+
+void BondedMechanics::rotate(std::size_t i, const Vec3& theta) {
+  const double angle = theta.norm();
+  if (angle == 0.0) return;
+  Eigen::Quaterniond q = Eigen::Quaterniond(Eigen::AngleAxisd(angle, theta / angle)) * orientation(*this, i);
+  q.normalize();
+  qw[i] = q.w(), qx[i] = q.x(), qy[i] = q.y(), qz[i] = q.z();
+}
+
+BeamEnds BondedMechanics::ends_of(std::size_t b) const {
+  const index_t i = bonds_.first[b], j = bonds_.second[b];
+  const Vec3 e0 = (Vec3(x0_[j], y0_[j], z0_[j]) - Vec3(x0_[i], y0_[i], z0_[i])) / stiffness_[b].rest_length;
+  const Vec3 t0 = twist_marker(e0);
+  const Eigen::Quaterniond qi = orientation(*this, i), qj = orientation(*this, j);
+  return {position(j) - position(i), qi * e0, qj * e0, qi * t0, qj * t0};
+}
+
+void BondedMechanics::compute_forces() {
+  const std::size_t n = count(), m = bonds_.bond_count();
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < m; ++b) {
+    const BeamLoad load = beam_load(stiffness_[b], ends_of(b));
+    for (int c = 0; c < 3; ++c) {
+      bond_f_[c][b] = load.force_on_second[c];
+      bond_m_first_[c][b] = load.moment_on_first[c];
+      bond_m_second_[c][b] = load.moment_on_second[c];
+    }
+  }
+  // Per element, along its bonds in adjacency order.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3 f(applied_fx[i], applied_fy[i], applied_fz[i]);
+    Vec3 moment = Vec3::Zero();
+    for (auto k = bonds_.offset[i]; k < bonds_.offset[i + 1]; ++k) {
+      const index_t b = bonds_.bond[k];
+      const Vec3 fb(bond_f_[0][b], bond_f_[1][b], bond_f_[2][b]);
+      if (bonds_.first[b] == static_cast<index_t>(i)) {
+        f -= fb;
+        moment += Vec3(bond_m_first_[0][b], bond_m_first_[1][b], bond_m_first_[2][b]);
+      } else {
+        f += fb;
+        moment += Vec3(bond_m_second_[0][b], bond_m_second_[1][b], bond_m_second_[2][b]);
+      }
+    }
+    if (damping_ > 0.0) {
+      f -= damping_ * mass[i] * velocity(i);
+      moment -= damping_ * inertia[i] * angular_velocity(i);
+    }
+    fx[i] = f.x(), fy[i] = f.y(), fz[i] = f.z();
+    mx[i] = moment.x(), my[i] = moment.y(), mz[i] = moment.z();
+  }
+}
+
+void BondedMechanics::half_kick(double h) {
+  const std::size_t n = count();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (driven_[i]) continue;
+    const double a = h / mass[i], alpha = h / inertia[i];
+    vx[i] += a * fx[i], vy[i] += a * fy[i], vz[i] += a * fz[i];
+    wx[i] += alpha * mx[i], wy[i] += alpha * my[i], wz[i] += alpha * mz[i];
+  }
+}
+
+void BondedMechanics::drift(double dt) {
+  const std::size_t n = count();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] += dt * vx[i], y[i] += dt * vy[i], z[i] += dt * vz[i];
+    rotate(i, dt * angular_velocity(i));
+  }
+}
+
+void BondedMechanics::step(double dt, bool force) {
+  if (!(dt > 0.0) || !std::isfinite(dt))
+    throw InputError("mechanics: the time step must be positive and finite, got " + std::to_string(dt));
+  if (dt > stable_step_ && !force)
+    throw InputError("mechanics: time step " + std::to_string(dt) + " s exceeds the stable limit " +
+                     std::to_string(stable_step_) + " s of the beam network (2 / omega_max)");
+  half_kick(0.5 * dt);
+  drift(dt);
+  compute_forces();
+  half_kick(0.5 * dt);
+  time_ += dt;
+}
+
+MechanicalEnergy BondedMechanics::energy() {
+  MechanicalEnergy e;
+  e.translation = 0.5 * sums_.sum([&](std::size_t i) { return mass[i] * velocity(i).squaredNorm(); });
+  e.rotation = 0.5 * sums_.sum([&](std::size_t i) { return inertia[i] * angular_velocity(i).squaredNorm(); });
+  // Each bond's energy counted once, at its first element (fixed order).
+  e.strain = sums_.sum([&](std::size_t i) {
+    double s = 0.0;
+    for (auto k = bonds_.offset[i]; k < bonds_.offset[i + 1]; ++k) {
+      const index_t b = bonds_.bond[k];
+      if (bonds_.first[b] == static_cast<index_t>(i)) s += beam_energy(stiffness_[b], ends_of(b));
+    }
+    return s;
+  });
+  return e;
+}
+
+}  // namespace ohm

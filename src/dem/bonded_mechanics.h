@@ -1,0 +1,104 @@
+#pragma once
+// The bonded DEM loop: elements are rigid spheres (translation and
+// rotation) joined by the cohesive beams of their bonds (dem/beam_bond.h),
+// integrated with velocity Verlet, rotations included:
+//
+//   step(dt):  half_kick -> drift -> compute_forces -> half_kick
+//
+// Spheres have isotropic inertia J = 2/5 m r^2, so Euler's equations reduce
+// to dw/dt = M / J and the orientation (a unit quaternion) is turned by
+// exp(w dt / 2) each drift. Beam loads are computed per bond, then summed per
+// element along the bond adjacency (fixed order, no atomics): a run is the
+// same bit for bit for any number of OpenMP threads.
+#include <cstdint>
+#include <vector>
+
+#include "core/block_sums.h"
+#include "core/domain.h"
+#include "core/element_set.h"
+#include "dem/beam_bond.h"
+
+namespace ohm {
+
+struct MechanicalEnergy {
+  double translation = 0.0;  // 1/2 sum m v^2, J
+  double rotation = 0.0;     // 1/2 sum J w^2, J
+  double strain = 0.0;       // sum of beam energies, J
+  double total() const { return translation + rotation + strain; }
+};
+
+class BondedMechanics {
+ public:
+  // The domain's positions are the rest state: every bond's beam is
+  // unstrained there. Masses come from the materials' density.
+  BondedMechanics(const Domain& d, const BeamModel& beams);
+
+  // State, structure of arrays: positions (m), velocities (m/s),
+  // orientations (unit quaternions, identity at rest), angular velocities
+  // (rad/s, world frame), applied forces (N) and the loads of the last
+  // compute_forces() (N, N m).
+  std::vector<double> x, y, z, vx, vy, vz;
+  std::vector<double> qw, qx, qy, qz, wx, wy, wz;
+  std::vector<double> applied_fx, applied_fy, applied_fz;
+  std::vector<double> fx, fy, fz, mx, my, mz;
+  std::vector<double> mass, inertia;
+
+  std::size_t count() const { return x.size(); }
+  const BondGraph& bonds() const { return bonds_; }
+  const BeamStiffness& stiffness(std::size_t bond) const { return stiffness_[bond]; }
+
+  // Driven elements move at the velocity and angular velocity they hold;
+  // forces do not change them (fix() is drive() at rest).
+  void drive(const ElementSet& set, const Vec3& velocity, const Vec3& angular_velocity = Vec3::Zero());
+  void fix(const ElementSet& set) { drive(set, Vec3::Zero()); }
+  bool driven(std::size_t i) const { return driven_[i] != 0; }
+
+  // Viscous drag on velocities and angular velocities (F = -gamma m v,
+  // M = -gamma J w), 1/s: for quasi-static loading. 0 by default.
+  void set_damping(double gamma) { damping_ = gamma; }
+
+  // The largest step velocity Verlet is stable at for the undamped beam
+  // network, 2 / omega_max, from a bound that holds for any packing:
+  // omega_max^2 <= max_i sum over i's bonds of beam_frequency_bound (the
+  // Rayleigh quotient of a sum of per-bond matrices is at most the largest
+  // per-element sum of their largest eigenvalues). It is a lower bound of
+  // the true limit; a step above it is refused by step() unless forced.
+  double stable_time_step() const { return stable_step_; }
+
+  // One velocity Verlet step of dt seconds. Throws InputError if dt is not
+  // positive or exceeds stable_time_step() and `force` is false.
+  void step(double dt, bool force = false);
+  // Loads of the present state (after positions or orientations are set
+  // from outside step()).
+  void compute_forces();
+
+  MechanicalEnergy energy();
+  double time() const { return time_; }
+
+  Vec3 position(std::size_t i) const { return {x[i], y[i], z[i]}; }
+  Vec3 displacement(std::size_t i) const { return position(i) - Vec3(x0_[i], y0_[i], z0_[i]); }
+  Vec3 velocity(std::size_t i) const { return {vx[i], vy[i], vz[i]}; }
+  Vec3 angular_velocity(std::size_t i) const { return {wx[i], wy[i], wz[i]}; }
+  Vec3 force(std::size_t i) const { return {fx[i], fy[i], fz[i]}; }
+  Vec3 moment(std::size_t i) const { return {mx[i], my[i], mz[i]}; }
+  // Rotates element i by the rotation vector theta (rad) from where it is.
+  void rotate(std::size_t i, const Vec3& theta);
+
+ private:
+  BeamEnds ends_of(std::size_t bond) const;
+  void half_kick(double half_dt);
+  void drift(double dt);
+
+  BondGraph bonds_;
+  std::vector<BeamStiffness> stiffness_;
+  std::vector<double> x0_, y0_, z0_;  // rest positions: e0 of each bond
+  std::vector<std::uint8_t> driven_;
+  // Loads of each bond (force on its second element, moments on both ends).
+  std::vector<double> bond_f_[3], bond_m_first_[3], bond_m_second_[3];
+  double damping_ = 0.0;
+  double stable_step_ = 0.0;
+  double time_ = 0.0;
+  BlockSums sums_;
+};
+
+}  // namespace ohm
