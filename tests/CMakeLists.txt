@@ -128,3 +128,7 @@ if(NOT OHMDEM_SANITIZE)
   set_tests_properties(sanitizers PROPERTIES PROCESSORS 2 TIMEOUT 1500
     PASS_REGULAR_EXPRESSION "sanitizers: ohmdem built with -fsanitize=address,undefined")
 endif()
+# Beam calibration (issue 9): a 500-element bonded cylinder calibrated to
+# AISI 304L, then its tension test gives E and nu back.
+ohmdem_script_test(case_calibrate_beams ${CMAKE_SOURCE_DIR}/lua/cases/calibrate_beams.lua pass
+  "tension test with them: E = 210\\.00 GPa \\(target 210\\), nu = 0\\.3000" "count=500")

@@ -32,8 +32,10 @@ struct Domain {
   // bounds and volume, not the shape). Voronoi surfaces clip cells by it.
   ShapePtr container;
 
-  // Figures measured when the domain was generated (packing quality), kept
-  // with it in state files: (name, value) in a fixed order.
+  // Figures measured when the domain was generated (packing quality) and
+  // calibrations made on it (ohm.calibrate_beams: beam_young,
+  // beam_radius_ratio, beam_poisson), kept with it in state files:
+  // (name, value) in a fixed order.
   std::vector<std::pair<std::string, double>> figures;
 
   std::size_t count() const { return x.size(); }

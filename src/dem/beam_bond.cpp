@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <tuple>
 
 #include "core/error.h"
 
@@ -74,6 +75,36 @@ double beam_energy(const BeamStiffness& k, const BeamEnds& ends) {
          2.0 * k.bending *
              (s.phi_first.squaredNorm() + s.phi_first.dot(s.phi_second) + s.phi_second.squaredNorm()) +
          0.5 * k.torsion * s.twist * s.twist;
+}
+
+BeamMatrix beam_element_matrix(const BeamStiffness& k, const Vec3& e0) {
+  const double L = k.rest_length, b = k.bending;
+  // Local dofs per end: u1 (axial), u2, u3, theta1 (twist), theta2, theta3.
+  BeamMatrix local = BeamMatrix::Zero();
+  auto pair = [&](int a, int c, double value) {  // value at (a, c) and (c, a)
+    local(a, c) += value;
+    if (a != c) local(c, a) += value;
+  };
+  auto spring = [&](int dof, double stiffness) {  // the same dof at both ends
+    pair(dof, dof, stiffness), pair(dof + 6, dof + 6, stiffness), pair(dof, dof + 6, -stiffness);
+  };
+  spring(0, k.axial);
+  spring(3, k.torsion);
+  // Bending: deflection u2 with slope theta3 (+theta3 turns axis 1 toward 2),
+  // deflection u3 with slope -theta2 (+theta2 turns axis 1 toward -3).
+  for (const auto& [v, theta, sign] : {std::tuple{1, 5, 1.0}, std::tuple{2, 4, -1.0}}) {
+    const int vi = v, ti = theta, vj = v + 6, tj = theta + 6;
+    spring(v, 12 * b / (L * L));
+    pair(vi, ti, sign * 6 * b / L), pair(vi, tj, sign * 6 * b / L);
+    pair(vj, ti, -sign * 6 * b / L), pair(vj, tj, -sign * 6 * b / L);
+    pair(ti, ti, 4 * b), pair(tj, tj, 4 * b), pair(ti, tj, 2 * b);
+  }
+  Eigen::Matrix3d axes;  // rows: the bond's axes in world coordinates
+  const Vec3 t0 = twist_marker(e0);
+  axes.row(0) = e0.transpose(), axes.row(1) = t0.transpose(), axes.row(2) = e0.cross(t0).transpose();
+  BeamMatrix rotation = BeamMatrix::Zero();
+  for (int block = 0; block < 4; ++block) rotation.block<3, 3>(3 * block, 3 * block) = axes;
+  return rotation.transpose() * local * rotation;
 }
 
 Vec3 twist_marker(const Vec3& e0) {

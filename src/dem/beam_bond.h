@@ -23,6 +23,7 @@
 // For small deformations these are the stiffness matrix of the beam element:
 // a lateral offset d gives 12 E I d / L^3 and moments 6 E I d / L^2; an end
 // rotation theta gives 4 E I theta / L there and 2 E I theta / L at the other end.
+#include <Eigen/Core>
 #include <Eigen/Geometry>  // cross products
 
 #include "core/vec3.h"
@@ -63,6 +64,15 @@ struct BeamLoad {
 
 BeamLoad beam_load(const BeamStiffness& k, const BeamEnds& ends);
 double beam_energy(const BeamStiffness& k, const BeamEnds& ends);
+
+// The beam's linear stiffness about its rest state, 12 x 12 in world axes:
+// dofs (u_i, theta_i, u_j, theta_j), displacements and rotation vectors; the
+// loads of beam_load are -K times these for small motions. In the bond's
+// axes (e0, t0, e0 x t0) it is the textbook two-node Euler-Bernoulli element
+// (Przemieniecki 1968): axial k_a, torsion k_t, and in each bending plane
+// (E I / L^3) [12, 6L, -12, 6L; 6L, 4L^2, -6L, 2L^2; ...].
+using BeamMatrix = Eigen::Matrix<double, 12, 12>;
+BeamMatrix beam_element_matrix(const BeamStiffness& k, const Vec3& rest_direction);
 
 // A unit vector normal to e0, the same every time for the same e0 (the twist
 // marker t0 of a bond).

@@ -46,6 +46,10 @@ int restart(lua_State* L);
 void register_scene_type(lua_State* L);
 std::shared_ptr<Scene> to_scene(lua_State* L, int index);  // null if not a scene
 
+// mechanics.cpp
+int tension_test(lua_State* L);
+int calibrate_beams(lua_State* L);
+
 // files.cpp
 int save(lua_State* L);
 int load(lua_State* L);

@@ -17,6 +17,8 @@ const luaL_Reg ohm_functions[] = {
     {"lattice", guarded<lattice>},
     {"pack", guarded<pack>},
     {"scene", guarded<scene>},
+    {"tension_test", guarded<tension_test>},
+    {"calibrate_beams", guarded<calibrate_beams>},
     {"save", guarded<save>},
     {"load", guarded<load>},
     {"restart", guarded<restart>},

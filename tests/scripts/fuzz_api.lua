@@ -18,7 +18,8 @@ local keys = { "radius", "length", "center", "min", "max", "axis", "major", "min
   "progress", "name", "density", "resistivity", "specific_heat", "conductivity", "young", "poisson",
   "resistivity_coefficient", "reference_temperature", "domain", "electric", "thermal", "solver", "tolerance",
   "max_iterations", "floating", "surfaces", "elements", "value", "bonds", "initial", "eta", "stepping",
-  "tolerance", "region", "path", "keep", "n", "alpha", "fv", "resolve_tolerance", "bogus", "" }
+  "tolerance", "region", "path", "keep", "n", "alpha", "fv", "resolve_tolerance", "radius_ratio", "strain",
+  "micro_poisson", "bogus", "" }
 local strings = { "", "zmin", "zmax", "xmin", "x", "z", "cg", "amg-cg", "lu", "ldlt", "cholesky", "eigen-cg",
   "explicit", "implicit", "drop", "error", "table", "fcc", "cubic", "steel", "\0", string.rep("a", 300),
   dir .. "/fuzz.h5", dir .. "/fuzz.cir", dir .. "/missing/x.h5", "/", "nan" }

@@ -52,6 +52,15 @@ assert(not ok and err:match("larger than the shape"), tostring(err))
 ok, err = pcall(ohm.load, "no_such_file.h5")
 assert(not ok and err:match("not an HDF5 file"), tostring(err))
 
+-- Beam bonds: a tension test of the cubic lattice gives E = E_mu pi r_mu^2 / s^2, nu = 0.
+local tension = ohm.tension_test(d, { young = 1e11, radius_ratio = 0.5 })
+near(tension.young, 1e11 * math.pi * (0.25 * s) ^ 2 / s ^ 2, 1e-9, "lattice tension E")
+assert(math.abs(tension.poisson) < 1e-9 and tension.left_out == 0, "lattice tension nu")
+ok, err = pcall(ohm.tension_test, d, { young = 1e11 })
+assert(not ok and err:match("ohm.tension_test: .*radius_ratio"), tostring(err))
+ok, err = pcall(ohm.calibrate_beams, d, { young = 210e9, poisson = 0.3 })
+assert(not ok and err:match("out of reach of this domain"), tostring(err))
+
 -- Save and load keep everything the queries see.
 local path = os.tmpname() .. ".h5"
 ohm.save(d, path)

@@ -11,6 +11,8 @@
 #include <cmath>
 #include <random>
 
+#include "dem/beam_calibration.h"
+#include "dem/beam_statics.h"
 #include "dem/bonded_mechanics.h"
 #include "geometry/box.h"
 #include "packing/lattice.h"
@@ -360,4 +362,103 @@ TEST_CASE("the bonded loop is the same bit for bit on 1 and 2 threads", "[beam]"
   const auto one = run(1), two = run(2);
   omp_set_num_threads(2);
   CHECK(one == two);
+}
+
+TEST_CASE("the assembled beam stiffness is the finite-difference stiffness of the loop's loads", "[beam]") {
+  LatticeParameters p;
+  p.spacing = 2 * radius;
+  p.arrangement = Arrangement::fcc;
+  p.shape = std::make_shared<Box>(Vec3::Zero(), Vec3(6 * radius, 6 * radius, 8 * radius));
+  p.material.density = density;
+  const Domain d = make_lattice(p);
+  BondedMechanics m(d, steel_beams());
+  const Eigen::MatrixXd fd = scaled_stiffness(m, 1e-7 * radius, 1e-7);
+  Eigen::VectorXd scale(6 * d.count());
+  for (Eigen::Index c = 0; c < scale.size(); ++c)
+    scale(c) = 1.0 / std::sqrt((c % 6) < 3 ? m.mass[c / 6] : m.inertia[c / 6]);
+  const Eigen::MatrixXd assembled =
+      scale.asDiagonal() * Eigen::MatrixXd(beam_network_stiffness(d, steel_beams())) * scale.asDiagonal();
+  CHECK((assembled - fd).norm() < 1e-6 * assembled.norm());  // central differences at 1e-7: ~1e-8
+}
+
+TEST_CASE("a clamped chain of beams: tip deflection P L^3 / 3EI, stretch F L / EA, twist T L / GJ", "[beam]") {
+  // Nine beams in a line along an oblique direction, element 0 clamped.
+  const Vec3 along = Vec3(1, 2, 2) / 3, across = Vec3(2, -2, 1) / 3;
+  Domain d;
+  Material steel;
+  steel.density = density;
+  d.materials = {steel};
+  const int n = 10;
+  for (int i = 0; i < n; ++i) d.add_element(i * length * along, radius, 0);
+  for (int i = 0; i + 1 < n; ++i) {
+    d.bonds.first.push_back(i), d.bonds.second.push_back(i + 1), d.bonds.length.push_back(length);
+  }
+  d.bonds.build_adjacency(n);
+  const BeamStiffness k = beam_stiffness(steel_beams(), radius, radius, length);
+  const double span = (n - 1) * length, ea = k.axial * length, ei = k.bending * length, gj = k.torsion * length;
+  const auto stiffness = beam_network_stiffness(d, steel_beams());
+  std::vector<Support> clamp;
+  for (int dof = 0; dof < 6; ++dof) clamp.push_back({0, dof, 0.0});
+  Eigen::VectorXd loads = Eigen::VectorXd::Zero(6 * n);
+  const double p_lateral = 1.0, f_axial = 2.0, torque = 1e-4;
+  loads.segment<3>(6 * (n - 1)) = p_lateral * across + f_axial * along;
+  loads.segment<3>(6 * (n - 1) + 3) = torque * along;
+  const StaticSolution s = solve_statics(stiffness, clamp, loads);
+  const Vec3 tip = s.displacement.segment<3>(6 * (n - 1)), turn = s.displacement.segment<3>(6 * (n - 1) + 3);
+  // Two-node beam elements are exact for end loads.
+  CHECK(relative(tip.dot(across), p_lateral * std::pow(span, 3) / (3 * ei)) < 1e-9);
+  CHECK(relative(tip.dot(along), f_axial * span / ea) < 1e-9);
+  CHECK(relative(turn.dot(along), torque * span / gj) < 1e-9);
+  CHECK(relative(turn.norm() * turn.normalized().dot(along.cross(across)),
+                 p_lateral * span * span / (2 * ei)) < 1e-9);
+  // The clamp carries the whole load.
+  CHECK((s.reaction.segment<3>(0) + loads.segment<3>(6 * (n - 1))).norm() < 1e-9 * p_lateral);
+
+  // The same chain relaxed by the damped loop reaches the same state.
+  BondedMechanics m(d, steel_beams());
+  m.fix({{0}, "clamped end"});
+  // Small: the axial tension stiffens bending by ~F / P_euler (1.3e-3 at the
+  // static loads, which linear statics leaves out).
+  const Vec3 f = 1e-8 * loads.segment<3>(6 * (n - 1));
+  m.applied_fx[n - 1] = f.x(), m.applied_fy[n - 1] = f.y(), m.applied_fz[n - 1] = f.z();
+  const double slow = std::sqrt(3 * ei / std::pow(span, 3) / (n * m.mass[0]));
+  m.set_damping(2 * slow);
+  m.compute_forces();
+  const double dt = 0.9 * m.stable_time_step();
+  for (int step = 0; step < static_cast<int>(40 / (slow * dt)); ++step) m.step(dt);
+  INFO("relaxed tip off by " << (m.displacement(n - 1) - 1e-8 * tip).norm() / (1e-8 * tip.norm()));
+  CHECK((m.displacement(n - 1) - 1e-8 * tip).norm() < 1e-6 * 1e-8 * tip.norm());
+  Eigen::VectorXd none = Eigen::VectorXd::Zero(6 * n);
+  CHECK_THROWS_WITH(solve_statics(stiffness, {}, none), Catch::Contains("rigid body"));
+}
+
+TEST_CASE("tension of a simple-cubic bar: E = E_mu pi r_mu^2 / s^2 and nu = 0, exactly", "[beam]") {
+  const Domain d = cubic_bar(3, 3, 8);
+  const ElasticModuli e = tension_test(d, steel_beams());
+  const double r_mu = 0.6 * radius, s = 2 * radius;
+  CHECK(relative(e.young, 200e9 * M_PI * r_mu * r_mu / (s * s)) < 1e-9);
+  CHECK(std::abs(e.poisson) < 1e-9);
+}
+
+TEST_CASE("calibration reaches a target E and nu on a packing, reproducibly", "[beam]") {
+  const Domain d = test::packed_cylinder(1000);
+  const ElasticModuli target{210e9, 0.3};  // AISI 304L
+  const BeamCalibration c = calibrate_beams(d, target);
+  INFO("radius ratio " << c.beams.radius_ratio << ", E_mu " << c.beams.young << " Pa, " << c.tension_tests
+                       << " tension tests, " << c.reached.left_out << " elements left out");
+  CHECK(relative(c.reached.young, target.young) < 1e-9);  // E is linear in E_mu
+  CHECK(std::abs(c.reached.poisson - target.poisson) < 1e-5);
+  CHECK(c.tension_tests < 20);
+  // The same domain and target give the same beams, bit for bit.
+  const BeamCalibration again = calibrate_beams(d, target);
+  CHECK(again.beams.young == c.beams.young);
+  CHECK(again.beams.radius_ratio == c.beams.radius_ratio);
+  // nu does not depend on E_mu; E is proportional to it.
+  BeamModel doubled = c.beams;
+  doubled.young *= 2;
+  const ElasticModuli e2 = tension_test(d, doubled);
+  CHECK(relative(e2.young, 2 * c.reached.young) < 1e-12);
+  CHECK(std::abs(e2.poisson - c.reached.poisson) < 1e-12);
+  // A target out of reach names the range the domain can give.
+  CHECK_THROWS_WITH(calibrate_beams(d, {210e9, 0.49}), Catch::Contains("out of reach") && Catch::Contains(" .. "));
 }
