@@ -53,6 +53,16 @@ Domain cubic_bar(int nx, int ny, int nz) {
   return d;
 }
 
+// Touching spheres on an FCC lattice filling a box of a x b x c radii.
+Domain fcc_box(int a, int b, int c) {
+  LatticeParameters p;
+  p.spacing = 2 * radius;
+  p.arrangement = Arrangement::fcc;
+  p.shape = std::make_shared<Box>(Vec3::Zero(), Vec3(a * radius, b * radius, c * radius));
+  p.material.density = density;
+  return make_lattice(p);
+}
+
 double relative(double a, double b) { return std::abs(a - b) / std::abs(b); }
 
 // The second element's loads after moving it by `shift` and turning it by `theta`.
@@ -261,12 +271,7 @@ TEST_CASE("a free bonded body conserves linear and angular momentum to round-off
 }
 
 TEST_CASE("the stable step bound lies below the true limit 2 / omega_max, and not far below", "[beam]") {
-  LatticeParameters p;
-  p.spacing = 2 * radius;
-  p.arrangement = Arrangement::fcc;
-  p.shape = std::make_shared<Box>(Vec3::Zero(), Vec3(8 * radius, 8 * radius, 12 * radius));
-  p.material.density = density;
-  Domain d = make_lattice(p);
+  const Domain d = fcc_box(8, 8, 12);
   REQUIRE(d.count() > 30);
   BondedMechanics m(d, steel_beams());
   const Eigen::MatrixXd a = scaled_stiffness(m, 1e-7 * radius, 1e-7);
@@ -365,12 +370,7 @@ TEST_CASE("the bonded loop is the same bit for bit on 1 and 2 threads", "[beam]"
 }
 
 TEST_CASE("the assembled beam stiffness is the finite-difference stiffness of the loop's loads", "[beam]") {
-  LatticeParameters p;
-  p.spacing = 2 * radius;
-  p.arrangement = Arrangement::fcc;
-  p.shape = std::make_shared<Box>(Vec3::Zero(), Vec3(6 * radius, 6 * radius, 8 * radius));
-  p.material.density = density;
-  const Domain d = make_lattice(p);
+  const Domain d = fcc_box(6, 6, 8);
   BondedMechanics m(d, steel_beams());
   const Eigen::MatrixXd fd = scaled_stiffness(m, 1e-7 * radius, 1e-7);
   Eigen::VectorXd scale(6 * d.count());
@@ -460,5 +460,5 @@ TEST_CASE("calibration reaches a target E and nu on a packing, reproducibly", "[
   CHECK(relative(e2.young, 2 * c.reached.young) < 1e-12);
   CHECK(std::abs(e2.poisson - c.reached.poisson) < 1e-12);
   // A target out of reach names the range the domain can give.
-  CHECK_THROWS_WITH(calibrate_beams(d, {210e9, 0.49}), Catch::Contains("out of reach") && Catch::Contains(" .. "));
+  CHECK_THROWS_WITH(calibrate_beams(d, {210e9, -0.5}), Catch::Contains("out of reach") && Catch::Contains(" .. "));
 }
