@@ -17,6 +17,8 @@ void BeamModel::validate() const {
                      std::to_string(radius_ratio));
   if (!(poisson > -1.0 && poisson < 0.5))
     throw InputError("beam bonds: poisson (nu_mu) must lie in (-1, 0.5), got " + std::to_string(poisson));
+  if (!(strength > 0.0))
+    throw InputError("beam bonds: strength (sigma_f) must be positive, got " + std::to_string(strength));
 }
 
 BeamStiffness beam_stiffness(const BeamModel& model, double r_i, double r_j, double rest_length) {
@@ -26,6 +28,7 @@ BeamStiffness beam_stiffness(const BeamModel& model, double r_i, double r_j, dou
   const double shear_modulus = model.young / (2.0 * (1.0 + model.poisson));
   BeamStiffness k;
   k.rest_length = rest_length;
+  k.section_radius = r;
   k.axial = model.young * area / rest_length;
   k.bending = model.young * inertia / rest_length;
   k.torsion = shear_modulus * 2.0 * inertia / rest_length;
@@ -105,6 +108,15 @@ BeamMatrix beam_element_matrix(const BeamStiffness& k, const Vec3& e0) {
   BeamMatrix rotation = BeamMatrix::Zero();
   for (int block = 0; block < 4; ++block) rotation.block<3, 3>(3 * block, 3 * block) = axes;
   return rotation.transpose() * local * rotation;
+}
+
+double beam_stress(const BeamStiffness& k, const BeamEnds& ends, const BeamLoad& load) {
+  const Vec3 e = ends.chord.normalized();
+  const double r = k.section_radius;
+  const double area = M_PI * r * r, inertia = 0.25 * M_PI * r * r * r * r;
+  const double tension = std::max(0.0, -load.force_on_second.dot(e));
+  auto bending = [&](const Vec3& m) { return (m - m.dot(e) * e).norm(); };
+  return tension / area + r * std::max(bending(load.moment_on_first), bending(load.moment_on_second)) / inertia;
 }
 
 Vec3 twist_marker(const Vec3& e0) {

@@ -24,6 +24,7 @@
 // a lateral offset d gives 12 E I d / L^3 and moments 6 E I d / L^2; an end
 // rotation theta gives 4 E I theta / L there and 2 E I theta / L at the other end.
 #include <Eigen/Core>
+#include <cmath>
 #include <Eigen/Geometry>  // cross products
 
 #include "core/vec3.h"
@@ -34,6 +35,9 @@ struct BeamModel {
   double young = 0.0;         // E_mu, Pa
   double radius_ratio = 0.0;  // r_mu / mean radius of the pair
   double poisson = 0.3;       // nu_mu (André et al. keep it at 0.3)
+  // sigma_f, Pa: a beam breaks when its largest normal stress
+  // (beam_stress) exceeds it. Infinite by default: bonds never break.
+  double strength = HUGE_VAL;
 
   // Throws InputError naming the value if one is out of range.
   void validate() const;
@@ -45,6 +49,7 @@ struct BeamStiffness {
   double axial = 0.0;        // k_a = E A / L0, N/m
   double bending = 0.0;      // k_b = E I / L0, N m
   double torsion = 0.0;      // k_t = G J / L0, N m
+  double section_radius = 0.0;  // r_mu, m (for the stress)
 };
 BeamStiffness beam_stiffness(const BeamModel& model, double r_i, double r_j, double rest_length);
 
@@ -64,6 +69,12 @@ struct BeamLoad {
 
 BeamLoad beam_load(const BeamStiffness& k, const BeamEnds& ends);
 double beam_energy(const BeamStiffness& k, const BeamEnds& ends);
+
+// The beam's largest normal stress (Pa), the fracture criterion of André et
+// al.: sigma = N / A + r_mu |M| / I, N the axial tension (compression
+// counts as 0: it does not open a crack) and |M| the larger bending moment
+// of the two ends (the moments normal to the chord).
+double beam_stress(const BeamStiffness& k, const BeamEnds& ends, const BeamLoad& load);
 
 // The beam's linear stiffness about its rest state, 12 x 12 in world axes:
 // dofs (u_i, theta_i, u_j, theta_j), displacements and rotation vectors; the

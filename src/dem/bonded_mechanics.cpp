@@ -25,6 +25,8 @@ BondedMechanics::BondedMechanics(const Domain& d, const BeamModel& beams)
     v->assign(n, 0.0);
   qw.assign(n, 1.0);
   driven_.assign(n, 0);
+  intact_.assign(m, 1);
+  strength_ = beams.strength;
   mass.resize(n);
   inertia.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -91,12 +93,25 @@ void BondedMechanics::compute_forces() {
   const std::size_t n = count(), m = bonds_.bond_count();
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < m; ++b) {
-    const BeamLoad load = beam_load(stiffness_[b], ends_of(b));
+    BeamLoad load{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+    if (intact_[b]) {
+      const BeamEnds ends = ends_of(b);
+      load = beam_load(stiffness_[b], ends);
+      if (beam_stress(stiffness_[b], ends, load) > strength_) {
+        intact_[b] = 0;
+        load = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+      }
+    }
     for (int c = 0; c < 3; ++c) {
       bond_f_[c][b] = load.force_on_second[c];
       bond_m_first_[c][b] = load.moment_on_first[c];
       bond_m_second_[c][b] = load.moment_on_second[c];
     }
+  }
+  if (std::isfinite(strength_)) {
+    std::size_t broken = 0;
+    for (std::size_t b = 0; b < m; ++b) broken += intact_[b] ? 0 : 1;
+    broken_ = broken;
   }
   // Per element, along its bonds in adjacency order.
 #pragma omp parallel for schedule(static)
@@ -114,7 +129,7 @@ void BondedMechanics::compute_forces() {
         moment += Vec3(bond_m_second_[0][b], bond_m_second_[1][b], bond_m_second_[2][b]);
       }
     }
-    if (damping_ > 0.0) {
+    if (damping_ > 0.0 && !driven_[i]) {  // a driven element's load is what its bonds put on it
       f -= damping_ * mass[i] * velocity(i);
       moment -= damping_ * inertia[i] * angular_velocity(i);
     }
@@ -165,7 +180,7 @@ MechanicalEnergy BondedMechanics::energy() {
     double s = 0.0;
     for (auto k = bonds_.offset[i]; k < bonds_.offset[i + 1]; ++k) {
       const index_t b = bonds_.bond[k];
-      if (bonds_.first[b] == static_cast<index_t>(i)) s += beam_energy(stiffness_[b], ends_of(b));
+      if (bonds_.first[b] == static_cast<index_t>(i) && intact_[b]) s += beam_energy(stiffness_[b], ends_of(b));
     }
     return s;
   });

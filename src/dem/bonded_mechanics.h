@@ -9,7 +9,8 @@
 // to dw/dt = M / J and the orientation (a unit quaternion) is turned by
 // exp(w dt / 2) each drift. Beam loads are computed per bond, then summed per
 // element along the bond adjacency (fixed order, no atomics): a run is the
-// same bit for bit for any number of OpenMP threads.
+// same bit for bit for any number of OpenMP threads. Bonds break by the
+// stress criterion of beam_bond.h when the model has a strength.
 #include <cstdint>
 #include <vector>
 
@@ -45,6 +46,10 @@ class BondedMechanics {
 
   std::size_t count() const { return x.size(); }
   const BondGraph& bonds() const { return bonds_; }
+  // Fracture: a bond whose beam_stress exceeds the strength breaks for good
+  // in the compute_forces() that finds it, and carries nothing from then on.
+  bool intact(std::size_t bond) const { return intact_[bond] != 0; }
+  std::size_t broken_count() const { return broken_; }
   const BeamStiffness& stiffness(std::size_t bond) const { return stiffness_[bond]; }
 
   // Driven elements move at the velocity and angular velocity they hold;
@@ -54,7 +59,8 @@ class BondedMechanics {
   bool driven(std::size_t i) const { return driven_[i] != 0; }
 
   // Viscous drag on velocities and angular velocities (F = -gamma m v,
-  // M = -gamma J w), 1/s: for quasi-static loading. 0 by default.
+  // M = -gamma J w) of the elements that are not driven, 1/s: for
+  // quasi-static loading. 0 by default.
   void set_damping(double gamma) { damping_ = gamma; }
 
   // The largest step velocity Verlet is stable at for the undamped beam
@@ -93,6 +99,9 @@ class BondedMechanics {
   std::vector<BeamStiffness> stiffness_;
   std::vector<double> x0_, y0_, z0_;  // rest positions: e0 of each bond
   std::vector<std::uint8_t> driven_;
+  std::vector<std::uint8_t> intact_;  // per bond
+  double strength_ = HUGE_VAL;
+  std::size_t broken_ = 0;
   // Loads of each bond (force on its second element, moments on both ends).
   std::vector<double> bond_f_[3], bond_m_first_[3], bond_m_second_[3];
   double damping_ = 0.0;

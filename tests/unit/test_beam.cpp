@@ -14,6 +14,7 @@
 #include "dem/beam_calibration.h"
 #include "dem/beam_statics.h"
 #include "dem/bonded_mechanics.h"
+#include "electric/components.h"
 #include "geometry/box.h"
 #include "packing/lattice.h"
 #include "test_domains.h"
@@ -461,4 +462,86 @@ TEST_CASE("calibration reaches a target E and nu on a packing, reproducibly", "[
   CHECK(std::abs(e2.poisson - c.reached.poisson) < 1e-12);
   // A target out of reach names the range the domain can give.
   CHECK_THROWS_WITH(calibrate_beams(d, {210e9, -0.5}), Catch::Contains("out of reach") && Catch::Contains(" .. "));
+}
+
+TEST_CASE("a beam breaks at its strength in tension and in bending, and carries nothing after", "[beam]") {
+  BeamModel model = steel_beams();
+  model.strength = 100e6;
+  const BeamStiffness k = beam_stiffness(model, radius, radius, length);
+  const double r_mu = k.section_radius;
+  // sigma = N / A = E d / L in tension; sigma = r M / I = 6 E r d / L^2 for an offset d.
+  const double stretch_limit = model.strength * length / model.young;
+  const double offset_limit = model.strength * length * length / (6 * model.young * r_mu);
+  auto loaded = [&](const Vec3& shift) {
+    BondedMechanics m(pair_along_z(), model);
+    m.x[1] += shift.x(), m.z[1] += shift.z();
+    m.compute_forces();
+    return std::pair{m.intact(0), m.force(1).norm()};
+  };
+  CHECK(loaded(Vec3(0, 0, 0.999 * stretch_limit)).first);
+  CHECK(!loaded(Vec3(0, 0, 1.001 * stretch_limit)).first);
+  CHECK(loaded(Vec3(0, 0, 1.001 * stretch_limit)).second == 0.0);
+  CHECK(loaded(Vec3(0.999 * offset_limit, 0, 0)).first);
+  CHECK(!loaded(Vec3(1.001 * offset_limit, 0, 0)).first);
+  CHECK(loaded(Vec3(0, 0, -10 * stretch_limit)).first);  // compression opens no crack
+
+  // Broken for good: back at rest, and pushed in again, it carries nothing.
+  BondedMechanics m(pair_along_z(), model);
+  m.z[1] += 1.001 * stretch_limit;
+  m.compute_forces();
+  REQUIRE(m.broken_count() == 1);
+  m.z[1] = length - stretch_limit;
+  m.compute_forces();
+  CHECK(m.force(1).norm() == 0.0);
+  CHECK(m.moment(0).norm() == 0.0);
+  CHECK(m.energy().strain == 0.0);
+}
+
+TEST_CASE("a bar pulled apart breaks in two, and once relaxed nothing is left loaded", "[beam]") {
+  BeamModel model = steel_beams();
+  model.strength = 50e6;
+  const Domain d = cubic_bar(2, 2, 10);
+  BondedMechanics m(d, model);
+  const ElementSet bottom = face_elements(d, Face::zmin), top = face_elements(d, Face::zmax);
+  m.fix(bottom);
+  m.drive(top, Vec3(0, 0, 0.05));  // 13 wave crossings to the breaking strain: near quasi-static
+  m.set_damping(1e6);  // below 2 omega of the slowest mode (2.3e6 rad/s): every mode decays as e^(-gamma t / 2)
+  const double dt = 0.5 * m.stable_time_step();
+  double peak_strain = 0.0, peak_pull = 0.0;
+  auto pull_on_top = [&] {
+    double pull = 0.0;
+    for (index_t i : top.elements) pull += m.force(i).z();
+    return pull;
+  };
+  int steps_after_break = -1;  // pull on until it breaks, stop the grip, relax 40 us
+  for (int s = 0; s < static_cast<int>(200e-6 / dt) && steps_after_break < static_cast<int>(40e-6 / dt); ++s) {
+    m.step(dt);
+    peak_pull = std::max(peak_pull, std::abs(pull_on_top()));
+    if (s % 50 == 0) peak_strain = std::max(peak_strain, m.energy().strain);
+    if (steps_after_break >= 0) ++steps_after_break;
+    if (steps_after_break < 0 && m.broken_count() > 0) {
+      steps_after_break = 0;
+      m.drive(top, Vec3::Zero());
+    }
+  }
+  REQUIRE(m.broken_count() > 0);
+  // The intact bonds leave the two ends in different pieces.
+  BondGraph intact;
+  for (std::size_t b = 0; b < d.bond_count(); ++b)
+    if (m.intact(b)) {
+      intact.first.push_back(d.bonds.first[b]), intact.second.push_back(d.bonds.second[b]);
+      intact.length.push_back(d.bonds.length[b]);
+    }
+  intact.build_adjacency(d.count());
+  const Components pieces = connected_components(intact, d.count());
+  CHECK(pieces.id[bottom.elements.front()] != pieces.id[top.elements.front()]);
+  // Relaxed: the pieces hold no strain and the pull on the driven end is gone.
+  const double pull = pull_on_top();
+  INFO(m.broken_count() << " bonds broken of " << d.bond_count() << "; peak pull " << peak_pull << " N");
+  CHECK(m.energy().strain < 1e-6 * peak_strain);
+  CHECK(std::abs(pull) < 1e-6 * peak_pull);
+  // Pulled slowly, it held up to its four columns' strength: 4 sigma_f pi r_mu^2
+  // (measured -0.04 %; the margin is for the pull's dynamics and drag).
+  const double r_mu = beam_stiffness(model, radius, radius, length).section_radius;
+  CHECK(relative(peak_pull, 4 * model.strength * M_PI * r_mu * r_mu) < 1e-2);
 }
