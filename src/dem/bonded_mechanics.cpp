@@ -35,9 +35,15 @@ BondedMechanics::BondedMechanics(const Domain& d, const BeamModel& beams)
     inertia[i] = 0.4 * mass[i] * d.radius[i] * d.radius[i];
   }
   stiffness_.resize(m);
-  for (std::size_t b = 0; b < m; ++b)
-    stiffness_[b] = beam_stiffness(beams, d.radius[bonds_.first[b]], d.radius[bonds_.second[b]],
-                                   bonds_.length[b]);
+  rest_direction_.resize(m);
+  twist_marker_.resize(m);
+  for (std::size_t b = 0; b < m; ++b) {
+    const index_t i = bonds_.first[b], j = bonds_.second[b];
+    stiffness_[b] = beam_stiffness(beams, d.radius[i], d.radius[j], bonds_.length[b]);
+    rest_direction_[b] = (d.position(j) - d.position(i)) / bonds_.length[b];
+    twist_marker_[b] = twist_marker(rest_direction_[b]);
+  }
+  rotation_.assign(n, Eigen::Matrix3d::Identity());
   for (int c = 0; c < 3; ++c) {
     bond_f_[c].assign(m, 0.0);
     bond_m_first_[c].assign(m, 0.0);
@@ -83,21 +89,28 @@ void BondedMechanics::rotate(std::size_t i, const Vec3& theta) {
 
 BeamEnds BondedMechanics::ends_of(std::size_t b) const {
   const index_t i = bonds_.first[b], j = bonds_.second[b];
-  const Vec3 e0 = (Vec3(x0_[j], y0_[j], z0_[j]) - Vec3(x0_[i], y0_[i], z0_[i])) / stiffness_[b].rest_length;
-  const Vec3 t0 = twist_marker(e0);
-  const Eigen::Quaterniond qi = orientation(*this, i), qj = orientation(*this, j);
-  return {position(j) - position(i), qi * e0, qj * e0, qi * t0, qj * t0};
+  const Vec3 &e0 = rest_direction_[b], &t0 = twist_marker_[b];
+  const Eigen::Matrix3d &ri = rotation_[i], &rj = rotation_[j];
+  return {position(j) - position(i), ri * e0, rj * e0, ri * t0, rj * t0};
+}
+
+void BondedMechanics::refresh_rotations() {
+  const std::size_t n = count();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) rotation_[i] = orientation(*this, i).toRotationMatrix();
 }
 
 void BondedMechanics::compute_forces() {
   const std::size_t n = count(), m = bonds_.bond_count();
+  refresh_rotations();
+  const bool breakable = std::isfinite(strength_);
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < m; ++b) {
     BeamLoad load{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
     if (intact_[b]) {
       const BeamEnds ends = ends_of(b);
       load = beam_load(stiffness_[b], ends);
-      if (beam_stress(stiffness_[b], ends, load) > strength_) {
+      if (breakable && beam_stress(stiffness_[b], ends, load) > strength_) {
         intact_[b] = 0;
         load = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
       }
@@ -108,7 +121,7 @@ void BondedMechanics::compute_forces() {
       bond_m_second_[c][b] = load.moment_on_second[c];
     }
   }
-  if (std::isfinite(strength_)) {
+  if (breakable) {
     std::size_t broken = 0;
     for (std::size_t b = 0; b < m; ++b) broken += intact_[b] ? 0 : 1;
     broken_ = broken;
@@ -172,6 +185,7 @@ void BondedMechanics::step(double dt, bool force) {
 }
 
 MechanicalEnergy BondedMechanics::energy() {
+  refresh_rotations();
   MechanicalEnergy e;
   e.translation = 0.5 * sums_.sum([&](std::size_t i) { return mass[i] * velocity(i).squaredNorm(); });
   e.rotation = 0.5 * sums_.sum([&](std::size_t i) { return inertia[i] * angular_velocity(i).squaredNorm(); });

@@ -11,6 +11,7 @@
 // element along the bond adjacency (fixed order, no atomics): a run is the
 // same bit for bit for any number of OpenMP threads. Bonds break by the
 // stress criterion of beam_bond.h when the model has a strength.
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
 
@@ -91,13 +92,19 @@ class BondedMechanics {
   void rotate(std::size_t i, const Vec3& theta);
 
  private:
-  BeamEnds ends_of(std::size_t bond) const;
+  BeamEnds ends_of(std::size_t bond) const;  // from rotation_
+  void refresh_rotations();
   void half_kick(double half_dt);
   void drift(double dt);
 
   BondGraph bonds_;
   std::vector<BeamStiffness> stiffness_;
-  std::vector<double> x0_, y0_, z0_;  // rest positions: e0 of each bond
+  std::vector<double> x0_, y0_, z0_;  // rest positions
+  // Per bond: the rest direction e0 and twist marker t0 (body axes of both
+  // ends, since orientations start at the identity).
+  std::vector<Vec3> rest_direction_, twist_marker_;
+  // Per element: its rotation matrix, refreshed once per compute_forces().
+  std::vector<Eigen::Matrix3d> rotation_;
   std::vector<std::uint8_t> driven_;
   std::vector<std::uint8_t> intact_;  // per bond
   double strength_ = HUGE_VAL;
