@@ -34,6 +34,7 @@
 #include <numbers>
 #include <string>
 
+#include "kept_rows.h"
 #include "electric/electric_solve.h"
 #include "electric/network_laplacian.h"
 #include "geometry/cylinder.h"
@@ -82,14 +83,7 @@ void accuracy(double max_count, int seeds, double min_count) {
                             {80000, NAN, NAN, NAN, NAN}};
   const char* path = "benchmarks/results/electric_accuracy.csv";
   std::filesystem::create_directories("benchmarks/results");
-  std::vector<std::string> kept;  // rows below min_count, from an earlier run
-  {
-    std::ifstream old(path);
-    std::string line;
-    std::getline(old, line);
-    while (std::getline(old, line))
-      if (std::atof(line.c_str()) < min_count) kept.push_back(line);
-  }
+  const std::vector<std::string> kept = rows_below(path, min_count);  // from an earlier run
   std::ofstream csv(path);
   csv << "elements,seed,mean_radius_um,bonds,resistance,analytic,error_percent,iterations,pack_seconds,solve_seconds,"
          "paper_radius_um,paper_error_percent\n";

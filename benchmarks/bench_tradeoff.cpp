@@ -2,7 +2,8 @@
 // benchmarks/README.md): error against the analytic answer, wall time and
 // memory, for the choices a user makes.
 //
-// Run:    OMP_NUM_THREADS=2 ./build/benchmarks/bench_tradeoff count [max_count=20000] [seeds=3]
+// Run:    OMP_NUM_THREADS=2 ./build/benchmarks/bench_tradeoff count [max_count=20000] [seeds=3] [min_count]
+//           (min_count: rows below it are kept from the CSV already there)
 //         OMP_NUM_THREADS=2 ./build/benchmarks/bench_tradeoff lattice [max_elements=1.1e6]
 //         OMP_NUM_THREADS=2 ./build/benchmarks/bench_tradeoff tolerance [count=20000]
 //         OMP_NUM_THREADS=2 ./build/benchmarks/bench_tradeoff thermal [count=5000]
@@ -41,6 +42,7 @@
 #include <numbers>
 #include <string>
 
+#include "kept_rows.h"
 #include "electric/electric_solve.h"
 #include "electric/face_electrode.h"
 #include "electric/voronoi_surfaces.h"
@@ -155,19 +157,24 @@ double mean_radius(const ohm::Domain& d) {
   return s;
 }
 
-std::ofstream open_csv(const std::string& study, const char* header) {
+// min_count > 0 keeps the rows of an earlier run below it.
+std::ofstream open_csv(const std::string& study, const char* header, double min_count = 0) {
   std::filesystem::create_directories("benchmarks/results");
-  std::ofstream csv("benchmarks/results/tradeoff_" + study + ".csv");
+  const std::string path = "benchmarks/results/tradeoff_" + study + ".csv";
+  const std::vector<std::string> kept = rows_below(path, min_count);
+  std::ofstream csv(path);
   csv << header << "\n";
+  for (const std::string& row : kept) csv << row << "\n";
   return csv;
 }
 
 // (a, c, e) element count x surface model x electrode layer.
-void count_study(double max_count, int seeds) {
+void count_study(double max_count, int seeds, double min_count) {
   auto csv = open_csv("count",
                       "elements,seed,mean_radius_um,surfaces,electrodes,bonds,resistance,error_percent,"
                       "span_mm,error_span_percent,iterations,pack_seconds,surfaces_seconds,network_seconds,"
-                      "solve_seconds,memory_mb");
+                      "solve_seconds,memory_mb",
+                      min_count);
   std::printf("(a, c, e) uniform cylinder, 1 V, OMP_NUM_THREADS=%d; error of R against rho_e l / A = %.6e ohm, "
               "and against rho_e l_c / A (l_c: between the electrodes' mean centre planes)\n",
               omp_get_max_threads(), r_th);
@@ -176,6 +183,7 @@ void count_study(double max_count, int seeds) {
               "err %", "err l_c %", "iter", "pack s", "surf s", "solve s", "mem MB");
   for (double n : {1000.0, 2000.0, 5000.0, 10000.0, 20000.0, 40000.0, 80000.0}) {
     if (n > max_count) break;
+    if (n < min_count) continue;
     for (int seed = 1; seed <= seeds; ++seed) {
       const auto t0 = Clock::now();
       const ohm::Domain d = packed(static_cast<std::size_t>(n), static_cast<std::uint64_t>(seed));
@@ -353,7 +361,8 @@ void thermal_study(double count) {
 int main(int argc, char** argv) {
   const std::string study = argc > 1 ? argv[1] : "count";
   if (study == "count")
-    count_study(argc > 2 ? std::atof(argv[2]) : 20000, argc > 3 ? std::atoi(argv[3]) : 3);
+    count_study(argc > 2 ? std::atof(argv[2]) : 20000, argc > 3 ? std::atoi(argv[3]) : 3,
+                argc > 4 ? std::atof(argv[4]) : 0);
   else if (study == "lattice")
     lattice_study(argc > 2 ? std::atof(argv[2]) : 1.1e6);
   else if (study == "tolerance")
@@ -361,7 +370,7 @@ int main(int argc, char** argv) {
   else if (study == "thermal")
     thermal_study(argc > 2 ? std::atof(argv[2]) : 5000);
   else {
-    std::fprintf(stderr, "usage: bench_tradeoff count [max_count] [seeds] | lattice [max_elements] | "
+    std::fprintf(stderr, "usage: bench_tradeoff count [max_count] [seeds] [min_count] | lattice [max_elements] | "
                          "tolerance [count] | thermal [count]\n");
     return 2;
   }
