@@ -201,4 +201,21 @@ MechanicalEnergy BondedMechanics::energy() {
   return e;
 }
 
+Domain without_broken_bonds(const Domain& d, const BondedMechanics& m) {
+  if (d.bond_count() != m.bonds().bond_count() || d.count() != m.count())
+    throw InputError("without_broken_bonds: the domain is not the one the mechanics was built from (" +
+                     std::to_string(d.bond_count()) + " bonds against " + std::to_string(m.bonds().bond_count()) + ")");
+  Domain out = d;
+  BondGraph& g = out.bonds;
+  g.first.clear(), g.second.clear(), g.length.clear();
+  for (std::size_t b = 0; b < d.bond_count(); ++b) {
+    if (!m.intact(b)) continue;
+    g.first.push_back(d.bonds.first[b]);
+    g.second.push_back(d.bonds.second[b]);
+    g.length.push_back(d.bonds.length[b]);
+  }
+  g.build_adjacency(d.count());
+  return out;
+}
+
 }  // namespace ohm

@@ -117,4 +117,10 @@ class BondedMechanics {
   BlockSums sums_;
 };
 
+// The domain `m` was built from, without the bonds `m` has broken: what the
+// electrical and thermal networks conduct through after fracture (a bar
+// broken through becomes an open circuit, reported by the electric solve).
+// Throws InputError if `d` is not the domain of `m` (bond count differs).
+Domain without_broken_bonds(const Domain& d, const BondedMechanics& m);
+
 }  // namespace ohm

@@ -15,6 +15,7 @@
 #include "dem/beam_statics.h"
 #include "dem/bonded_mechanics.h"
 #include "electric/components.h"
+#include "electric/electric_solve.h"
 #include "geometry/box.h"
 #include "packing/lattice.h"
 #include "test_domains.h"
@@ -497,7 +498,7 @@ TEST_CASE("a beam breaks at its strength in tension and in bending, and carries 
   CHECK(m.energy().strain == 0.0);
 }
 
-TEST_CASE("a bar pulled apart breaks in two, and once relaxed nothing is left loaded", "[beam]") {
+TEST_CASE("a bar pulled apart breaks in two: once relaxed nothing is loaded, and it is an open circuit", "[beam]") {
   BeamModel model = steel_beams();
   model.strength = 50e6;
   const Domain d = cubic_bar(2, 2, 10);
@@ -540,6 +541,23 @@ TEST_CASE("a bar pulled apart breaks in two, and once relaxed nothing is left lo
   INFO(m.broken_count() << " bonds broken of " << d.bond_count() << "; peak pull " << peak_pull << " N");
   CHECK(m.energy().strain < 1e-6 * peak_strain);
   CHECK(std::abs(pull) < 1e-6 * peak_pull);
+  // The broken bonds leave the electrical network: the bar is an open
+  // circuit, found from the graph (R = +inf), and carries no current.
+  const Domain cracked = without_broken_bonds(d, m);
+  CHECK(cracked.bond_count() == d.bond_count() - m.broken_count());
+  const TableSurfaces surfaces(terreros_table());
+  ElectricalConditions ends;
+  ends.potentials.push_back({"bottom", bottom.elements, 1.0});
+  ends.potentials.push_back({"top", top.elements, 0.0});
+  ElectricSettings cg;
+  cg.solver.tolerance = 1e-12;
+  const ElectricSolution whole = solve_electric(d, build_network(d, surfaces), ends, cg);
+  const ElectricSolution open = solve_electric(cracked, build_network(cracked, surfaces), ends, cg);
+  CHECK_FALSE(whole.open_circuit);
+  CHECK(std::isfinite(whole.resistance));
+  CHECK(open.open_circuit);
+  CHECK(open.resistance == std::numeric_limits<double>::infinity());
+  CHECK(std::abs(open.electrode_current[0]) < 1e-12 * std::abs(whole.electrode_current[0]));
   // Pulled slowly, it held up to its four columns' strength: 4 sigma_f pi r_mu^2
   // (measured -0.04 %; the margin is for the pull's dynamics and drag).
   const double r_mu = beam_stiffness(model, radius, radius, length).section_radius;
