@@ -79,6 +79,12 @@ void BondedMechanics::drive(const ElementSet& set, const Vec3& v, const Vec3& w)
   }
 }
 
+void BondedMechanics::set_damping(double gamma) {
+  if (!(gamma >= 0.0) || !std::isfinite(gamma))
+    throw InputError("mechanics: damping must be zero or positive and finite, got " + std::to_string(gamma));
+  damping_ = gamma;
+}
+
 void BondedMechanics::rotate(std::size_t i, const Vec3& theta) {
   const double angle = theta.norm();
   if (angle == 0.0) return;

@@ -62,7 +62,8 @@ class BondedMechanics {
   // Viscous drag on velocities and angular velocities (F = -gamma m v,
   // M = -gamma J w) of the elements that are not driven, 1/s: for
   // quasi-static loading. 0 by default.
-  void set_damping(double gamma) { damping_ = gamma; }
+  // Throws InputError if gamma is negative or not finite.
+  void set_damping(double gamma);
 
   // The largest step velocity Verlet is stable at for the undamped beam
   // network, 2 / omega_max, from a bound that holds for any packing:

@@ -208,6 +208,7 @@ TEST_CASE("a cantilever pair under a tip force settles at P L^3 / 3EI and P L^2 
   // Damping near critical for the slow (deflection) mode, then relax.
   const double slow = std::sqrt(3 * ei / std::pow(length, 3) / m.mass[1]);
   m.set_damping(slow);
+  CHECK_THROWS_WITH(m.set_damping(-1.0), Catch::Contains("damping must be zero or positive"));
   m.compute_forces();
   const double dt = 0.5 * m.stable_time_step();
   for (int s = 0; s < static_cast<int>(60 / (slow * dt)); ++s) m.step(dt);
