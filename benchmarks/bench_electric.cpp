@@ -18,6 +18,9 @@
 //         time per iteration against the memory-bandwidth bound (bytes one
 //         iteration moves / measured triad bandwidth).
 //         CSV: benchmarks/results/electric_solvers.csv.
+//         ./build/benchmarks/bench_electric solvers_packed [count=1e5]: the
+//         same on a packed cylinder of count elements only (the packing takes
+//         ~10 ms per element on 2 threads); CSV electric_solvers_packed.csv.
 #include <omp.h>
 
 #include <Eigen/IterativeLinearSolvers>
@@ -189,21 +192,26 @@ void operator_layouts(const ohm::Domain& d, const ohm::ElectricalNetwork& net) {
               repeats, 1e6 * sell_s / repeats, 1e6 * csr_s / repeats, csr_s / sell_s, difference);
 }
 
-void solvers(double max_elements) {
+// packed_count > 0: only a packed cylinder of that many elements (Table 1
+// on a packing instead of a lattice), into electric_solvers_packed.csv.
+void solvers(double max_elements, std::size_t packed_count = 0) {
   const ohm::TableSurfaces surfaces(ohm::terreros_table());
   const double bandwidth = triad_bandwidth(1);
   std::filesystem::create_directories("benchmarks/results");
-  std::ofstream csv("benchmarks/results/electric_solvers.csv");
+  std::ofstream csv(packed_count ? "benchmarks/results/electric_solvers_packed.csv"
+                                 : "benchmarks/results/electric_solvers.csv");
   csv << "domain,elements,bonds,solver,threads,setup_seconds,solve_seconds,total_seconds,iterations,ratio_to_cg\n";
   std::printf("Table 1 on this machine: triad bandwidth %.1f GB/s (1 thread), relative residual 1e-10\n", bandwidth);
   struct Case {
     const char* name;
     double spacing;  // 0: the packed 5000-element cylinder; else it divides the length
   };
-  for (const Case& c : {Case{"packed cylinder", 0.0}, Case{"cubic lattice", 5e-3 / 93}, Case{"cubic lattice", 5e-3 / 200}}) {
+  std::vector<Case> cases = {{"packed cylinder", 0.0}, {"cubic lattice", 5e-3 / 93}, {"cubic lattice", 5e-3 / 200}};
+  if (packed_count) cases.resize(1);
+  for (const Case& c : cases) {
     ohm::Domain d;
     if (c.spacing == 0) {
-      d = packed(5000, 1);
+      d = packed(packed_count ? packed_count : 5000, 1);
     } else {
       const double estimate = std::numbers::pi * 1e-6 * 5e-3 / std::pow(c.spacing, 3);
       if (estimate > max_elements * 1.2) break;
@@ -324,8 +332,9 @@ int main(int argc, char** argv) {
   if (what == "accuracy")
     accuracy(argc > 2 ? std::atof(argv[2]) : 20000, argc > 3 ? std::atoi(argv[3]) : 3, argc > 4 ? std::atof(argv[4]) : 0);
   else if (what == "solvers") solvers(argc > 2 ? std::atof(argv[2]) : 1e6);
+  else if (what == "solvers_packed") solvers(0, argc > 2 ? static_cast<std::size_t>(std::atof(argv[2])) : 100000);
   else {
-    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] | solvers [max_elements]\n");
+    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] [min_count] | solvers [max_elements] | solvers_packed [count]\n");
     return 2;
   }
 }
