@@ -107,6 +107,23 @@ local bounded = {
   end,
 }
 
+-- Files go to dir only: a relative path the fuzzer hands to a function that
+-- writes (ohm.save, ohm.export_spice, sim:checkpoint, or a table's output,
+-- checkpoint or path key) is put under dir, never in the working directory.
+local function confine(v)
+  if type(v) == "string" and v:sub(1, 1) ~= "/" then return dir .. "/" .. v end
+  return v
+end
+local writes_to_second = { ["ohm.save"] = true, ["ohm.export_spice"] = true, checkpoint = true }
+local function confine_paths(name, args)
+  if writes_to_second[name] then args[2] = confine(args[2]) end
+  for _, a in ipairs(args) do
+    if type(a) == "table" then
+      for _, key in ipairs({ "output", "checkpoint", "path" }) do a[key] = confine(a[key]) end
+    end
+  end
+end
+
 local calls, errors, start = 0, 0, os.clock()
 while os.clock() - start < seconds do
   local name, f, args
@@ -123,6 +140,7 @@ while os.clock() - start < seconds do
     args = { math.random() < 0.9 and receiver or value(), value(), value() }
   end
   do
+    confine_paths(name, args)
     local wrap = bounded[name]
     local ok, result
     if wrap then ok, result = pcall(wrap, f, args[1], args[2], args[3])
