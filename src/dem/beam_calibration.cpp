@@ -89,10 +89,12 @@ BeamCalibration calibrate_beams(const Domain& d, const ElasticModuli& target, do
   BeamCalibration c;
   c.beams.young = 1.0;  // nu does not depend on it
   c.beams.poisson = micro_poisson;
+  ElasticModuli unit;  // the last tension test, at E_mu = 1 and the last ratio tried
   auto poisson_at = [&](double ratio) {
     c.beams.radius_ratio = ratio;
     ++c.tension_tests;
-    return tension_test(d, c.beams).poisson - target.poisson;
+    unit = tension_test(d, c.beams);
+    return unit.poisson - target.poisson;
   };
   double lo = 0.05, hi = 1.5;
   double f_lo = poisson_at(lo), f_hi = poisson_at(hi);
@@ -119,11 +121,10 @@ BeamCalibration calibrate_beams(const Domain& d, const ElasticModuli& target, do
       side = +1;
     }
   }
-  c.beams.radius_ratio = ratio;
-  const ElasticModuli unit = tension_test(d, c.beams);
+  // The search ended on `ratio`, so `unit` is its test: E_mu follows from it.
   c.beams.young = target.young / unit.young;
   c.reached = tension_test(d, c.beams);
-  c.tension_tests += 2;
+  c.tension_tests += 1;
   return c;
 }
 

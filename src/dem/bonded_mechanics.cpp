@@ -110,7 +110,8 @@ void BondedMechanics::compute_forces() {
   const std::size_t n = count(), m = bonds_.bond_count();
   refresh_rotations();
   const bool breakable = std::isfinite(strength_);
-#pragma omp parallel for schedule(static)
+  std::size_t newly_broken = 0;  // an integer sum: the same for any thread count
+#pragma omp parallel for schedule(static) reduction(+ : newly_broken)
   for (std::size_t b = 0; b < m; ++b) {
     BeamLoad load{Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
     if (intact_[b]) {
@@ -118,6 +119,7 @@ void BondedMechanics::compute_forces() {
       load = beam_load(stiffness_[b], ends);
       if (breakable && beam_stress(stiffness_[b], ends, load) > strength_) {
         intact_[b] = 0;
+        ++newly_broken;
         load = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
       }
     }
@@ -127,11 +129,7 @@ void BondedMechanics::compute_forces() {
       bond_m_second_[c][b] = load.moment_on_second[c];
     }
   }
-  if (breakable) {
-    std::size_t broken = 0;
-    for (std::size_t b = 0; b < m; ++b) broken += intact_[b] ? 0 : 1;
-    broken_ = broken;
-  }
+  broken_ += newly_broken;
   // Per element, along its bonds in adjacency order.
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {

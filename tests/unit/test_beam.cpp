@@ -105,6 +105,14 @@ void shake(BondedMechanics& m, double speed, double strain, unsigned seed) {
   m.compute_forces();
 }
 
+// M^-1/2 per dof: 1 / sqrt(m) for displacements, 1 / sqrt(J) for rotations.
+Eigen::VectorXd mass_scale(const BondedMechanics& m) {
+  Eigen::VectorXd scale(6 * m.count());
+  for (Eigen::Index c = 0; c < scale.size(); ++c)
+    scale(c) = 1.0 / std::sqrt((c % 6) < 3 ? m.mass[c / 6] : m.inertia[c / 6]);
+  return scale;
+}
+
 // The stiffness matrix scaled by masses and inertias, M^-1/2 K M^-1/2, by
 // central differences of the loads about the rest state (6 dofs per element:
 // displacement, then rotation vector).
@@ -137,9 +145,7 @@ Eigen::MatrixXd scaled_stiffness(BondedMechanics& m, double h_length, double h_a
     }
     k.col(static_cast<Eigen::Index>(c)) = -(plus - minus) / (2 * h);
   }
-  Eigen::VectorXd scale(dofs);
-  for (std::size_t c = 0; c < dofs; ++c)
-    scale(c) = 1.0 / std::sqrt((c % 6) < 3 ? m.mass[c / 6] : m.inertia[c / 6]);
+  const Eigen::VectorXd scale = mass_scale(m);
   return scale.asDiagonal() * k * scale.asDiagonal();
 }
 
@@ -376,9 +382,7 @@ TEST_CASE("the assembled beam stiffness is the finite-difference stiffness of th
   const Domain d = fcc_box(6, 6, 8);
   BondedMechanics m(d, steel_beams());
   const Eigen::MatrixXd fd = scaled_stiffness(m, 1e-7 * radius, 1e-7);
-  Eigen::VectorXd scale(6 * d.count());
-  for (Eigen::Index c = 0; c < scale.size(); ++c)
-    scale(c) = 1.0 / std::sqrt((c % 6) < 3 ? m.mass[c / 6] : m.inertia[c / 6]);
+  const Eigen::VectorXd scale = mass_scale(m);
   const Eigen::MatrixXd assembled =
       scale.asDiagonal() * Eigen::MatrixXd(beam_network_stiffness(d, steel_beams())) * scale.asDiagonal();
   CHECK((assembled - fd).norm() < 1e-6 * assembled.norm());  // central differences at 1e-7: ~1e-8
