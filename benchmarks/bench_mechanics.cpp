@@ -6,8 +6,17 @@
 //
 // Run:    ./build/benchmarks/bench_mechanics [max_elements=1.1e6]
 // Prints and writes benchmarks/results/mechanics.csv.
+//
+// And the coupled loop's costs (issue 9, point 7): the same cylinders held
+// at zmin, pulled at zmax until they break (beams fail at 2e-3 of strain),
+// 1 V between the end faces, the electrical network re-solved (warm-started
+// CG) whenever bonds break or a length moves by 1e-3; time in mechanics and
+// in the electrical re-solves, 2 threads.
+// Run:    ./build/benchmarks/bench_mechanics coupled [max_elements=1.1e5]
+// Prints and writes benchmarks/results/mechanics_coupled.csv.
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -16,8 +25,10 @@
 #include <fstream>
 #include <numbers>
 #include <random>
+#include <string>
 
 #include "dem/bonded_mechanics.h"
+#include "scene/time_loop.h"
 #include "geometry/cylinder.h"
 #include "packing/lattice.h"
 
@@ -63,9 +74,66 @@ Timing run(const ohm::Domain& d, int threads, int steps) {
   t.state.insert(t.state.end(), m.qx.begin(), m.qx.end());
   return t;
 }
+// The coupled pull of a cylinder of `d`, `steps` mechanical steps.
+void coupled_row(ohm::Domain d, int steps, std::ofstream& csv) {
+  d.materials[0].resistivity = 0.73e-6;
+  ohm::Scene s;
+  s.domain = std::make_shared<ohm::Domain>(std::move(d));
+  ohm::MechanicsSettings m;
+  m.beams.young = 2.3e13;  // as calibrated on a packing (lua/cases/notched_tension.lua)
+  m.beams.radius_ratio = 0.24;
+  m.beams.strength = 2e-3 * m.beams.young;
+  m.damping = 2e6;
+  s.mechanics.emplace(*s.domain, m);
+  s.electric.emplace();
+  s.electric->surfaces = std::make_shared<ohm::TableSurfaces>(ohm::terreros_table());
+  // The end layers of the lattice (its last layer need not touch the box's face).
+  const auto [lo, hi] = std::minmax_element(s.domain->z.begin(), s.domain->z.end());
+  std::vector<ohm::index_t> bottom, top;
+  for (std::size_t i = 0; i < s.domain->count(); ++i) {
+    if (s.domain->z[i] < *lo + 0.5 * s.domain->radius[i]) bottom.push_back(static_cast<ohm::index_t>(i));
+    if (s.domain->z[i] > *hi - 0.5 * s.domain->radius[i]) top.push_back(static_cast<ohm::index_t>(i));
+  }
+  s.electric->conditions.potentials.push_back({"bottom", bottom, 1.0});
+  s.electric->conditions.potentials.push_back({"top", top, 0.0});
+  s.solve_electric();
+  // Fast enough that the breaking strain (2e-3 of the length) comes at 60 % of the run.
+  const double dt = s.mechanics->loop->stable_time_step();
+  const double speed = 2e-3 * length / (0.6 * steps * dt);
+  s.mechanics->add({"base", bottom, ohm::MechanicalLoad::Kind::fixed, ohm::Vec3::Zero()});
+  s.mechanics->add({"grip", top, ohm::MechanicalLoad::Kind::velocity, ohm::Vec3(0, 0, speed)});
+  ohm::RunSettings r;
+  r.duration = steps * dt;
+  r.progress = false;
+  const ohm::RunReport report = ohm::run(s, r);
+  const double share = report.electric_seconds / report.seconds;
+  std::printf("%9zu %9zu %6zu %7.3f %9zu %9d %10.3f %10.3f %10.3f %7.1f %%\n", s.domain->count(),
+              s.domain->bond_count(), report.mechanical_steps, speed, report.electric_solves,
+              static_cast<int>(s.mechanics->loop->broken_count()), report.mechanical_seconds, report.electric_seconds,
+              report.seconds, 100 * share);
+  csv << s.domain->count() << ',' << s.domain->bond_count() << ',' << report.mechanical_steps << ',' << speed << ','
+      << report.electric_solves << ',' << s.mechanics->loop->broken_count() << ',' << report.mechanical_seconds << ','
+      << report.electric_seconds << ',' << report.seconds << ',' << share << '\n';
+}
+
+int coupled(double max_elements) {
+  omp_set_num_threads(2);
+  std::ofstream csv("benchmarks/results/mechanics_coupled.csv");
+  csv << "elements,bonds,steps,speed,electric_solves,broken_bonds,mechanics_seconds,electric_seconds,run_seconds,"
+         "electric_share\n";
+  std::printf("%9s %9s %6s %7s %9s %9s %10s %10s %10s %8s\n", "elements", "bonds", "steps", "m/s", "solves",
+              "broken", "mech s", "electric s", "run s", "electric");
+  for (const auto& [target, steps] : {std::pair{1e4, 2000}, std::pair{1e5, 800}, std::pair{1e6, 300}}) {
+    if (target > max_elements) break;
+    coupled_row(cylinder_lattice(target), steps, csv);
+  }
+  return 0;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::filesystem::create_directories("benchmarks/results");
+  if (argc > 1 && std::string(argv[1]) == "coupled") return coupled(argc > 2 ? std::atof(argv[2]) : 1.1e5);
   const double max_elements = argc > 1 ? std::atof(argv[1]) : 1.1e6;
   std::filesystem::create_directories("benchmarks/results");
   std::ofstream csv("benchmarks/results/mechanics.csv");

@@ -53,6 +53,7 @@ ohmdem_script_test(cli_spice_check "--spice-check" pass "scene 1: ngspice check 
   "${CMAKE_SOURCE_DIR}/lua/cases/cylinder_uniform.lua,domain=lattice,spacing=2.5e-4")
 ohmdem_script_test(cli_spice_check_nothing "--spice-check" fail "solved no scene" "${S}/arguments.lua")
 ohmdem_script_test(script_thermal_api ${S}/thermal_api.lua pass "thermal_api: all checks passed" "dir=${CMAKE_CURRENT_BINARY_DIR}")
+ohmdem_script_test(script_mechanics_api ${S}/mechanics_api.lua pass "mechanics_api: .*all checks passed" "dir=${CMAKE_CURRENT_BINARY_DIR}")
 ohmdem_script_test(case_joule_adiabatic ${CMAKE_SOURCE_DIR}/lua/cases/joule_adiabatic.lua pass
   "mean temperature rise +ours [0-9.]+ K +continuum 13\\.87[0-9]+ K.*heat stored / \\(V I t\\) of the DEM network - 1 = -?[0-9.]+e-1[0-9]" "count=500")
 ohmdem_script_test(case_joule_steady ${CMAKE_SOURCE_DIR}/lua/cases/joule_steady.lua pass
@@ -132,3 +133,7 @@ endif()
 # AISI 304L, then its tension test gives E and nu back.
 ohmdem_script_test(case_calibrate_beams ${CMAKE_SOURCE_DIR}/lua/cases/calibrate_beams.lua pass
   "tension test with them: E = 210\\.00 GPa \\(target 210\\), nu = 0\\.3000" "count=500")
+# The coupled showcase (issue 9): a 2000-element notched bar pulled apart
+# with a current through it, until the circuit opens.
+ohmdem_script_test(case_notched_tension ${CMAKE_SOURCE_DIR}/lua/cases/notched_tension.lua pass
+  "circuit open from u = [0-9.e+-]+ m" "count=2000")

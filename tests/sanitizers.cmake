@@ -34,6 +34,7 @@ set(runs
   "bad_numbers.lua|bad_numbers: [0-9]+ values|"
   "bad_outputs.lua|bad_outputs: all checks passed|dir=${WORKDIR}"
   "thermal_api.lua|thermal_api: all checks passed|dir=${WORKDIR}"
+  "mechanics_api.lua|mechanics_api: .*all checks passed|dir=${WORKDIR}"
   "spice_api.lua|spice_api: all checks passed|dir=${WORKDIR}"
   "checkpoint_restart.lua|checkpoint_restart: .*all checks passed|dir=${WORKDIR}"
   "voronoi_api.lua|voronoi_api: .*all checks passed|dir=${WORKDIR}"

@@ -28,6 +28,8 @@ void Material::validate() const {
     if (std::isnan(reference_temperature))
       throw InputError("material '" + name + "': resistivity_coefficient needs reference_temperature (theta_0, K)");
   }
+  if (!std::isnan(expansion) && !std::isfinite(expansion))
+    throw InputError("material '" + name + "': expansion must be finite");
   if (!std::isnan(poisson) && !(poisson > -1.0 && poisson < 0.5))
     throw InputError("material '" + name + "': poisson must lie in (-1, 0.5), got " +
                      std::to_string(poisson));

@@ -20,6 +20,9 @@ struct Material {
   // rho_e(theta) = resistivity (1 + beta (theta - theta_0)) when both are set.
   double resistivity_coefficient = unset;  // beta, 1/K (any sign)
   double reference_temperature = unset;    // theta_0, K
+  // Linear thermal expansion, 1/K (any sign): a bonded scene's beams take
+  // the rest length L0 (1 + alpha (theta - theta_initial)) (scene/mechanics_model.h).
+  double expansion = unset;
 
   // Throws InputError naming the property if any set value is out of range
   // (non-finite, non-positive, or Poisson's ratio outside (-1, 0.5); the
@@ -51,6 +54,7 @@ inline constexpr MaterialProperty material_properties[] = {
     {"conductivity", &Material::conductivity},
     {"resistivity_coefficient", &Material::resistivity_coefficient},
     {"reference_temperature", &Material::reference_temperature},
+    {"expansion", &Material::expansion},
 };
 
 }  // namespace ohm

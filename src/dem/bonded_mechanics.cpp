@@ -35,6 +35,7 @@ BondedMechanics::BondedMechanics(const Domain& d, const BeamModel& beams)
     inertia[i] = 0.4 * mass[i] * d.radius[i] * d.radius[i];
   }
   stiffness_.resize(m);
+  rest_length_ = bonds_.length;
   rest_direction_.resize(m);
   twist_marker_.resize(m);
   for (std::size_t b = 0; b < m; ++b) {
@@ -64,7 +65,8 @@ BondedMechanics::BondedMechanics(const Domain& d, const BeamModel& beams)
     for (auto k = bonds_.offset[i]; k < bonds_.offset[i + 1]; ++k) s += bound[bonds_.bond[k]];
     omega2 = std::max(omega2, s);
   }
-  stable_step_ = omega2 > 0.0 ? 2.0 / std::sqrt(omega2) : HUGE_VAL;
+  omega2_ = omega2;
+  set_damping(0.0);
   compute_forces();
 }
 
@@ -79,10 +81,28 @@ void BondedMechanics::drive(const ElementSet& set, const Vec3& v, const Vec3& w)
   }
 }
 
+void BondedMechanics::release(const ElementSet& set) {
+  for (index_t i : set.elements)
+    if (i >= 0 && static_cast<std::size_t>(i) < count()) driven_[i] = 0;
+}
+
+void BondedMechanics::set_thermal_strain(const std::vector<double>& strain) {
+  if (strain.size() != stiffness_.size())
+    throw InputError("mechanics: " + std::to_string(strain.size()) + " thermal strains for " +
+                     std::to_string(stiffness_.size()) + " bonds");
+  for (std::size_t b = 0; b < strain.size(); ++b) {
+    if (!(strain[b] > -1.0) || !std::isfinite(strain[b]))
+      throw InputError("mechanics: thermal strain " + std::to_string(strain[b]) + " of bond " + std::to_string(b) +
+                       " is not finite and above -1");
+    stiffness_[b].rest_length = rest_length_[b] * (1.0 + strain[b]);
+  }
+}
+
 void BondedMechanics::set_damping(double gamma) {
   if (!(gamma >= 0.0) || !std::isfinite(gamma))
     throw InputError("mechanics: damping must be zero or positive and finite, got " + std::to_string(gamma));
   damping_ = gamma;
+  stable_step_ = omega2_ > 0.0 || gamma > 0.0 ? 2.0 / (std::sqrt(omega2_ + 0.25 * gamma * gamma) + 0.5 * gamma) : HUGE_VAL;
 }
 
 void BondedMechanics::rotate(std::size_t i, const Vec3& theta) {
@@ -153,6 +173,16 @@ void BondedMechanics::compute_forces() {
     fx[i] = f.x(), fy[i] = f.y(), fz[i] = f.z();
     mx[i] = moment.x(), my[i] = moment.y(), mz[i] = moment.z();
   }
+}
+
+Vec3 BondedMechanics::bond_force_on(std::size_t i) const {
+  Vec3 f = Vec3::Zero();
+  for (auto k = bonds_.offset[i]; k < bonds_.offset[i + 1]; ++k) {
+    const index_t b = bonds_.bond[k];
+    const Vec3 fb(bond_f_[0][b], bond_f_[1][b], bond_f_[2][b]);
+    f += bonds_.first[b] == static_cast<index_t>(i) ? Vec3(-fb) : fb;
+  }
+  return f;
 }
 
 void BondedMechanics::half_kick(double h) {

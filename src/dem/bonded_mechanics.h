@@ -52,11 +52,25 @@ class BondedMechanics {
   bool intact(std::size_t bond) const { return intact_[bond] != 0; }
   std::size_t broken_count() const { return broken_; }
   const BeamStiffness& stiffness(std::size_t bond) const { return stiffness_[bond]; }
+  // |x_j - x_i| of the bond now, m.
+  double bond_length(std::size_t bond) const {
+    return (position(bonds_.second[bond]) - position(bonds_.first[bond])).norm();
+  }
+
+  // Thermal expansion: bond b's beam is unstrained at the rest length
+  // L0 (1 + strain[b]) (its stiffnesses keep L0: alpha dtheta is small).
+  // A uniform strain on a free body scales it without stress; held ends
+  // bear N = -E_mu A strain per bond. Takes effect at the next
+  // compute_forces(). Throws InputError if the size is not the bond count
+  // or a strain is not finite or not above -1.
+  void set_thermal_strain(const std::vector<double>& strain);
 
   // Driven elements move at the velocity and angular velocity they hold;
   // forces do not change them (fix() is drive() at rest).
   void drive(const ElementSet& set, const Vec3& velocity, const Vec3& angular_velocity = Vec3::Zero());
   void fix(const ElementSet& set) { drive(set, Vec3::Zero()); }
+  // The set's elements move under their loads again, from the velocity they have.
+  void release(const ElementSet& set);
   bool driven(std::size_t i) const { return driven_[i] != 0; }
 
   // Viscous drag on velocities and angular velocities (F = -gamma m v,
@@ -65,12 +79,18 @@ class BondedMechanics {
   // Throws InputError if gamma is negative or not finite.
   void set_damping(double gamma);
 
-  // The largest step velocity Verlet is stable at for the undamped beam
-  // network, 2 / omega_max, from a bound that holds for any packing:
+  // The largest step velocity Verlet is stable at for the beam network,
+  // 2 / omega_max undamped, from a bound that holds for any packing:
   // omega_max^2 <= max_i sum over i's bonds of beam_frequency_bound (the
   // Rayleigh quotient of a sum of per-bond matrices is at most the largest
-  // per-element sum of their largest eigenvalues). It is a lower bound of
-  // the true limit; a step above it is refused by step() unless forced.
+  // per-element sum of their largest eigenvalues). With drag gamma (mass-
+  // proportional, so every mode is damped alike) the scheme, whose drag
+  // uses the half-step velocity, is stable up to
+  //   dt = 2 / (sqrt(omega_max^2 + gamma^2 / 4) + gamma / 2)
+  // (the central-difference limit (2 / omega)(sqrt(1 + zeta^2) - zeta),
+  // zeta = gamma / (2 omega); it decreases with omega, so omega_max rules).
+  // It is a lower bound of the true limit; a step above it is refused by
+  // step() unless forced.
   double stable_time_step() const { return stable_step_; }
 
   // One velocity Verlet step of dt seconds. Throws InputError if dt is not
@@ -89,6 +109,9 @@ class BondedMechanics {
   Vec3 angular_velocity(std::size_t i) const { return {wx[i], wy[i], wz[i]}; }
   Vec3 force(std::size_t i) const { return {fx[i], fy[i], fz[i]}; }
   Vec3 moment(std::size_t i) const { return {mx[i], my[i], mz[i]}; }
+  // The sum of the loads element i's bonds put on it in the last
+  // compute_forces() (no applied force, no drag), N.
+  Vec3 bond_force_on(std::size_t i) const;
   // Rotates element i by the rotation vector theta (rad) from where it is.
   void rotate(std::size_t i, const Vec3& theta);
 
@@ -100,6 +123,7 @@ class BondedMechanics {
 
   BondGraph bonds_;
   std::vector<BeamStiffness> stiffness_;
+  std::vector<double> rest_length_;  // L0 per bond, before thermal strain
   std::vector<double> x0_, y0_, z0_;  // rest positions
   // Per bond: the rest direction e0 and twist marker t0 (body axes of both
   // ends, since orientations start at the identity).
@@ -113,6 +137,7 @@ class BondedMechanics {
   // Loads of each bond (force on its second element, moments on both ends).
   std::vector<double> bond_f_[3], bond_m_first_[3], bond_m_second_[3];
   double damping_ = 0.0;
+  double omega2_ = 0.0;  // the bound on omega_max^2, 1/s^2
   double stable_step_ = 0.0;
   double time_ = 0.0;
   BlockSums sums_;

@@ -4,7 +4,7 @@
 
 namespace ohm {
 
-Components connected_components(const BondGraph& g, std::size_t n) {
+Components connected_components(const BondGraph& g, std::size_t n, const std::vector<double>* conductance) {
   std::vector<index_t> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
   auto root = [&](index_t i) {
@@ -12,6 +12,7 @@ Components connected_components(const BondGraph& g, std::size_t n) {
     return i;
   };
   for (std::size_t b = 0; b < g.bond_count(); ++b) {
+    if (conductance && (*conductance)[b] == 0.0) continue;
     const index_t a = root(g.first[b]), c = root(g.second[b]);
     if (a != c) parent[std::max(a, c)] = std::min(a, c);  // smaller index is the root
   }

@@ -13,6 +13,9 @@ struct Components {
   std::size_t count = 0;
 };
 
-Components connected_components(const BondGraph& g, std::size_t element_count);
+// conductance (per bond, or null): a bond of conductance 0 (broken,
+// scene/mechanics_model.h) joins nothing.
+Components connected_components(const BondGraph& g, std::size_t element_count,
+                                const std::vector<double>* conductance = nullptr);
 
 }  // namespace ohm

@@ -26,8 +26,9 @@ void check_elements(const std::vector<index_t>& elements, std::size_t n, const s
 }
 
 // 1. Which elements carry an imposed potential, which are free, which float.
-std::vector<char> classify(const Domain& d, const ElectricalConditions& bc, const ElectricSettings& settings,
-                           std::vector<double>& u, ElectricSolution& out) {
+// A bond of conductance 0 (broken) joins nothing.
+std::vector<char> classify(const Domain& d, const ElectricalNetwork& net, const ElectricalConditions& bc,
+                           const ElectricSettings& settings, std::vector<double>& u, ElectricSolution& out) {
   const std::size_t n = d.count();
   std::vector<char> role(n, free_element);
   std::vector<double> imposed(n, std::numeric_limits<double>::quiet_NaN());
@@ -52,7 +53,7 @@ std::vector<char> classify(const Domain& d, const ElectricalConditions& bc, cons
     }
   }
   // Components without an imposed potential float.
-  const Components comp = connected_components(d.bonds, n);
+  const Components comp = connected_components(d.bonds, n, &net.conductance);
   std::vector<char> anchored(comp.count, 0);
   for (std::size_t i = 0; i < n; ++i)
     if (role[i] == fixed_element) anchored[comp.id[i]] = 1;
@@ -162,7 +163,7 @@ ElectricSolution solve_electric(const Domain& d, const ElectricalNetwork& net, c
   if (bc.potentials.empty()) throw InputError("electric: no imposed potential (sim:potential{...}): K is singular");
 
   std::vector<double> u;
-  const std::vector<char> role = classify(d, bc, settings, u, out);
+  const std::vector<char> role = classify(d, net, bc, settings, u, out);
   std::vector<double> emf, shift;
   const std::vector<double> rhs = right_hand_side(d, net, bc, role, u, emf, shift);
 
@@ -193,7 +194,8 @@ ElectricSolution solve_electric(const Domain& d, const ElectricalNetwork& net, c
   #pragma omp parallel for schedule(static)
     for (std::size_t b = 0; b < g.bond_count(); ++b) {
       const index_t i = g.first[b], j = g.second[b];
-      if (role[i] == floating_element) continue;
+      // (i and j float together, unless a broken bond, conductance 0, joins them)
+      if (role[i] == floating_element || role[j] == floating_element) continue;
       out.voltage_drop[b] = out.potential[i] - out.potential[j];
       out.current[b] = net.conductance[b] * (out.voltage_drop[b] + emf[b]);
     }

@@ -13,6 +13,7 @@ std::vector<double> joule_power(const Domain& d, const ElectricalNetwork& net, c
     double p = 0.0;
     for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {
       const index_t b = g.bond[k];
+      if (net.conductance[b] == 0.0) continue;  // broken: carries nothing
       const double w = solution.current[b];
       const double share = g.first[b] == static_cast<index_t>(i) ? net.first_share[b] : 1.0 - net.first_share[b];
       p += share * w * w / net.conductance[b];

@@ -301,6 +301,9 @@ ThermalModel read_thermal(const Reader& in, const Domain& d) {
 }  // namespace
 
 void save_checkpoint(const Scene& s, const std::string& path) {
+  if (s.mechanics)
+    throw InputError("sim:checkpoint: " + path + ": a scene with mechanics cannot be checkpointed yet (the loop's "
+                     "velocities, orientations and broken bonds are not saved); use ohm.save for its state");
   Communicator::world().on_first_rank([&] {
     write_scene_file(s, path, [&](h5::File& f) {
       f.create_group("/checkpoint");

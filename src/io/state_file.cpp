@@ -9,6 +9,7 @@
 #include "parallel/communicator.h"
 #include "io/hdf5_file.h"
 #include "io/xdmf.h"
+#include "scene/run_record.h"
 #include "scene/scene.h"
 
 namespace ohm {
@@ -88,6 +89,20 @@ std::string xdmf_path_for(const std::string& h5_path) {
 }
 
 namespace {
+// With mechanics: each element's displacement from the rest state, x y z
+// per element, and 1 per intact bond, 0 per broken one.
+std::vector<double> displacements(const BondedMechanics& loop) {
+  std::vector<double> u(3 * loop.count());
+  for (std::size_t i = 0; i < loop.count(); ++i)
+    for (int c = 0; c < 3; ++c) u[3 * i + c] = loop.displacement(i)[c];
+  return u;
+}
+std::vector<double> intact_bonds(const BondedMechanics& loop) {
+  std::vector<double> v(loop.bonds().bond_count());
+  for (std::size_t b = 0; b < v.size(); ++b) v[b] = loop.intact(b) ? 1.0 : 0.0;
+  return v;
+}
+
 // Writes the state through temporaries: extra(f, grid) adds a model's fields.
 template <class Extra>
 void save_state(const Domain& d, const std::string& path, double time, Extra&& extra) {
@@ -135,6 +150,11 @@ void write_scene_file(const Scene& s, const std::string& path, const std::functi
       grid.bond_fields.push_back({name, std::string("/bonds/") + name});
     };
     if (s.thermal && s.thermal->temperature.size() == n) element_field("temperature", s.thermal->temperature);
+    if (s.mechanics) {
+      f.write("/elements/displacement", displacements(*s.mechanics->loop), {n, 3});
+      grid.element_fields.push_back({"displacement", "/elements/displacement", false, 8, 3});
+      bond_field("intact", intact_bonds(*s.mechanics->loop));
+    }
     if (!s.electric || !s.electric->network) return;
     const ElectricalNetwork& net = *s.electric->network;
     element_field("surface", net.surface);
@@ -203,15 +223,33 @@ void TimeSeriesWriter::write_step_here(const Scene& s) {
     field("potential", s.electric->solution->potential, n, grid.element_fields);
     field("current", s.electric->solution->current, m, grid.bond_fields);
   }
+  if (s.mechanics) {
+    f.write(group + "/displacement", displacements(*s.mechanics->loop), {n, 3});
+    grid.element_fields.push_back({"displacement", group + "/displacement", false, 8, 3});
+    field("intact", intact_bonds(*s.mechanics->loop), m, grid.bond_fields);
+  }
   impl_->grids.push_back(std::move(grid));
 }
 
-void TimeSeriesWriter::finish() {
-  Communicator::world().on_first_rank([&] { finish_here(); });
+void TimeSeriesWriter::finish(const RunRecord& record) {
+  Communicator::world().on_first_rank([&] { finish_here(record); });
 }
 
-void TimeSeriesWriter::finish_here() {
-  impl_->file.attribute("/", "steps", static_cast<double>(impl_->grids.size()));
+void TimeSeriesWriter::finish_here(const RunRecord& record) {
+  h5::File& f = impl_->file;
+  if (const std::size_t k = record.rows(); k > 0) {
+    f.write("/series/time", record.time, {k});
+    f.write("/series/broken_bonds", record.broken_bonds, {k});
+    if (!record.resistance.empty()) f.write("/series/resistance", record.resistance, {k});
+    for (std::size_t e = 0; e < record.electrode_names.size(); ++e)
+      f.write("/series/electrodes/" + record.electrode_names[e] + "/current", record.electrode_current[e], {k});
+    for (std::size_t q = 0; q < record.sensor_names.size(); ++q) {
+      const std::string group = "/series/sensors/" + record.sensor_names[q];
+      f.write(group + "/reaction", record.reaction[q], {k, 3});
+      f.write(group + "/displacement", record.displacement[q], {k, 3});
+    }
+  }
+  f.attribute("/", "steps", static_cast<double>(impl_->grids.size()));
   impl_->file.close();
   {
     std::ofstream x(impl_->xdmf_out.temporary());

@@ -32,6 +32,7 @@ void save_domain(const Domain& d, const std::string& path);
 // /bonds/conductance, /bonds/current, /bonds/voltage (u_first - u_second), /electrodes/<name>/elements with
 // attributes potential and current, and the root attribute resistance.
 struct Scene;
+struct RunRecord;
 void save_scene(const Scene& s, const std::string& path);
 // The same, with `more` adding its own groups before the file is committed
 // (io/checkpoint.h). Called on rank 0 only: the caller chooses the rank.
@@ -44,7 +45,9 @@ Domain load_domain(const std::string& path);
 // A run's time series: the state of the scene when the writer opens (as
 // save_scene writes it), then one group /steps/<k> per write_step with the
 // attribute time and the fields that change: /steps/<k>/temperature,
-// /steps/<k>/potential and /steps/<k>/current when modelled. The XDMF file
+// /steps/<k>/potential and /steps/<k>/current when modelled, and with
+// mechanics /steps/<k>/displacement [N,3] (from the rest state, which
+// /elements/position holds) and /steps/<k>/intact [M] (1, or 0 once broken). The XDMF file
 // beside it is a temporal collection over the steps, which ParaView plays.
 // Both files appear when finish() is called; until then (or if the run
 // fails) a file already at that path is untouched. On several ranks, rank 0
@@ -58,11 +61,15 @@ class TimeSeriesWriter {
   TimeSeriesWriter& operator=(const TimeSeriesWriter&) = delete;
   void write_step(const Scene& s);
   std::size_t steps() const;
-  void finish();
+  // `record` (scene/run_record.h; may have no rows) goes under /series:
+  //   /series/time [K], /series/broken_bonds [K], /series/resistance [K],
+  //   /series/electrodes/<name>/current [K],
+  //   /series/sensors/<name>/reaction [K,3], /series/sensors/<name>/displacement [K,3]
+  void finish(const RunRecord& record);
 
  private:
   void write_step_here(const Scene& s);
-  void finish_here();
+  void finish_here(const RunRecord& record);
   struct Impl;
   std::unique_ptr<Impl> impl_;  // rank 0 only
   std::size_t steps_ = 0;

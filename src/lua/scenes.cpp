@@ -120,6 +120,44 @@ ThermalModel read_thermal(lua_State* L, int index, const Domain& d, LaguerreScen
   return m;
 }
 
+// The domain's calibrated beam value (ohm.calibrate_beams), or NaN.
+double calibrated(const Domain& d, const char* name) {
+  for (const auto& [key, value] : d.figures)
+    if (key == name) return value;
+  return std::nan("");
+}
+
+// mechanics = { young =, radius_ratio =, poisson =, strength =, damping =, length_tolerance = }:
+// the beams default to the domain's calibration (ohm.calibrate_beams).
+MechanicsModel read_mechanics(lua_State* L, int index, const Domain& d) {
+  TableReader t(L, index, "ohm.scene: mechanics");
+  MechanicsSettings m;
+  const double young = calibrated(d, "beam_young"), ratio = calibrated(d, "beam_radius_ratio");
+  const double poisson = calibrated(d, "beam_poisson");
+  if ((std::isnan(young) || std::isnan(ratio)) && (!t.has("young") || !t.has("radius_ratio")))
+    throw InputError("ohm.scene: mechanics: give young = (E_mu, Pa) and radius_ratio = (r_mu / mean radius) of the "
+                     "beam bonds, or calibrate them on the domain first with ohm.calibrate_beams(d, {young =, "
+                     "poisson =})");
+  m.beams.young = t.positive("young", young);
+  m.beams.radius_ratio = t.positive("radius_ratio", ratio);
+  m.beams.poisson = t.number("poisson", std::isnan(poisson) ? m.beams.poisson : poisson);
+  m.beams.strength = t.positive("strength", HUGE_VAL);
+  m.damping = t.number("damping", 0.0);
+  m.length_tolerance = t.positive("length_tolerance", m.length_tolerance);
+  t.finish();
+  try {
+    m.beams.validate();
+    return MechanicsModel(d, m);
+  } catch (const InputError& error) {
+    throw InputError(std::string("ohm.scene: mechanics: ") + error.what());
+  }
+}
+
+MechanicsModel& mechanics_of(Scene& s, const char* what) {
+  if (!s.mechanics) throw InputError(std::string(what) + ": the scene has no mechanics model (add mechanics = {...})");
+  return *s.mechanics;
+}
+
 ThermalModel& thermal_of(Scene& s, const char* what) {
   if (!s.thermal) throw InputError(std::string(what) + ": the scene has no thermal model (add thermal = {...})");
   return *s.thermal;
@@ -213,8 +251,159 @@ int scene_heat_flux(lua_State* L) {
   return 0;
 }
 
+// {elements = set, name =} and, with `vector_key`, that key as {x, y, z}.
+MechanicalLoad read_load(lua_State* L, const char* what, MechanicalLoad::Kind kind, const char* vector_key,
+                         std::size_t existing) {
+  TableReader t(L, 2, what);
+  MechanicalLoad load;
+  load.kind = kind;
+  t.push("elements");
+  const ElementSet set = *check_set(L, -1, t.context("elements"));
+  lua_pop(L, 1);
+  load.elements = set.elements;
+  if (load.elements.empty()) throw InputError(std::string(what) + ": the element set (" + set.origin + ") is empty");
+  if (vector_key) load.value = t.required_vec3(vector_key);
+  load.name = t.string("name", std::string(what + 4) + std::to_string(existing + 1));
+  t.finish();
+  return load;
+}
+
+void add_load(lua_State* L, const char* what, MechanicalLoad::Kind kind, const char* vector_key) {
+  MechanicsModel& m = mechanics_of(*check_scene(L, 1, what), what);
+  MechanicalLoad load = read_load(L, what, kind, vector_key, m.loads.size());
+  try {
+    m.add(std::move(load));
+  } catch (const InputError& error) {
+    throw InputError(std::string(what) + ": " + error.what());
+  }
+}
+
+// sim:fix{elements = set, name =}: held where they are, not rotating.
+int scene_fix(lua_State* L) {
+  add_load(L, "sim:fix", MechanicalLoad::Kind::fixed, nullptr);
+  return 0;
+}
+
+// sim:velocity{elements = set, value = {vx, vy, vz}, name =}: each element moves at it (m/s).
+int scene_velocity(lua_State* L) {
+  add_load(L, "sim:velocity", MechanicalLoad::Kind::velocity, "value");
+  return 0;
+}
+
+// sim:force{elements = set, value = {fx, fy, fz}, name =}: N in all, shared equally.
+int scene_force(lua_State* L) {
+  add_load(L, "sim:force", MechanicalLoad::Kind::force, "value");
+  return 0;
+}
+
+// sim:sensor{elements = set, name =}: its reaction and mean displacement are recorded by runs.
+int scene_sensor(lua_State* L) {
+  MechanicsModel& m = mechanics_of(*check_scene(L, 1, "sim:sensor"), "sim:sensor");
+  TableReader t(L, 2, "sim:sensor");
+  Sensor sensor;
+  t.push("elements");
+  const ElementSet set = *check_set(L, -1, t.context("elements"));
+  lua_pop(L, 1);
+  if (set.elements.empty()) throw InputError("sim:sensor: the element set (" + set.origin + ") is empty");
+  sensor.elements = set.elements;
+  sensor.name = t.string("name", "sensor" + std::to_string(m.sensors.size() + 1));
+  t.finish();
+  for (const Sensor& other : m.sensors)
+    if (other.name == sensor.name) throw InputError("sim:sensor: a sensor named '" + sensor.name + "' exists already");
+  m.sensors.push_back(std::move(sensor));
+  return 0;
+}
+
+void push_vec3(lua_State* L, const char* key, const Vec3& v) {
+  lua_createtable(L, 3, 0);
+  for (int c = 0; c < 3; ++c) {
+    lua_pushnumber(L, v[c]);
+    lua_rawseti(L, -2, c + 1);
+  }
+  lua_setfield(L, -2, key);
+}
+
+// sim:sensor_reading(name) -> {reaction = {x, y, z} (N), displacement = {x, y, z} (m)}
+int scene_sensor_reading(lua_State* L) {
+  MechanicsModel& m = mechanics_of(*check_scene(L, 1, "sim:sensor_reading"), "sim:sensor_reading");
+  const std::string name = check_string(L, 2, "sim:sensor_reading: name");
+  for (const Sensor& sensor : m.sensors)
+    if (sensor.name == name) {
+      const SensorReading r = m.read(sensor);
+      lua_createtable(L, 0, 2);
+      push_vec3(L, "reaction", r.reaction);
+      push_vec3(L, "displacement", r.displacement);
+      return 1;
+    }
+  throw InputError("sim:sensor_reading: no sensor named '" + name + "'");
+}
+
+// sim:mechanics_state() -> {broken_bonds =, intact_bonds =, stable_step =,
+//   kinetic_energy =, strain_energy =, time =, young =, radius_ratio =, poisson =, strength =}
+int scene_mechanics_state(lua_State* L) {
+  MechanicsModel& m = mechanics_of(*check_scene(L, 1, "sim:mechanics_state"), "sim:mechanics_state");
+  const MechanicalEnergy e = m.loop->energy();
+  lua_createtable(L, 0, 10);
+  set_number(L, "young", m.settings.beams.young);
+  set_number(L, "radius_ratio", m.settings.beams.radius_ratio);
+  set_number(L, "poisson", m.settings.beams.poisson);
+  set_number(L, "strength", m.settings.beams.strength);
+  set_integer(L, "broken_bonds", static_cast<long long>(m.loop->broken_count()));
+  set_integer(L, "intact_bonds", static_cast<long long>(m.loop->bonds().bond_count() - m.loop->broken_count()));
+  set_number(L, "stable_step", m.loop->stable_time_step());
+  set_number(L, "kinetic_energy", e.translation + e.rotation);
+  set_number(L, "strain_energy", e.strain);
+  set_number(L, "time", m.loop->time());
+  return 1;
+}
+
+// The run's record as Lua columns: time, broken_bonds, resistance,
+// electrodes = {name = {current}}, sensors = {name = {reaction = {{x, y, z}}, displacement = ...}}.
+void push_record(lua_State* L, const RunRecord& r) {
+  auto column = [&](const char* key, const std::vector<double>& v) {
+    lua_createtable(L, static_cast<int>(v.size()), 0);
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      lua_pushnumber(L, v[k]);
+      lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+    }
+    lua_setfield(L, -2, key);
+  };
+  auto triples = [&](const char* key, const std::vector<double>& v) {
+    lua_createtable(L, static_cast<int>(v.size() / 3), 0);
+    for (std::size_t k = 0; 3 * k < v.size(); ++k) {
+      lua_createtable(L, 3, 0);
+      for (int c = 0; c < 3; ++c) {
+        lua_pushnumber(L, v[3 * k + c]);
+        lua_rawseti(L, -2, c + 1);
+      }
+      lua_rawseti(L, -2, static_cast<lua_Integer>(k + 1));
+    }
+    lua_setfield(L, -2, key);
+  };
+  lua_createtable(L, 0, 5);
+  column("time", r.time);
+  column("broken_bonds", r.broken_bonds);
+  if (!r.resistance.empty()) column("resistance", r.resistance);
+  lua_createtable(L, 0, static_cast<int>(r.electrode_names.size()));
+  for (std::size_t e = 0; e < r.electrode_names.size(); ++e) {
+    lua_createtable(L, 0, 1);
+    column("current", r.electrode_current[e]);
+    lua_setfield(L, -2, r.electrode_names[e].c_str());
+  }
+  lua_setfield(L, -2, "electrodes");
+  lua_createtable(L, 0, static_cast<int>(r.sensor_names.size()));
+  for (std::size_t q = 0; q < r.sensor_names.size(); ++q) {
+    lua_createtable(L, 0, 2);
+    triples("reaction", r.reaction[q]);
+    triples("displacement", r.displacement[q]);
+    lua_setfield(L, -2, r.sensor_names[q].c_str());
+  }
+  lua_setfield(L, -2, "sensors");
+  lua_setfield(L, -2, "record");
+}
+
 // sim:run{duration = | end_time =, dt =, force_step =, progress =, output =, every =,
-//         checkpoint =, checkpoint_every =} -> report
+//         checkpoint =, checkpoint_every =, record_every =, thermal_every =} -> report
 int scene_run(lua_State* L) {
   Scene& s = *check_scene(L, 1, "sim:run");
   TableReader t(L, 2, "sim:run");
@@ -238,9 +427,17 @@ int scene_run(lua_State* L) {
         static_cast<std::size_t>(check_integer(L, -1, t.context("checkpoint_every"), 1, 1'000'000'000));
   }
   lua_pop(L, 1);
+  t.push("record_every");
+  if (!lua_isnil(L, -1))
+    r.record_every = static_cast<std::size_t>(check_integer(L, -1, t.context("record_every"), 1, 1'000'000'000));
+  lua_pop(L, 1);
+  t.push("thermal_every");
+  if (!lua_isnil(L, -1))
+    r.thermal_every = static_cast<std::size_t>(check_integer(L, -1, t.context("thermal_every"), 1, 1'000'000'000));
+  lua_pop(L, 1);
   t.finish();
   const RunReport report = run(s, r);
-  lua_createtable(L, 0, 10);
+  lua_createtable(L, 0, 14);
   set_integer(L, "steps", static_cast<long long>(report.thermal_steps));
   set_integer(L, "mechanical_steps", static_cast<long long>(report.mechanical_steps));
   set_integer(L, "electric_solves", static_cast<long long>(report.electric_solves));
@@ -251,6 +448,10 @@ int scene_run(lua_State* L) {
   set_number(L, "seconds", report.seconds);
   set_number(L, "time", s.time);
   set_string(L, "plan", report.plan);
+  set_number(L, "mechanical_seconds", report.mechanical_seconds);
+  set_number(L, "electric_seconds", report.electric_seconds);
+  set_number(L, "thermal_seconds", report.thermal_seconds);
+  if (s.mechanics) push_record(L, report.record);
   return 1;
 }
 
@@ -398,8 +599,9 @@ int scene_domain(lua_State* L) {
 
 int scene_tostring(lua_State* L) {
   const auto s = check_scene(L, 1, "scene");
-  lua_pushfstring(L, "ohm.scene (%I elements, electric %s, thermal %s)", static_cast<lua_Integer>(s->domain->count()),
-                  s->electric ? "on" : "off", s->thermal ? "on" : "off");
+  lua_pushfstring(L, "ohm.scene (%I elements, electric %s, thermal %s, mechanics %s)",
+                  static_cast<lua_Integer>(s->domain->count()), s->electric ? "on" : "off", s->thermal ? "on" : "off",
+                  s->mechanics ? "on" : "off");
   return 1;
 }
 }  // namespace
@@ -425,8 +627,16 @@ int scene(lua_State* L) {
                        "bonds, shared by both networks)");
     s->domain = voronoi.domain;
   }
-  if (t.has("mechanics"))
-    throw InputError("ohm.scene: the mechanics model is not available in this version of ohmdem");
+  t.push("mechanics");
+  if (!lua_isnil(L, -1)) {
+    if (voronoi.surfaces)
+      throw InputError("ohm.scene: mechanics with surfaces = \"voronoi\" is not available: the Laguerre faces are "
+                       "those of the rest state, and their bonds join cells that do not touch as spheres");
+    // The scene's own copy is the rest state: the script's domain stays as it is.
+    s->domain = std::make_shared<Domain>(*s->domain);
+    s->mechanics = read_mechanics(L, -1, *s->domain);
+  }
+  lua_pop(L, 1);
   t.finish();
   push_object(L, std::move(s));
   return 1;
@@ -466,6 +676,12 @@ void register_scene_type(lua_State* L) {
                                      {"steady", guarded<scene_steady>},
                                      {"temperature_at", guarded<scene_temperature_at>},
                                      {"thermal_state", guarded<scene_thermal_state>},
+                                     {"fix", guarded<scene_fix>},
+                                     {"velocity", guarded<scene_velocity>},
+                                     {"force", guarded<scene_force>},
+                                     {"sensor", guarded<scene_sensor>},
+                                     {"sensor_reading", guarded<scene_sensor_reading>},
+                                     {"mechanics_state", guarded<scene_mechanics_state>},
                                      {nullptr, nullptr}};
   static const luaL_Reg meta[] = {{"__tostring", guarded<scene_tostring>}, {nullptr, nullptr}};
   register_type<Scene>(L, methods, meta);

@@ -11,7 +11,13 @@ const ElectricSolution& Scene::solve_electric() {
   // Rebuilt at every solve (O(bonds), cheap next to the solve), so a
   // material changed by d:set_material since the last solve is seen.
   if (thermal) e.solved_temperature = temperature();
-  e.network = build_network(*domain, *e.surfaces, thermal ? &e.solved_temperature : nullptr);
+  if (mechanics) {
+    e.network = build_network(conducting_geometry(), *e.surfaces, thermal ? &e.solved_temperature : nullptr);
+    cut_broken_bonds(*mechanics->loop, e.network->conductance);
+    mechanics->note_network_built();
+  } else {
+    e.network = build_network(*domain, *e.surfaces, thermal ? &e.solved_temperature : nullptr);
+  }
   const std::vector<double>* warm = e.solution ? &e.solution->potential : nullptr;
   e.solution = ohm::solve_electric(*domain, *e.network, e.conditions, e.settings, warm);
   return *e.solution;
@@ -19,6 +25,7 @@ const ElectricSolution& Scene::solve_electric() {
 
 bool Scene::electric_stale() {
   if (!electric || !electric->solution) return true;
+  if (mechanics && mechanics->network_changed()) return true;
   if (!thermal || electric->solved_temperature.size() != domain->count()) return false;
   return resistivity_change(*domain, electric->solved_temperature, temperature()) > electric->resolve_tolerance;
 }
@@ -30,8 +37,19 @@ std::vector<double> Scene::joule_power() {
 }
 
 HeatConduction Scene::heat_conduction() const {
+  return HeatConduction(*domain, thermal_network(), thermal->conditions);
+}
+
+ThermalNetwork Scene::thermal_network() const {
   if (!thermal) throw InputError("the scene has no thermal model (add thermal = {...} to ohm.scene)");
-  return HeatConduction(*domain, build_thermal_network(*domain, *thermal->surfaces), thermal->conditions);
+  if (!mechanics) return build_thermal_network(*domain, *thermal->surfaces);
+  ThermalNetwork net = build_thermal_network(conducting_geometry(), *thermal->surfaces);
+  cut_broken_bonds(*mechanics->loop, net.conductance);
+  return net;
+}
+
+Domain Scene::conducting_geometry() const {
+  return mechanics ? deformed_domain(*domain, *mechanics->loop) : *domain;
 }
 
 std::vector<double>& Scene::temperature() {

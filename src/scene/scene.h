@@ -10,6 +10,7 @@
 #include "electric/electric_solve.h"
 #include "electric/network.h"
 #include "electric/transmission_surface.h"
+#include "scene/mechanics_model.h"
 #include "thermal/heat_conduction.h"
 
 namespace ohm {
@@ -43,9 +44,12 @@ struct ThermalModel {
 };
 
 struct Scene {
+  // With mechanics, the scene's own copy of the domain at rest (the loop
+  // holds the deformed state; scene/mechanics_model.h).
   std::shared_ptr<Domain> domain;
   std::optional<ElectricModel> electric;
   std::optional<ThermalModel> thermal;
+  std::optional<MechanicsModel> mechanics;
   double time = 0.0;  // s, advanced by the time loop
 
   // Builds the network from the domain as it is now (at the current
@@ -53,7 +57,8 @@ struct Scene {
   // last potentials. Throws InputError if the scene has no electric model.
   const ElectricSolution& solve_electric();
   // True if the electrical network has changed enough since its last solve
-  // to be solved again (so far only temperature changes it).
+  // to be solved again: resistivities moved with the temperature, bonds
+  // broke, or bond lengths moved (mechanics).
   bool electric_stale();
 
   // The heat sources of the scene as it is: the Joule power of the last
@@ -63,6 +68,12 @@ struct Scene {
   std::vector<double>& temperature();
   // Throws InputError if the scene has no thermal model.
   HeatConduction heat_conduction() const;
+  ThermalNetwork thermal_network() const;
+
+  // The domain the networks are built on: the domain itself, or with
+  // mechanics its deformed copy (deformed_domain), whose broken bonds the
+  // networks then cut.
+  Domain conducting_geometry() const;
 };
 
 }  // namespace ohm

@@ -29,9 +29,9 @@ void show_progress(double fraction, double time, double elapsed) {
                "##############################", width - done, "..............................", 100 * fraction, time,
                left);
 }
-}  // namespace
 
-RunReport run(Scene& s, const RunSettings& r) {
+// The run's span in seconds (duration, or from now to end_time).
+double run_duration(const Scene& s, const RunSettings& r) {
   double duration = r.duration;
   if (r.end_time != 0) {
     if (r.duration != 0) throw InputError("sim:run: give duration or end_time, not both");
@@ -42,94 +42,225 @@ RunReport run(Scene& s, const RunSettings& r) {
   }
   if (!(duration > 0) || !std::isfinite(duration))
     throw InputError("sim:run: duration must be positive, got " + std::to_string(duration));
-  if (!s.thermal)
-    throw InputError("sim:run: the scene has no model that evolves in time (add thermal = {...}); "
-                     "for the electrical problem alone use sim:solve()");
-  RunReport out;
-  const auto start = Clock::now();
-  const ThermalSettings& ts = s.thermal->settings;
-  const HeatConduction heat = s.heat_conduction();
-  out.step_limit = heat.explicit_step_limit();
+  return duration;
+}
 
-  // The step, and why.
-  std::string why;
-  double dt = r.dt;
-  if (!(dt >= 0) || !std::isfinite(dt)) throw InputError("sim:run: dt must be positive, got " + std::to_string(dt));
+// The thermal step of a scene without mechanics, and why; `limit` is the
+// explicit limit.
+double thermal_step(const ThermalSettings& ts, const RunSettings& r, double limit, std::string& why) {
+  const double dt = r.dt;
   if (ts.stepping == Stepping::explicit_euler) {
     if (dt == 0) {
-      if (!std::isfinite(out.step_limit))
+      if (!std::isfinite(limit))
         throw InputError("sim:run: no element conducts heat, so there is no explicit step limit; give dt =");
-      dt = out.step_limit;
-      why = "at most the explicit limit min C_i / sum g_ij = " + seconds_text(out.step_limit);
-    } else if (dt > out.step_limit && !r.force_step) {
-      throw InputError("sim:run: dt = " + seconds_text(dt) + " exceeds the explicit step limit " +
-                       seconds_text(out.step_limit) +
+      why = "at most the explicit limit min C_i / sum g_ij = " + seconds_text(limit);
+      return limit;
+    }
+    if (dt > limit && !r.force_step)
+      throw InputError("sim:run: dt = " + seconds_text(dt) + " exceeds the explicit step limit " + seconds_text(limit) +
                        " (min over elements of C_i / sum_j g_ij; above it temperatures overshoot and then diverge); "
                        "use a smaller dt, stepping = \"implicit\", or force_step = true");
+    why = dt > limit ? "the scene's dt, forced above the explicit limit " + seconds_text(limit)
+                     : "the scene's dt (explicit limit " + seconds_text(limit) + ")";
+    return dt;
+  }
+  if (dt == 0) throw InputError("sim:run: implicit stepping needs dt = (any size is stable)");
+  why = "the scene's dt (implicit: any step is stable; explicit limit " + seconds_text(limit) + ")";
+  return dt;
+}
+
+// The mechanical step, and why.
+double mechanical_step(const BondedMechanics& loop, const RunSettings& r, std::string& why) {
+  const double limit = loop.stable_time_step();
+  if (r.dt == 0) {
+    if (!std::isfinite(limit)) throw InputError("sim:run: the domain has no bonds, so no stable step; give dt =");
+    why = "the beam network's stable step 2 / omega_max = " + seconds_text(limit);
+    return limit;
+  }
+  if (r.dt > limit && !r.force_step)
+    throw InputError("sim:run: dt = " + seconds_text(r.dt) + " exceeds the beam network's stable step " +
+                     seconds_text(limit) + " (2 / omega_max, from a bound that holds for any packing); use a "
+                     "smaller dt or force_step = true");
+  why = "the scene's dt (stable step " + seconds_text(limit) + ")";
+  return r.dt;
+}
+
+// Thermal sub-cycling with mechanics: conduction steps every k mechanical
+// steps of dt, k dt within the explicit limit, and k at most `most` (the
+// rest lengths then follow the temperatures closely; see time_loop.h).
+std::size_t thermal_every(double limit, double dt, std::size_t most) {
+  const double k = std::floor(limit / dt);
+  return !(k >= 1) ? 1 : k >= static_cast<double>(most) ? most : static_cast<std::size_t>(k);
+}
+
+// What the run will do, said at its start.
+std::string plan_text(const Scene& s, double duration, std::size_t steps, double dt, const std::string& why,
+                      std::size_t conduction_every) {
+  bool dependent = false;  // does any resistivity follow the temperature?
+  for (const Material& m : s.domain->materials) dependent = dependent || m.temperature_dependent();
+  std::string electric;
+  if (s.electric) {
+    std::vector<std::string> changes;
+    if (dependent)
+      changes.push_back("an element's resistivity has moved by more than " +
+                        std::to_string(s.electric->resolve_tolerance));
+    if (s.mechanics)
+      changes.push_back("bonds break or a bond's length has moved by more than " +
+                        std::to_string(s.mechanics->settings.length_tolerance));
+    if (changes.empty()) {
+      electric = "electric (network fixed during the run: solved once), ";
     } else {
-      why = dt > out.step_limit ? "the scene's dt, forced above the explicit limit " + seconds_text(out.step_limit)
-                                : "the scene's dt (explicit limit " + seconds_text(out.step_limit) + ")";
+      electric = std::string("electric (") + (dependent ? "resistivity follows temperature: " : "") +
+                 "solved again, warm-started, whenever ";
+      for (std::size_t k = 0; k < changes.size(); ++k) electric += (k ? " or " : "") + changes[k];
+      electric += " since the last solve), ";
+    }
+  }
+  const std::string joule = s.electric ? " with Joule heating" : "";
+  if (!s.mechanics)
+    return "sim:run: " + seconds_text(duration) + " in " + std::to_string(steps) + " " +
+           stepping_name(s.thermal->settings.stepping) + " thermal steps of " + seconds_text(dt) + " (" + why +
+           "); models: " + electric + "thermal" + joule + "; mechanics not modelled";
+  std::string thermal = "thermal not modelled";
+  if (s.thermal)
+    thermal = "thermal" + joule + " (" + stepping_name(s.thermal->settings.stepping) + " steps of " +
+              seconds_text(static_cast<double>(conduction_every) * dt) + ", one every " +
+              std::to_string(conduction_every) + " mechanical steps, within its explicit limit; thermal expansion "
+              "sets the beams' rest lengths)";
+  return "sim:run: " + seconds_text(duration) + " in " + std::to_string(steps) + " mechanical steps of " +
+         seconds_text(dt) + " (" + why + "); models: mechanics (" + std::to_string(s.mechanics->loop->count()) +
+         " elements, " + std::to_string(s.mechanics->loop->bonds().bond_count()) + " beam bonds, " +
+         std::to_string(s.mechanics->loop->broken_count()) + " broken), " + electric + thermal;
+}
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+}  // namespace
+
+RunReport run(Scene& s, const RunSettings& r) {
+  const double duration = run_duration(s, r);
+  if (!s.thermal && !s.mechanics)
+    throw InputError("sim:run: the scene has no model that evolves in time (add thermal = {...} or mechanics = "
+                     "{...}); for the electrical problem alone use sim:solve()");
+  if (!(r.dt >= 0) || !std::isfinite(r.dt)) throw InputError("sim:run: dt must be positive, got " + std::to_string(r.dt));
+  if (!s.mechanics && (r.record_every > 0 || r.thermal_every > 0))
+    throw InputError(std::string("sim:run: ") + (r.record_every > 0 ? "record_every" : "thermal_every") +
+                     " = needs a scene with mechanics (it counts mechanical steps)");
+  if (s.mechanics && !r.checkpoint.empty())
+    throw InputError("sim:run: checkpoint = is not available with mechanics yet (the loop's velocities, "
+                     "orientations and broken bonds are not saved)");
+  RunReport out;
+  const auto start = Clock::now();
+  std::optional<HeatConduction> heat;
+  if (s.thermal) heat.emplace(*s.domain, s.thermal_network(), s.thermal->conditions);
+  const double thermal_limit = heat ? heat->explicit_step_limit() : HUGE_VAL;
+
+  // The step, and why; with mechanics, how often heat conduction steps.
+  std::string why;
+  std::size_t conduction_every = 1;
+  double dt = 0.0;
+  if (s.mechanics) {
+    dt = mechanical_step(*s.mechanics->loop, r, why);
+    out.step_limit = s.mechanics->loop->stable_time_step();
+    if (heat) {
+      if (r.thermal_every > 0) {
+        conduction_every = r.thermal_every;
+        if (s.thermal->settings.stepping == Stepping::explicit_euler && conduction_every * dt > thermal_limit &&
+            !r.force_step)
+          throw InputError("sim:run: thermal_every = " + std::to_string(r.thermal_every) + " mechanical steps of " +
+                           seconds_text(dt) + " is a thermal step above the explicit limit " +
+                           seconds_text(thermal_limit) + "; use fewer, stepping = \"implicit\", or force_step = true");
+      } else {
+        conduction_every = thermal_every(thermal_limit, dt, 10);
+      }
     }
   } else {
-    if (dt == 0) throw InputError("sim:run: implicit stepping needs dt = (any size is stable)");
-    why = "the scene's dt (implicit: any step is stable; explicit limit " + seconds_text(out.step_limit) + ")";
+    dt = thermal_step(s.thermal->settings, r, thermal_limit, why);
+    out.step_limit = thermal_limit;
   }
   // Whole steps of dt when the span holds a whole number of them (see
   // RunSettings::dt), else equal steps ending at t + duration.
   const double ratio = duration / dt, whole = std::round(ratio);
+  if (!(ratio < 1e15))
+    throw InputError("sim:run: " + seconds_text(duration) + " in steps of " + seconds_text(dt) + " is " +
+                     std::to_string(ratio) + " steps, more than a run can take (10^15)");
   const bool whole_steps = whole >= 1 && std::abs(ratio - whole) <= 1e-6;
   const std::size_t steps = static_cast<std::size_t>(whole_steps ? whole : std::ceil(ratio));
   out.dt = whole_steps ? dt : duration / static_cast<double>(steps);
 
-  bool dependent = false;  // does any resistivity follow the temperature?
-  for (const Material& m : s.domain->materials) dependent = dependent || m.temperature_dependent();
-  std::string electric;
-  if (s.electric)
-    electric = dependent ? "electric (resistivity follows temperature: solved again, warm-started, whenever an "
-                           "element's resistivity has moved by more than " +
-                               std::to_string(s.electric->resolve_tolerance) + " since the last solve), "
-                         : "electric (network fixed during the run: solved once), ";
-  out.plan = "sim:run: " + seconds_text(duration) + " in " + std::to_string(steps) + " " +
-             stepping_name(ts.stepping) + " thermal steps of " + seconds_text(out.dt) + " (" + why + "); models: " +
-             electric + "thermal" + (s.electric ? " with Joule heating" : "") + "; mechanics not modelled";
+  out.plan = plan_text(s, duration, steps, out.dt, why, conduction_every);
   if (r.progress) std::fprintf(stderr, "%s\n", out.plan.c_str());
 
-  std::vector<double>& T = s.temperature();
-  heat.impose(T);
+  std::vector<double> no_temperature;
+  std::vector<double>& T = s.thermal ? s.temperature() : no_temperature;
+  if (heat) heat->impose(T);
   std::vector<double> Q;
   double source_power = 0.0;  // into free elements
   auto update_sources = [&] {
-    Q = heat.sources(s.electric ? s.joule_power() : std::vector<double>{});
+    Q = heat->sources(s.electric ? s.joule_power() : std::vector<double>{});
     source_power = 0.0;
     for (std::size_t i = 0; i < Q.size(); ++i)
-      if (heat.free()[i]) source_power += Q[i];
+      if (heat->free()[i]) source_power += Q[i];
   };
+  auto solve_electric = [&] {
+    const auto t0 = Clock::now();
+    s.solve_electric();
+    out.electric_seconds += seconds_since(t0);
+    ++out.electric_solves;
+    Q.clear();
+  };
+  const std::size_t record_every = r.record_every > 0 ? r.record_every : std::max<std::size_t>(1, steps / 10000);
   std::optional<TimeSeriesWriter> series;
   if (!r.output.empty()) {
-    if (s.electric && s.electric_stale()) {  // so that the first output has its potentials
-      s.solve_electric();
-      ++out.electric_solves;
-    }
+    if (s.electric && s.electric_stale()) solve_electric();  // so that the first output has its potentials
     series.emplace(s, r.output);
     series->write_step(s);
   }
+  if (s.mechanics) {
+    if (s.electric && s.electric_stale()) solve_electric();
+    out.record.sample(s);
+  }
   bool shown = false;
   auto last_shown = start;
+  std::size_t pending = 0;  // mechanical steps since the last conduction step
   const InterruptGuard guard;
   for (std::size_t k = 0; k < steps; ++k) {
-    // 1-2. The electrical problem, only if its network changed, and its heat.
-    if (s.electric && s.electric_stale()) {
-      s.solve_electric();
-      ++out.electric_solves;
-      Q.clear();
+    // 1. Mechanics; a network that changed is rebuilt for heat conduction too.
+    if (s.mechanics) {
+      const auto t0 = Clock::now();
+      s.mechanics->loop->step(out.dt, r.force_step);
+      ++out.mechanical_steps;
+      out.mechanical_seconds += seconds_since(t0);
+      if (s.mechanics->network_changed()) {
+        if (s.electric) solve_electric();
+        else s.mechanics->note_network_built();
+        if (heat) {
+          heat.emplace(*s.domain, s.thermal_network(), s.thermal->conditions);
+          if (r.thermal_every == 0)
+            conduction_every = std::min(conduction_every, thermal_every(heat->explicit_step_limit(), out.dt, 10));
+          Q.clear();
+        }
+      }
     }
-    if (Q.empty()) update_sources();
-    // 3. Heat conduction.
-    if (ts.stepping == Stepping::explicit_euler) heat.step_explicit(T, Q, out.dt, ts.solver.ranks());
-    else heat.step_implicit(T, Q, out.dt, ts.solver);
-    s.thermal->heat_in += source_power * out.dt;
+    // 2-3. The electrical problem, only if its network changed, and its heat.
+    if (s.electric && s.electric_stale()) solve_electric();
+    // 4. Heat conduction, then thermal expansion.
+    ++pending;
+    if (heat && (pending == conduction_every || k + 1 == steps)) {
+      const auto t0 = Clock::now();
+      if (Q.empty()) update_sources();
+      const double step = static_cast<double>(pending) * out.dt;
+      if (s.thermal->settings.stepping == Stepping::explicit_euler)
+        heat->step_explicit(T, Q, step, s.thermal->settings.solver.ranks());
+      else
+        heat->step_implicit(T, Q, step, s.thermal->settings.solver);
+      s.thermal->heat_in += source_power * step;
+      ++out.thermal_steps;
+      if (s.mechanics) s.mechanics->expand(*s.domain, T, s.thermal->settings.initial);
+      out.thermal_seconds += seconds_since(t0);
+      pending = 0;
+    }
     s.time += out.dt;
-    ++out.thermal_steps;
+    if (s.mechanics && ((k + 1) % record_every == 0 || k + 1 == steps)) out.record.sample(s);
     const bool written = k + 1 == steps || (r.every > 0 && (k + 1) % r.every == 0);
     if (series && written) series->write_step(s);
     const bool checkpointed = !r.checkpoint.empty() &&
@@ -138,13 +269,13 @@ RunReport run(Scene& s, const RunSettings& r) {
       save_checkpoint(s, r.checkpoint);
       ++out.checkpoints;
     }
-    // 4. SIGINT / SIGTERM: this step is complete; write it, close the
+    // 5. SIGINT / SIGTERM: this step is complete; write it, close the
     // output so that it loads, write the checkpoint, and stop.
     if (const int signal = guard.received(); signal != 0 && k + 1 < steps) {
       std::string where;
       if (series) {
         if (!written) series->write_step(s);
-        series->finish();
+        series->finish(out.record);
         where = "; " + r.output + " holds " + std::to_string(series->steps()) + " steps up to this one and loads";
       }
       if (!r.checkpoint.empty()) {
@@ -164,11 +295,14 @@ RunReport run(Scene& s, const RunSettings& r) {
       last_shown = now;
     }
   }
+  // The loads of the state the run ends in (the last conduction step has
+  // moved the beams' rest lengths since the last force evaluation).
+  if (s.mechanics && heat) s.mechanics->loop->compute_forces();
   if (series) {
-    series->finish();
+    series->finish(out.record);
     out.outputs = series->steps();
   }
-  out.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  out.seconds = seconds_since(start);
   if (shown) {
     show_progress(1.0, s.time, out.seconds);
     std::fprintf(stderr, "\n");

@@ -148,7 +148,7 @@ SolveReport HeatConduction::steady(std::vector<double>& T, const std::vector<dou
   // enters it; if none does (a rattler, an unheated island) it keeps its
   // temperature.
   const std::size_t n = d_.count();
-  const Components comp = connected_components(d_.bonds, n);
+  const Components comp = connected_components(d_.bonds, n, &net_.conductance);
   std::vector<char> anchored(comp.count, 0);
   std::vector<double> heat_in(comp.count, 0.0);
   for (std::size_t i = 0; i < n; ++i) {

@@ -19,7 +19,8 @@ local keys = { "radius", "length", "center", "min", "max", "axis", "major", "min
   "resistivity_coefficient", "reference_temperature", "domain", "electric", "thermal", "solver", "tolerance",
   "max_iterations", "floating", "surfaces", "elements", "value", "bonds", "initial", "eta", "stepping",
   "tolerance", "region", "path", "keep", "n", "alpha", "fv", "resolve_tolerance", "radius_ratio", "strain",
-  "micro_poisson", "bogus", "" }
+  "micro_poisson", "young", "strength", "damping", "length_tolerance", "mechanics", "record_every",
+  "thermal_every", "bogus", "" }
 local strings = { "", "zmin", "zmax", "xmin", "x", "z", "cg", "amg-cg", "lu", "ldlt", "cholesky", "eigen-cg",
   "explicit", "implicit", "drop", "error", "table", "fcc", "cubic", "steel", "\0", string.rep("a", 300),
   dir .. "/fuzz.h5", dir .. "/fuzz.cir", dir .. "/missing/x.h5", "/", "nan" }
@@ -57,7 +58,8 @@ local steel = ohm.material{ name = "steel", density = 7900, resistivity = 0.73e-
 local box = ohm.box{ min = {0, 0, 0}, max = {4e-4, 4e-4, 8e-4} }
 local d = ohm.lattice{ shape = box, spacing = 1e-4, material = steel }
 local sim = ohm.scene{ domain = d, electric = {}, thermal = {} }
-for _, o in ipairs({ steel, box, d, sim, d:face("zmin"), d:face("zmax") }) do made[#made + 1] = o end
+local bonded = ohm.scene{ domain = d, electric = {}, thermal = {}, mechanics = { young = 1e12, radius_ratio = 0.5 } }
+for _, o in ipairs({ steel, box, d, sim, bonded, d:face("zmin"), d:face("zmax") }) do made[#made + 1] = o end
 
 local functions = {}
 for name, f in pairs(ohm) do
@@ -100,6 +102,9 @@ local bounded = {
   run = function(f, s, t)
     if type(t) == "table" then
       t.duration = math.min(tonumber(t.duration) or 1e-6, 1e-6)
+      -- With mechanics (stiff random beams: a tiny stable step) at most ~300 steps.
+      local ok, state = pcall(function() return s:mechanics_state() end)
+      if ok and type(state) == "table" then t.duration = math.min(t.duration, 300 * state.stable_step) end
       t.progress = false
       if t.dt ~= nil then t.dt = 1e-7 end
     end

@@ -41,7 +41,7 @@ assert(not ok and err:match("unknown key 'solvr' %(did you mean 'solver'%?%)"), 
 ok, err = pcall(ohm.scene, { domain = d, electric = { solver = "magic" } })
 assert(not ok and err:match("unknown solver 'magic'"), err)
 ok, err = pcall(ohm.scene, { domain = d, mechanics = {} })
-assert(not ok and err:match("mechanics model is not available"), err)
+assert(not ok and err:match("mechanics: give young = .* or calibrate them"), err)
 local bare = ohm.scene{ domain = d }
 ok, err = pcall(bare.solve, bare)
 assert(not ok and err:match("no electric model"), err)
