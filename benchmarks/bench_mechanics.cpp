@@ -2,7 +2,9 @@
 // of velocity Verlet with beam bonds, on FCC lattices of the paper's cylinder
 // (r = 1 mm, l = 5 mm: 12 bonds per interior element, twice a packing's 6.2,
 // so a packing of the same count runs about twice as fast), 1 and 2 threads
-// in the same run, and whether the two runs agree bit for bit.
+// in the same run, and whether the two runs agree bit for bit; then the
+// same with contacts between fragments on (none touch in an intact body:
+// the price of their neighbour list and checks).
 //
 // Run:    ./build/benchmarks/bench_mechanics [max_elements=1.1e6]
 // Prints and writes benchmarks/results/mechanics.csv.
@@ -26,6 +28,7 @@
 #include <numbers>
 #include <random>
 #include <string>
+#include <tuple>
 
 #include "dem/bonded_mechanics.h"
 #include "scene/time_loop.h"
@@ -55,12 +58,13 @@ struct Timing {
   std::vector<double> state;
 };
 
-Timing run(const ohm::Domain& d, int threads, int steps) {
+Timing run(const ohm::Domain& d, int threads, int steps, bool contacts = false) {
   omp_set_num_threads(threads);
   ohm::BeamModel beams;
   beams.young = 200e9;
   beams.radius_ratio = 0.6;
   ohm::BondedMechanics m(d, beams);
+  if (contacts) m.enable_contacts();
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> u(-1e-3, 1e-3);
   for (std::size_t i = 0; i < m.count(); ++i) m.vx[i] = u(rng), m.vy[i] = u(rng), m.vz[i] = u(rng);
@@ -84,6 +88,7 @@ void coupled_row(ohm::Domain d, int steps, std::ofstream& csv) {
   m.beams.radius_ratio = 0.24;
   m.beams.strength = 2e-3 * m.beams.young;
   m.damping = 2e6;
+  m.contacts = true;
   s.mechanics.emplace(*s.domain, m);
   s.electric.emplace();
   s.electric->surfaces = std::make_shared<ohm::TableSurfaces>(ohm::terreros_table());
@@ -137,7 +142,8 @@ int main(int argc, char** argv) {
   const double max_elements = argc > 1 ? std::atof(argv[1]) : 1.1e6;
   std::filesystem::create_directories("benchmarks/results");
   std::ofstream csv("benchmarks/results/mechanics.csv");
-  csv << "elements,bonds,threads,steps,seconds,element_steps_per_second,ratio_to_1_thread,identical\n";
+  csv << "elements,bonds,threads,contacts,steps,seconds,element_steps_per_second,ratio_to_1_thread_no_contacts,"
+         "identical\n";
   std::printf("%9s %9s %7s %6s %9s %14s %7s %s\n", "elements", "bonds", "threads", "steps", "seconds",
               "elem-steps/s", "ratio", "same bits");
   for (double target : {1e4, 1e5, 1e6}) {
@@ -146,13 +152,16 @@ int main(int argc, char** argv) {
     // About 2e8 bond loads per run: ~2 s on one thread.
     const int steps = std::max(20, static_cast<int>(2e7 / static_cast<double>(d.bond_count())));
     const Timing one = run(d, 1, steps), two = run(d, 2, steps);
-    for (const auto& [threads, t] : {std::pair{1, &one}, std::pair{2, &two}}) {
+    // With contacts between fragments on (none touch: what their search and check cost).
+    const Timing one_c = run(d, 1, steps, true), two_c = run(d, 2, steps, true);
+    for (const auto& [threads, t, contacts] : {std::tuple{1, &one, false}, std::tuple{2, &two, false},
+                                               std::tuple{1, &one_c, true}, std::tuple{2, &two_c, true}}) {
       const double rate = static_cast<double>(d.count()) * steps / t->seconds;
-      const bool same = one.state == two.state;
-      std::printf("%9zu %9zu %7d %6d %9.3f %14.4g %7.2f %s\n", d.count(), d.bond_count(), threads, steps,
-                  t->seconds, rate, one.seconds / t->seconds, same ? "yes" : "NO");
-      csv << d.count() << ',' << d.bond_count() << ',' << threads << ',' << steps << ',' << t->seconds << ','
-          << rate << ',' << one.seconds / t->seconds << ',' << (same ? 1 : 0) << '\n';
+      const bool same = contacts ? one_c.state == two_c.state && one_c.state == one.state : one.state == two.state;
+      std::printf("%9zu %9zu %7d %6d %9.3f %14.4g %7.2f %s%s\n", d.count(), d.bond_count(), threads, steps,
+                  t->seconds, rate, one.seconds / t->seconds, same ? "yes" : "NO", contacts ? " (contacts on)" : "");
+      csv << d.count() << ',' << d.bond_count() << ',' << threads << ',' << (contacts ? 1 : 0) << ',' << steps << ','
+          << t->seconds << ',' << rate << ',' << one.seconds / t->seconds << ',' << (same ? 1 : 0) << '\n';
     }
   }
 }

@@ -16,7 +16,7 @@ Eigen::Quaterniond orientation(const BondedMechanics& m, std::size_t i) {
 }  // namespace
 
 BondedMechanics::BondedMechanics(const Domain& d, const BeamModel& beams)
-    : x(d.x), y(d.y), z(d.z), bonds_(d.bonds), x0_(d.x), y0_(d.y), z0_(d.z) {
+    : x(d.x), y(d.y), z(d.z), bonds_(d.bonds), x0_(d.x), y0_(d.y), z0_(d.z), radius_(d.radius), model_(beams) {
   beams.validate();
   require_bond_lengths(d, "beam bonds");
   const std::size_t n = d.count(), m = d.bond_count();
@@ -53,20 +53,13 @@ BondedMechanics::BondedMechanics(const Domain& d, const BeamModel& beams)
   sums_.resize(n);
 
   // Stable step: omega_max^2 <= max over elements of the sum of their bonds' bounds.
-  std::vector<double> bound(m);
+  bond_bound_.resize(m);
 #pragma omp parallel for schedule(static)
   for (std::size_t b = 0; b < m; ++b) {
     const index_t i = bonds_.first[b], j = bonds_.second[b];
-    bound[b] = beam_frequency_bound(stiffness_[b], mass[i], inertia[i], mass[j], inertia[j]);
+    bond_bound_[b] = beam_frequency_bound(stiffness_[b], mass[i], inertia[i], mass[j], inertia[j]);
   }
-  double omega2 = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    double s = 0.0;
-    for (auto k = bonds_.offset[i]; k < bonds_.offset[i + 1]; ++k) s += bound[bonds_.bond[k]];
-    omega2 = std::max(omega2, s);
-  }
-  omega2_ = omega2;
-  set_damping(0.0);
+  update_stable_step();
   compute_forces();
 }
 
@@ -102,7 +95,76 @@ void BondedMechanics::set_damping(double gamma) {
   if (!(gamma >= 0.0) || !std::isfinite(gamma))
     throw InputError("mechanics: damping must be zero or positive and finite, got " + std::to_string(gamma));
   damping_ = gamma;
+  update_stable_step();
+}
+
+void BondedMechanics::update_stable_step() {
+  const std::size_t n = count();
+  double omega2 = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : omega2)
+  for (std::size_t i = 0; i < n; ++i) {
+    double s = 0.0;
+    for (auto k = bonds_.offset[i]; k < bonds_.offset[i + 1]; ++k) s += bond_bound_[bonds_.bond[k]];
+    if (contacts_)
+      for (auto k = list_.offset[i]; k < list_.offset[i + 1]; ++k)
+        if (pair_bond_[k] < 0) {
+          const index_t j = list_.neighbor[k];
+          s += contact_k_[k] * (1.0 / mass[i] + 1.0 / std::sqrt(mass[i] * mass[j]));
+        }
+    omega2 = std::max(omega2, s);
+  }
+  omega2_ = omega2;
+  const double gamma = damping_;
   stable_step_ = omega2_ > 0.0 || gamma > 0.0 ? 2.0 / (std::sqrt(omega2_ + 0.25 * gamma * gamma) + 0.5 * gamma) : HUGE_VAL;
+}
+
+void BondedMechanics::enable_contacts() {
+  contacts_ = true;
+  build_contacts();
+  compute_forces();
+}
+
+void BondedMechanics::build_contacts() {
+  const std::size_t n = count();
+  double mean_radius = 0.0;
+  for (double r : radius_) mean_radius += r / static_cast<double>(n);
+  list_.build(x, y, z, radius_, 0.3 * mean_radius);
+  const std::size_t entries = list_.neighbor.size();
+  pair_bond_.assign(entries, -1);
+  contact_d0_.resize(entries);
+  contact_k_.resize(entries);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    for (auto k = list_.offset[i]; k < list_.offset[i + 1]; ++k) {
+      const index_t j = list_.neighbor[k];
+      for (auto a = bonds_.offset[i]; a < bonds_.offset[i + 1]; ++a) {
+        const index_t b = bonds_.bond[a];
+        if (bonds_.first[b] == j || bonds_.second[b] == j) pair_bond_[k] = b;
+      }
+      const double touch = radius_[i] + radius_[j];
+      if (pair_bond_[k] >= 0) {
+        contact_d0_[k] = std::min(touch, rest_length_[pair_bond_[k]]);
+        contact_k_[k] = stiffness_[pair_bond_[k]].axial;
+      } else {
+        const double r_mu = model_.radius_ratio * 0.5 * touch;
+        contact_d0_[k] = touch;
+        contact_k_[k] = model_.young * M_PI * r_mu * r_mu / touch;
+      }
+    }
+  update_stable_step();
+}
+
+std::vector<BondedMechanics::Contact> BondedMechanics::touching() const {
+  std::vector<Contact> out;
+  if (!contacts_) return out;
+  for (std::size_t i = 0; i < count(); ++i)
+    for (auto k = list_.offset[i]; k < list_.offset[i + 1]; ++k) {
+      const index_t j = list_.neighbor[k], b = pair_bond_[k];
+      if (j <= static_cast<index_t>(i) || (b >= 0 && intact_[b])) continue;
+      const double overlap = contact_d0_[k] - (position(j) - position(i)).norm();
+      if (overlap > 0.0) out.push_back({static_cast<index_t>(i), j, overlap});
+    }
+  return out;
 }
 
 void BondedMechanics::rotate(std::size_t i, const Vec3& theta) {
@@ -129,6 +191,7 @@ void BondedMechanics::refresh_rotations() {
 void BondedMechanics::compute_forces() {
   const std::size_t n = count(), m = bonds_.bond_count();
   refresh_rotations();
+  if (contacts_ && list_.stale(x, y, z, radius_)) build_contacts();
   const bool breakable = std::isfinite(strength_);
   std::size_t newly_broken = 0;  // an integer sum: the same for any thread count
 #pragma omp parallel for schedule(static) reduction(+ : newly_broken)
@@ -166,6 +229,7 @@ void BondedMechanics::compute_forces() {
         moment += Vec3(bond_m_second_[0][b], bond_m_second_[1][b], bond_m_second_[2][b]);
       }
     }
+    f += contact_force_on(i);
     if (damping_ > 0.0 && !driven_[i]) {  // a driven element's load is what its bonds put on it
       f -= damping_ * mass[i] * velocity(i);
       moment -= damping_ * inertia[i] * angular_velocity(i);
@@ -175,8 +239,21 @@ void BondedMechanics::compute_forces() {
   }
 }
 
-Vec3 BondedMechanics::bond_force_on(std::size_t i) const {
+Vec3 BondedMechanics::contact_force_on(std::size_t i) const {
   Vec3 f = Vec3::Zero();
+  if (!contacts_) return f;
+  for (auto k = list_.offset[i]; k < list_.offset[i + 1]; ++k) {
+    const index_t j = list_.neighbor[k], b = pair_bond_[k];
+    if (b >= 0 && intact_[b]) continue;
+    const Vec3 d = position(j) - position(i);
+    const double distance = d.norm(), overlap = contact_d0_[k] - distance;
+    if (overlap > 0.0) f -= contact_k_[k] * overlap / distance * d;
+  }
+  return f;
+}
+
+Vec3 BondedMechanics::internal_force_on(std::size_t i) const {
+  Vec3 f = contact_force_on(i);
   for (auto k = bonds_.offset[i]; k < bonds_.offset[i + 1]; ++k) {
     const index_t b = bonds_.bond[k];
     const Vec3 fb(bond_f_[0][b], bond_f_[1][b], bond_f_[2][b]);
@@ -230,6 +307,13 @@ MechanicalEnergy BondedMechanics::energy() {
       const index_t b = bonds_.bond[k];
       if (bonds_.first[b] == static_cast<index_t>(i) && intact_[b]) s += beam_energy(stiffness_[b], ends_of(b));
     }
+    if (contacts_)  // 1/2 k_c overlap^2, once per pair
+      for (auto k = list_.offset[i]; k < list_.offset[i + 1]; ++k) {
+        const index_t j = list_.neighbor[k], b = pair_bond_[k];
+        if (j <= static_cast<index_t>(i) || (b >= 0 && intact_[b])) continue;
+        const double overlap = contact_d0_[k] - (position(j) - position(i)).norm();
+        if (overlap > 0.0) s += 0.5 * contact_k_[k] * overlap * overlap;
+      }
     return s;
   });
   return e;

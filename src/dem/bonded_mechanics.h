@@ -19,6 +19,7 @@
 #include "core/domain.h"
 #include "core/element_set.h"
 #include "dem/beam_bond.h"
+#include "dem/neighbor_list.h"
 
 namespace ohm {
 
@@ -109,14 +110,38 @@ class BondedMechanics {
   Vec3 angular_velocity(std::size_t i) const { return {wx[i], wy[i], wz[i]}; }
   Vec3 force(std::size_t i) const { return {fx[i], fy[i], fz[i]}; }
   Vec3 moment(std::size_t i) const { return {mx[i], my[i], mz[i]}; }
-  // The sum of the loads element i's bonds put on it in the last
-  // compute_forces() (no applied force, no drag), N.
-  Vec3 bond_force_on(std::size_t i) const;
+  // Contacts between fragments (frictionless, normal only, repulsive):
+  // elements that no intact bond joins push each other apart once closer
+  // than d0 with F = k_c (d0 - |x_j - x_i|), where
+  //   a pair never bonded:       d0 = r_i + r_j,          k_c = E_mu pi r_mu^2 / d0;
+  //   a pair whose bond broke:   d0 = min(r_i + r_j, L0), k_c = k_a of that beam
+  // (the pair rested at L0, so the packing's own overlap pushes nothing;
+  // a closed crack bears compression as the bond did). Candidates come
+  // from a Verlet neighbour list (cell list, O(N), rebuilt when an element
+  // has moved half its skin). Each contact adds k_c (1/m_i + 1/sqrt(m_i
+  // m_j)) to the stable-step bound of its element (every pair within the
+  // list's reach counts, touching or not); a broken bond's contact is
+  // already covered by its beam's bound. Off by default.
+  void enable_contacts();
+  bool contacts() const { return contacts_; }
+  struct Contact {
+    index_t first, second;
+    double overlap;  // d0 - |x_j - x_i| > 0, m
+  };
+  // The pairs in contact now (first < second), in a fixed order.
+  std::vector<Contact> touching() const;
+
+  // The sum of the loads element i's bonds and contacts put on it in the
+  // last compute_forces() (no applied force, no drag), N.
+  Vec3 internal_force_on(std::size_t i) const;
   // Rotates element i by the rotation vector theta (rad) from where it is.
   void rotate(std::size_t i, const Vec3& theta);
 
  private:
   BeamEnds ends_of(std::size_t bond) const;  // from rotation_
+  Vec3 contact_force_on(std::size_t i) const;
+  void update_stable_step();
+  void build_contacts();  // the neighbour list, its bonds, laws and the stable-step bound
   void refresh_rotations();
   void half_kick(double half_dt);
   void drift(double dt);
@@ -137,7 +162,16 @@ class BondedMechanics {
   // Loads of each bond (force on its second element, moments on both ends).
   std::vector<double> bond_f_[3], bond_m_first_[3], bond_m_second_[3];
   double damping_ = 0.0;
+  std::vector<double> radius_;
+  BeamModel model_;
+  std::vector<double> bond_bound_;  // beam_frequency_bound per bond
   double omega2_ = 0.0;  // the bound on omega_max^2, 1/s^2
+  // Contacts: the list, and per list entry the bond joining the pair (-1
+  // if none), d0 and k_c.
+  bool contacts_ = false;
+  NeighborList list_;
+  std::vector<index_t> pair_bond_;
+  std::vector<double> contact_d0_, contact_k_;
   double stable_step_ = 0.0;
   double time_ = 0.0;
   BlockSums sums_;

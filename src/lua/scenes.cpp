@@ -76,7 +76,8 @@ void run_on_all_ranks(SolverSettings& solver) {
   solver.communicator = &world;
 }
 
-// electric = { solver =, tolerance =, max_iterations =, floating =, surfaces =, resolve_tolerance = }
+// electric = { solver =, tolerance =, max_iterations =, floating =, surfaces =, resolve_tolerance =,
+//              contact_resistance = "none" | "holm" }
 ElectricModel read_electric(lua_State* L, int index, const Domain& d, LaguerreScene& voronoi) {
   TableReader t(L, index, "ohm.scene: electric");
   ElectricModel e;
@@ -89,6 +90,10 @@ ElectricModel read_electric(lua_State* L, int index, const Domain& d, LaguerreSc
   lua_pop(L, 1);
   e.settings.floating = parse_floating_policy(t.string("floating", "drop"));
   e.resolve_tolerance = t.positive("resolve_tolerance", 1e-3);
+  const std::string contacts = t.string("contact_resistance", "none");
+  if (contacts != "none" && contacts != "holm")
+    throw InputError(t.context("contact_resistance") + " must be \"none\" or \"holm\", got \"" + contacts + "\"");
+  e.contact_resistance = contacts == "holm";
   e.surfaces = read_surfaces(L, t, d, voronoi);
   t.finish();
   try {
@@ -127,8 +132,9 @@ double calibrated(const Domain& d, const char* name) {
   return std::nan("");
 }
 
-// mechanics = { young =, radius_ratio =, poisson =, strength =, damping =, length_tolerance = }:
-// the beams default to the domain's calibration (ohm.calibrate_beams).
+// mechanics = { young =, radius_ratio =, poisson =, strength =, damping =, length_tolerance =, contacts = }:
+// the beams default to the domain's calibration (ohm.calibrate_beams);
+// contacts between fragments default to on when bonds can break.
 MechanicsModel read_mechanics(lua_State* L, int index, const Domain& d) {
   TableReader t(L, index, "ohm.scene: mechanics");
   MechanicsSettings m;
@@ -144,6 +150,7 @@ MechanicsModel read_mechanics(lua_State* L, int index, const Domain& d) {
   m.beams.strength = t.positive("strength", HUGE_VAL);
   m.damping = t.number("damping", 0.0);
   m.length_tolerance = t.positive("length_tolerance", m.length_tolerance);
+  m.contacts = t.boolean("contacts", std::isfinite(m.beams.strength));
   t.finish();
   try {
     m.beams.validate();
@@ -348,6 +355,8 @@ int scene_mechanics_state(lua_State* L) {
   set_number(L, "radius_ratio", m.settings.beams.radius_ratio);
   set_number(L, "poisson", m.settings.beams.poisson);
   set_number(L, "strength", m.settings.beams.strength);
+  set_boolean(L, "contacts", m.loop->contacts());
+  set_integer(L, "touching", static_cast<long long>(m.loop->touching().size()));
   set_integer(L, "broken_bonds", static_cast<long long>(m.loop->broken_count()));
   set_integer(L, "intact_bonds", static_cast<long long>(m.loop->bonds().bond_count() - m.loop->broken_count()));
   set_number(L, "stable_step", m.loop->stable_time_step());
@@ -527,6 +536,7 @@ int scene_solve(lua_State* L) {
   set_boolean(L, "converged", r.report.converged);
   set_integer(L, "floating_elements", r.floating_elements);
   set_integer(L, "floating_components", r.floating_components);
+  set_integer(L, "contacts", static_cast<long long>(s.electric->contacts));
   set_string(L, "surfaces", s.electric->surfaces->describe());
   return 1;
 }
@@ -637,6 +647,9 @@ int scene(lua_State* L) {
     s->mechanics = read_mechanics(L, -1, *s->domain);
   }
   lua_pop(L, 1);
+  if (s->electric && s->electric->contact_resistance && !(s->mechanics && s->mechanics->loop->contacts()))
+    throw InputError("ohm.scene: electric: contact_resistance = \"holm\" needs mechanics with contacts (mechanics = "
+                     "{..., contacts = true}, the default when bonds can break)");
   t.finish();
   push_object(L, std::move(s));
   return 1;

@@ -10,6 +10,7 @@ namespace ohm {
 MechanicsModel::MechanicsModel(const Domain& rest, const MechanicsSettings& s)
     : settings(s), loop(std::make_shared<BondedMechanics>(rest, s.beams)) {
   loop->set_damping(s.damping);
+  if (s.contacts) loop->enable_contacts();
   if (!(s.length_tolerance > 0) || !std::isfinite(s.length_tolerance))
     throw InputError("mechanics: length_tolerance must be positive and finite, got " +
                      std::to_string(s.length_tolerance));
@@ -75,7 +76,7 @@ void MechanicsModel::apply(const MechanicalLoad& load, double sign) {
 SensorReading MechanicsModel::read(const Sensor& s) const {
   SensorReading r;
   for (index_t i : s.elements) {
-    r.reaction -= loop->bond_force_on(i);
+    r.reaction -= loop->internal_force_on(i);
     r.displacement += loop->displacement(i);
   }
   if (!s.elements.empty()) r.displacement /= static_cast<double>(s.elements.size());

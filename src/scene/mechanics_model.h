@@ -44,11 +44,14 @@ struct MechanicsSettings {
   // by more than this share since the last solve (its resistance follows
   // l_ij), or when bonds have broken.
   double length_tolerance = 1e-3;
+  // Contacts between fragments (BondedMechanics::enable_contacts).
+  bool contacts = false;
 };
 
 // What the loop says of a set: the force the set receives from outside the
-// bond network (supports, applied loads), -sum over the set of the bonds'
-// loads on its elements (so a bar pulled at one end reads +F there), and
+// bond network (supports, applied loads), -sum over the set of the loads
+// its bonds and contacts put on its elements (so a bar pulled at one end
+// reads +F there), and
 // the mean displacement of its elements from the rest state.
 struct SensorReading {
   Vec3 reaction = Vec3::Zero();     // N

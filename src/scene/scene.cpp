@@ -1,6 +1,7 @@
 #include "scene/scene.h"
 
 #include "core/error.h"
+#include "electric/contact_resistance.h"
 #include "electric/joule_heating.h"
 
 namespace ohm {
@@ -11,21 +12,36 @@ const ElectricSolution& Scene::solve_electric() {
   // Rebuilt at every solve (O(bonds), cheap next to the solve), so a
   // material changed by d:set_material since the last solve is seen.
   if (thermal) e.solved_temperature = temperature();
-  if (mechanics) {
-    e.network = build_network(conducting_geometry(), *e.surfaces, thermal ? &e.solved_temperature : nullptr);
-    cut_broken_bonds(*mechanics->loop, e.network->conductance);
-    mechanics->note_network_built();
-  } else {
-    e.network = build_network(*domain, *e.surfaces, thermal ? &e.solved_temperature : nullptr);
+  const std::vector<double>* temperature = thermal ? &e.solved_temperature : nullptr;
+  const std::vector<double>* start = e.solution ? &e.solution->potential : nullptr;  // read before reassigned
+  if (!mechanics) {
+    e.network = build_network(*domain, *e.surfaces, temperature);
+    e.solution = ohm::solve_electric(*domain, *e.network, e.conditions, e.settings, start);
+    return *e.solution;
   }
-  const std::vector<double>* warm = e.solution ? &e.solution->potential : nullptr;
-  e.solution = ohm::solve_electric(*domain, *e.network, e.conditions, e.settings, warm);
+  // On the deformed body, without its broken bonds, through its contacts.
+  Domain geometry = conducting_geometry();
+  e.network = build_network(geometry, *e.surfaces, temperature);
+  cut_broken_bonds(*mechanics->loop, e.network->conductance);
+  mechanics->note_network_built();
+  std::vector<TouchingPair> touching;
+  if (e.contact_resistance)
+    for (const BondedMechanics::Contact& c : mechanics->loop->touching()) touching.push_back({c.first, c.second, c.overlap});
+  e.contacts = touching.size();
+  if (touching.empty()) {
+    e.solution = ohm::solve_electric(*domain, *e.network, e.conditions, e.settings, start);
+    return *e.solution;
+  }
+  const ContactNetwork joined = with_contacts(geometry, *e.network, touching);
+  e.solution = ohm::solve_electric(joined.domain, joined.network, e.conditions, e.settings, start);
+  fold_contacts(joined, touching, *e.solution, domain->bond_count());
   return *e.solution;
 }
 
 bool Scene::electric_stale() {
   if (!electric || !electric->solution) return true;
   if (mechanics && mechanics->network_changed()) return true;
+  if (mechanics && electric->contact_resistance && mechanics->loop->touching().size() != electric->contacts) return true;
   if (!thermal || electric->solved_temperature.size() != domain->count()) return false;
   return resistivity_change(*domain, electric->solved_temperature, temperature()) > electric->resolve_tolerance;
 }

@@ -26,6 +26,11 @@ struct ElectricModel {
   // resistivity since then that the time loop lets pass before solving again.
   std::vector<double> solved_temperature;
   double resolve_tolerance = 1e-3;
+  // With mechanics and its contacts: touching pieces conduct through
+  // Holm's constriction resistance (electric/contact_resistance.h); the
+  // number of such contacts in the last solve.
+  bool contact_resistance = false;
+  std::size_t contacts = 0;
 };
 
 struct ThermalSettings {

@@ -133,6 +133,16 @@ std::string plan_text(const Scene& s, double duration, std::size_t steps, double
          std::to_string(s.mechanics->loop->broken_count()) + " broken), " + electric + thermal;
 }
 
+// With mechanics: conduction steps every this many mechanical steps of dt.
+std::size_t conduction_interval(const ThermalSettings& ts, const RunSettings& r, double dt, double limit) {
+  if (r.thermal_every == 0) return thermal_every(limit, dt, 10);
+  if (ts.stepping == Stepping::explicit_euler && static_cast<double>(r.thermal_every) * dt > limit && !r.force_step)
+    throw InputError("sim:run: thermal_every = " + std::to_string(r.thermal_every) + " mechanical steps of " +
+                     seconds_text(dt) + " is a thermal step above the explicit limit " + seconds_text(limit) +
+                     "; use fewer, stepping = \"implicit\", or force_step = true");
+  return r.thermal_every;
+}
+
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 }  // namespace
 
@@ -161,18 +171,7 @@ RunReport run(Scene& s, const RunSettings& r) {
   if (s.mechanics) {
     dt = mechanical_step(*s.mechanics->loop, r, why);
     out.step_limit = s.mechanics->loop->stable_time_step();
-    if (heat) {
-      if (r.thermal_every > 0) {
-        conduction_every = r.thermal_every;
-        if (s.thermal->settings.stepping == Stepping::explicit_euler && conduction_every * dt > thermal_limit &&
-            !r.force_step)
-          throw InputError("sim:run: thermal_every = " + std::to_string(r.thermal_every) + " mechanical steps of " +
-                           seconds_text(dt) + " is a thermal step above the explicit limit " +
-                           seconds_text(thermal_limit) + "; use fewer, stepping = \"implicit\", or force_step = true");
-      } else {
-        conduction_every = thermal_every(thermal_limit, dt, 10);
-      }
-    }
+    if (heat) conduction_every = conduction_interval(s.thermal->settings, r, dt, thermal_limit);
   } else {
     dt = thermal_step(s.thermal->settings, r, thermal_limit, why);
     out.step_limit = thermal_limit;

@@ -20,9 +20,9 @@ local keys = { "radius", "length", "center", "min", "max", "axis", "major", "min
   "max_iterations", "floating", "surfaces", "elements", "value", "bonds", "initial", "eta", "stepping",
   "tolerance", "region", "path", "keep", "n", "alpha", "fv", "resolve_tolerance", "radius_ratio", "strain",
   "micro_poisson", "young", "strength", "damping", "length_tolerance", "mechanics", "record_every",
-  "thermal_every", "bogus", "" }
+  "thermal_every", "contacts", "contact_resistance", "bogus", "" }
 local strings = { "", "zmin", "zmax", "xmin", "x", "z", "cg", "amg-cg", "lu", "ldlt", "cholesky", "eigen-cg",
-  "explicit", "implicit", "drop", "error", "table", "fcc", "cubic", "steel", "\0", string.rep("a", 300),
+  "explicit", "implicit", "drop", "error", "table", "fcc", "cubic", "steel", "holm", "none", "\0", string.rep("a", 300),
   dir .. "/fuzz.h5", dir .. "/fuzz.cir", dir .. "/missing/x.h5", "/", "nan" }
 local numbers = { 0, -0.0, 1, -1, 2, 3, 6, 12, 0.5, 1e-3, 5e-4, 2e-4, 1e-4, 1e-6, 1e-12, -1e-3, 1e3, 1e9, 1e300,
   -1e300, 2 ^ 31, -(2 ^ 31), 2 ^ 53, 0 / 0, math.huge, -math.huge, math.pi, 293.15, 7900, 0.73e-6, 15, 500 }
@@ -58,7 +58,8 @@ local steel = ohm.material{ name = "steel", density = 7900, resistivity = 0.73e-
 local box = ohm.box{ min = {0, 0, 0}, max = {4e-4, 4e-4, 8e-4} }
 local d = ohm.lattice{ shape = box, spacing = 1e-4, material = steel }
 local sim = ohm.scene{ domain = d, electric = {}, thermal = {} }
-local bonded = ohm.scene{ domain = d, electric = {}, thermal = {}, mechanics = { young = 1e12, radius_ratio = 0.5 } }
+local bonded = ohm.scene{ domain = d, electric = { contact_resistance = "holm" }, thermal = {},
+  mechanics = { young = 1e12, radius_ratio = 0.5, strength = 1e9 } }
 for _, o in ipairs({ steel, box, d, sim, bonded, d:face("zmin"), d:face("zmax") }) do made[#made + 1] = o end
 
 local functions = {}

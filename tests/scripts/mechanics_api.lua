@@ -19,13 +19,18 @@ refused("unknown key 'strenght'", ohm.scene, { domain = d, mechanics = { young =
 refused("radius_ratio' must be positive", ohm.scene, { domain = d, mechanics = { young = 1e12, radius_ratio = -1 } })
 refused("mechanics with surfaces = \"voronoi\" is not available", ohm.scene,
   { domain = d, electric = { surfaces = "voronoi" }, thermal = { surfaces = "voronoi" }, mechanics = beams })
+refused("contact_resistance = \"holm\" needs mechanics with contacts", ohm.scene,
+  { domain = d, electric = { contact_resistance = "holm" }, mechanics = beams })
+refused("contact_resistance' must be \"none\" or \"holm\"", ohm.scene,
+  { domain = d, electric = { contact_resistance = "ohm" }, mechanics = beams })
 local dry = ohm.lattice{ shape = ohm.box{ min = {0, 0, 0}, max = {2 * s, 2 * s, 2 * s} }, spacing = s,
   material = ohm.material{ name = "no density", resistivity = 1e-6 } }
 refused("material 'no density' has no density", ohm.scene, { domain = dry, mechanics = beams })
 
 -- A bar pulled with a current through it; the beams break at 2e-3 of strain.
-local sim = ohm.scene{ domain = d, electric = {}, mechanics = { young = beams.young, radius_ratio = 0.5,
-  strength = 2e-3 * beams.young, damping = 1e6 } }
+local sim = ohm.scene{ domain = d, electric = { contact_resistance = "holm" }, mechanics = { young = beams.young,
+  radius_ratio = 0.5, strength = 2e-3 * beams.young, damping = 1e6 } }
+assert(sim:mechanics_state().contacts, "contacts on by default when bonds can break")
 assert(tostring(sim):find("mechanics on"), tostring(sim))
 sim:potential{ elements = d:face("zmin"), value = 1, name = "bottom" }
 sim:potential{ elements = d:face("zmax"), value = 0, name = "top" }

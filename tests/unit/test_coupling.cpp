@@ -4,7 +4,9 @@
 // lengths, fracture against the electrical and thermal networks, and the
 // sensors and time series against the loop's own state.
 #include <catch2/catch.hpp>
+#include <omp.h>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 
 #include "core/error.h"
@@ -254,4 +256,145 @@ TEST_CASE("bad mechanical input is refused by name", "[coupling]") {
   Domain no_density = *steel_bar(2, 2, 2);
   no_density.materials[0].density = Material::unset;
   CHECK_THROWS_WITH(MechanicsModel(no_density, beams()), Contains("has no density"));
+}
+
+TEST_CASE("contacts: two free spheres bounce elastically, a closed crack bears compression as the bonds did",
+          "[coupling]") {
+  SECTION("head-on collision of two unbonded spheres") {
+    Domain d;
+    Material steel;
+    steel.density = density;
+    d.materials = {steel};
+    const double r = 5e-5;
+    d.add_element(Vec3::Zero(), r, 0);
+    d.add_element(Vec3(0, 0, 2.01 * r), r, 0);
+    d.bonds.build_adjacency(2);
+    BeamModel model = beams().beams;
+    BondedMechanics m(d, model);
+    m.enable_contacts();
+    const double v = 0.5, mass = m.mass[0];
+    m.vz[0] = v, m.vz[1] = -v;
+    const double k = model.young * M_PI * std::pow(model.radius_ratio * r, 2) / (2 * r);
+    const double dt = 0.02 * std::sqrt(mass / 2 / k);  // 1/157 of the contact's duration pi sqrt(m_red / k)
+    REQUIRE(dt < m.stable_time_step());
+    double closest = HUGE_VAL;
+    for (int s = 0; s < 50000 && !(m.vz[0] < 0 && m.z[1] - m.z[0] > 2.01 * r); ++s) {
+      m.step(dt);
+      closest = std::min(closest, m.z[1] - m.z[0]);
+    }
+    // Elastic: the speeds come back (to O(dt^2)); the deepest overlap is v sqrt(2 m_red / k) ... for
+    // each sphere closing at v: 2 v sqrt(m_red / k), m_red = m / 2.
+    CHECK(std::abs(m.vz[0] / -v - 1) < 1e-3);
+    CHECK(std::abs(m.vz[1] / v - 1) < 1e-3);
+    CHECK(std::abs((2 * r - closest) / (2 * v * std::sqrt(mass / 2 / k)) - 1) < 1e-3);
+  }
+  SECTION("a bar pulled apart, then pushed back past its rest length") {
+    for (bool contacts : {true, false}) {
+      MechanicsSettings settings = beams(5e8, 3e7);
+      settings.contacts = contacts;
+      Scene s = bonded(steel_bar(2, 2, 10), settings, false, false);
+      s.mechanics->add({"base", face(s, Face::zmin), MechanicalLoad::Kind::fixed, Vec3::Zero()});
+      s.mechanics->add({"grip", face(s, Face::zmax), MechanicalLoad::Kind::velocity, Vec3(0, 0, 0.2)});
+      const Sensor grip{"grip", face(s, Face::zmax)};
+      const double rest = 1e-5;
+      run(s, quiet(rest));  // pulled to 2e-6 m: broken
+      REQUIRE(s.mechanics->loop->broken_count() > 0);
+      s.mechanics->add({"grip", face(s, Face::zmax), MechanicalLoad::Kind::velocity, Vec3(0, 0, -0.2)});
+      run(s, quiet(1.5 * rest));  // back to -1e-6 m: the crack closed
+      s.mechanics->add({"grip", face(s, Face::zmax), MechanicalLoad::Kind::fixed, Vec3::Zero()});
+      run(s, quiet(30e-6));
+      const SensorReading r = s.mechanics->read(grip);
+      const double u = r.displacement.z();
+      REQUIRE(u < 0);
+      INFO((contacts ? "contacts: " : "no contacts: ") << "u = " << u << " m, grip reaction " << r.reaction.z() << " N");
+      if (contacts) {
+        // Four columns of nz - 1 beams and contacts, each contact as stiff as its broken beam.
+        CHECK(std::abs(r.reaction.z() / (4 * axial_rigidity(s) * u / (9 * spacing)) - 1) < 1e-6);
+        CHECK(!s.mechanics->loop->touching().empty());
+      } else {
+        CHECK(std::abs(r.reaction.z()) < 1e-9);  // the pieces pass through each other
+      }
+    }
+  }
+}
+
+TEST_CASE("touching pieces conduct through Holm's constriction resistance (rho_i + rho_j) / 4a, a = sqrt(r* delta)",
+          "[coupling]") {
+  SECTION("two unbonded spheres pressed together") {
+    auto d = std::make_shared<Domain>();
+    Material steel;
+    steel.density = density, steel.resistivity = rho_e;
+    Material copper = steel;
+    copper.resistivity = 1.7e-8;
+    d->materials = {steel, copper};
+    const double r1 = 5e-5, r2 = 3e-5;
+    d->add_element(Vec3::Zero(), r1, 0);
+    d->add_element(Vec3(0, 0, r1 + r2 + 1e-6), r2, 1);  // 1 um apart: no bond
+    d->bonds.build_adjacency(2);
+    MechanicsSettings m = beams();
+    m.contacts = true;
+    Scene s = bonded(d, m, true, false);
+    s.electric->contact_resistance = true;
+    s.electric->conditions.potentials = {{"a", {0}, 1.0}, {"b", {1}, 0.0}};
+    CHECK(s.solve_electric().open_circuit);  // apart: nothing conducts
+    const double overlap = 2e-7;
+    s.mechanics->loop->z[1] = r1 + r2 - overlap;
+    REQUIRE(s.electric_stale());  // a contact closed
+    const ElectricSolution& e = s.solve_electric();
+    const double a = std::sqrt(r1 * r2 / (r1 + r2) * overlap);
+    CHECK(s.electric->contacts == 1);
+    CHECK(std::abs(e.resistance / ((rho_e + 1.7e-8) / (4 * a)) - 1) < 1e-12);
+    CHECK(e.current.empty());  // the domain has no bonds: the contact is not one of them
+    // Its heat, V^2 / R_c, goes to the two spheres as rho_i : rho_j.
+    const std::vector<double> q = s.joule_power();
+    CHECK(std::abs((q[0] + q[1]) * e.resistance - 1.0) < 1e-12);
+    CHECK(std::abs(q[0] / q[1] - rho_e / 1.7e-8) < 1e-9 * rho_e / 1.7e-8);
+  }
+  SECTION("a broken bar conducts again once its crack is pushed shut") {
+    Scene s = bonded(steel_bar(2, 2, 10), beams(5e8, 3e7), true, false);
+    s.mechanics->loop->enable_contacts();
+    s.electric->contact_resistance = true;
+    s.mechanics->add({"base", face(s, Face::zmin), MechanicalLoad::Kind::fixed, Vec3::Zero()});
+    s.mechanics->add({"grip", face(s, Face::zmax), MechanicalLoad::Kind::velocity, Vec3(0, 0, 0.2)});
+    const double R0 = s.solve_electric().resistance;
+    run(s, quiet(1e-5));
+    REQUIRE(s.solve_electric().open_circuit);
+    s.mechanics->add({"grip", face(s, Face::zmax), MechanicalLoad::Kind::velocity, Vec3(0, 0, -0.2)});
+    run(s, quiet(1.5e-5));
+    s.mechanics->add({"grip", face(s, Face::zmax), MechanicalLoad::Kind::fixed, Vec3::Zero()});
+    run(s, quiet(30e-6));
+    const ElectricSolution& e = s.solve_electric();
+    INFO("R0 = " << R0 << ", closed crack R = " << e.resistance << " through " << s.electric->contacts << " contacts");
+    CHECK_FALSE(e.open_circuit);
+    CHECK(s.electric->contacts > 0);
+    CHECK(e.resistance > R0);  // a spot of radius a << r: more resistance than the bond's face
+    CHECK(e.kirchhoff_residual < 1e-9);
+  }
+}
+
+TEST_CASE("a coupled run with fracture and contacts is the same bit for bit on 1 and 2 threads", "[coupling]") {
+  auto pulled_apart_and_back = [](int threads) {
+    omp_set_num_threads(threads);
+    MechanicsSettings m = beams(5e8, 3e7);
+    m.contacts = true;
+    Scene s = bonded(steel_bar(3, 3, 12), m, true, true);
+    s.electric->contact_resistance = true;
+    s.mechanics->add({"base", face(s, Face::zmin), MechanicalLoad::Kind::fixed, Vec3::Zero()});
+    s.mechanics->add({"grip", face(s, Face::zmax), MechanicalLoad::Kind::velocity, Vec3(0, 0, 0.2)});
+    run(s, quiet(1e-5));
+    s.mechanics->add({"grip", face(s, Face::zmax), MechanicalLoad::Kind::velocity, Vec3(0, 0, -0.2)});
+    run(s, quiet(1.5e-5));
+    std::vector<double> state = s.mechanics->loop->x;
+    for (const auto* v : {&s.mechanics->loop->z, &s.mechanics->loop->qx, &s.temperature(), &s.electric->solution->potential})
+      state.insert(state.end(), v->begin(), v->end());
+    state.push_back(static_cast<double>(s.mechanics->loop->broken_count()));
+    state.push_back(static_cast<double>(s.electric->contacts));
+    return state;
+  };
+  const std::vector<double> one = pulled_apart_and_back(1), two = pulled_apart_and_back(2);
+  omp_set_num_threads(2);
+  REQUIRE(one.size() == two.size());
+  CHECK(one[one.size() - 2] > 0);  // bonds broke
+  CHECK(one.back() > 0);           // and the crack closed on contacts
+  CHECK(std::memcmp(one.data(), two.data(), one.size() * sizeof(double)) == 0);
 }
