@@ -124,11 +124,19 @@ void BondedMechanics::enable_contacts() {
   compute_forces();
 }
 
-void BondedMechanics::build_contacts() {
-  const std::size_t n = count();
+double BondedMechanics::contact_skin() const {
   double mean_radius = 0.0;
-  for (double r : radius_) mean_radius += r / static_cast<double>(n);
-  list_.build(x, y, z, radius_, 0.3 * mean_radius);
+  for (double r : radius_) mean_radius += r / static_cast<double>(radius_.size());
+  return 0.3 * mean_radius;
+}
+
+void BondedMechanics::build_contacts() {
+  list_.build(x, y, z, radius_, contact_skin());
+  index_contacts();
+}
+
+void BondedMechanics::index_contacts() {
+  const std::size_t n = count();
   const std::size_t entries = list_.neighbor.size();
   pair_bond_.assign(entries, -1);
   contact_d0_.resize(entries);
@@ -188,11 +196,13 @@ void BondedMechanics::refresh_rotations() {
   for (std::size_t i = 0; i < n; ++i) rotation_[i] = orientation(*this, i).toRotationMatrix();
 }
 
-void BondedMechanics::compute_forces() {
+void BondedMechanics::compute_forces() { compute_loads(true); }
+
+void BondedMechanics::compute_loads(bool fracture) {
   const std::size_t n = count(), m = bonds_.bond_count();
   refresh_rotations();
   if (contacts_ && list_.stale(x, y, z, radius_)) build_contacts();
-  const bool breakable = std::isfinite(strength_);
+  const bool breakable = fracture && std::isfinite(strength_);
   std::size_t newly_broken = 0;  // an integer sum: the same for any thread count
 #pragma omp parallel for schedule(static) reduction(+ : newly_broken)
   for (std::size_t b = 0; b < m; ++b) {
@@ -237,6 +247,46 @@ void BondedMechanics::compute_forces() {
     fx[i] = f.x(), fy[i] = f.y(), fz[i] = f.z();
     mx[i] = moment.x(), my[i] = moment.y(), mz[i] = moment.z();
   }
+}
+
+BondedMechanics::Snapshot BondedMechanics::snapshot() const {
+  Snapshot s{x, y, z, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz, applied_fx, applied_fy, applied_fz, fx, fy, fz, mx, my, mz,
+             {}, driven_, intact_, {}, {}, {}, time_, contacts_};
+  s.rest_length.resize(stiffness_.size());
+  for (std::size_t b = 0; b < stiffness_.size(); ++b) s.rest_length[b] = stiffness_[b].rest_length;
+  if (contacts_) list_.build_positions(s.list_x, s.list_y, s.list_z);
+  return s;
+}
+
+void BondedMechanics::restore(const Snapshot& s) {
+  const std::size_t n = count(), m = stiffness_.size();
+  bool sizes = s.driven.size() == n && s.intact.size() == m && s.rest_length.size() == m;
+  for (const auto* v : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.qw, &s.qx, &s.qy, &s.qz, &s.wx, &s.wy, &s.wz,
+                        &s.applied_fx, &s.applied_fy, &s.applied_fz, &s.fx, &s.fy, &s.fz, &s.mx, &s.my, &s.mz})
+    sizes = sizes && v->size() == n;
+  if (s.contacts) sizes = sizes && s.list_x.size() == n && s.list_y.size() == n && s.list_z.size() == n;
+  if (!sizes)
+    throw InputError("mechanics: a saved state of " + std::to_string(s.driven.size()) + " elements and " +
+                     std::to_string(s.intact.size()) + " bonds does not fit this loop (" + std::to_string(n) + ", " +
+                     std::to_string(m) + ")");
+  x = s.x, y = s.y, z = s.z, vx = s.vx, vy = s.vy, vz = s.vz;
+  qw = s.qw, qx = s.qx, qy = s.qy, qz = s.qz, wx = s.wx, wy = s.wy, wz = s.wz;
+  applied_fx = s.applied_fx, applied_fy = s.applied_fy, applied_fz = s.applied_fz;
+  driven_ = s.driven;
+  intact_ = s.intact;
+  broken_ = static_cast<std::size_t>(std::count(intact_.begin(), intact_.end(), std::uint8_t{0}));
+  for (std::size_t b = 0; b < m; ++b) stiffness_[b].rest_length = s.rest_length[b];
+  time_ = s.time;
+  contacts_ = s.contacts;
+  if (contacts_) {  // the same list, so the same stable-step bound and the same sums
+    list_.build(s.list_x, s.list_y, s.list_z, radius_, contact_skin());
+    index_contacts();
+  }
+  // The bond loads of this state (they do not depend on velocities; none
+  // breaks here: the saved run tests them when it moves next), then the
+  // element loads as saved (their drag used the half-step velocities).
+  compute_loads(false);
+  fx = s.fx, fy = s.fy, fz = s.fz, mx = s.mx, my = s.my, mz = s.mz;
 }
 
 Vec3 BondedMechanics::contact_force_on(std::size_t i) const {

@@ -131,6 +131,22 @@ class BondedMechanics {
   // The pairs in contact now (first < second), in a fixed order.
   std::vector<Contact> touching() const;
 
+  // Everything the loop's future depends on beyond the domain and beams the
+  // constructor takes (checkpoints, io/checkpoint.h): restore() of a
+  // snapshot continues with the same bits as the loop it was taken from.
+  struct Snapshot {
+    std::vector<double> x, y, z, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz;
+    std::vector<double> applied_fx, applied_fy, applied_fz, fx, fy, fz, mx, my, mz;
+    std::vector<double> rest_length;  // per bond, with its thermal strain
+    std::vector<std::uint8_t> driven, intact;
+    std::vector<double> list_x, list_y, list_z;  // where the contact list was built (contacts on)
+    double time = 0.0;
+    bool contacts = false;
+  };
+  Snapshot snapshot() const;
+  // Throws InputError if the sizes are not this loop's.
+  void restore(const Snapshot& s);
+
   // The sum of the loads element i's bonds and contacts put on it in the
   // last compute_forces() (no applied force, no drag), N.
   Vec3 internal_force_on(std::size_t i) const;
@@ -141,7 +157,10 @@ class BondedMechanics {
   BeamEnds ends_of(std::size_t bond) const;  // from rotation_
   Vec3 contact_force_on(std::size_t i) const;
   void update_stable_step();
-  void build_contacts();  // the neighbour list, its bonds, laws and the stable-step bound
+  void compute_loads(bool fracture);  // compute_forces(), fracture tested or not
+  void build_contacts();  // the neighbour list, then index_contacts()
+  void index_contacts();  // per list entry its bond and law, and the stable-step bound
+  double contact_skin() const;
   void refresh_rotations();
   void half_kick(double half_dt);
   void drift(double dt);

@@ -19,6 +19,11 @@ class NeighborList {
   bool stale(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& z,
              const std::vector<double>& radius) const;
 
+  // The positions the list was built at (build() from them rebuilds it).
+  void build_positions(std::vector<double>& x, std::vector<double>& y, std::vector<double>& z) const {
+    x = x0_, y = y0_, z = z0_;
+  }
+
   std::vector<std::int64_t> offset;  // CSR, size N + 1
   std::vector<index_t> neighbor;
 

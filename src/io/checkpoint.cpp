@@ -1,5 +1,6 @@
 #include "io/checkpoint.h"
 
+#include <array>
 #include <cmath>
 #include <memory>
 
@@ -88,6 +89,18 @@ void write_electric(h5::File& f, const ElectricModel& e) {
     f.attribute(c, "value", e.conditions.emfs[k].value);
   }
   f.write(g + "/solved_temperature", e.solved_temperature, {e.solved_temperature.size()});
+  f.attribute(g, "contact_resistance", e.contact_resistance ? 1.0 : 0.0);
+  f.attribute(g, "contacts", static_cast<double>(e.contacts));
+  if (e.network) {  // as solved (with mechanics it was built on the deformed body: kept, not rebuilt)
+    const std::string n = g + "/network";
+    for (const auto& [name, v] : {std::pair{"surface", &e.network->surface},
+                                  std::pair{"volume_fraction", &e.network->volume_fraction},
+                                  std::pair{"bond_surface", &e.network->bond_surface},
+                                  std::pair{"conductance", &e.network->conductance},
+                                  std::pair{"first_share", &e.network->first_share},
+                                  std::pair{"resistivity", &e.network->resistivity}})
+      f.write(n + "/" + name, *v, {v->size()});
+  }
   if (!e.solution) return;
   const ElectricSolution& r = *e.solution;
   const std::string s = g + "/solution";
@@ -128,6 +141,60 @@ void write_thermal(h5::File& f, const ThermalModel& m) {
   f.write(g + "/temperature", m.temperature, {m.temperature.size()});
 }
 
+// The loop's per-element arrays by their names in /checkpoint/mechanics/loop.
+std::array<std::pair<const char*, std::vector<double>*>, 22> element_arrays(BondedMechanics::Snapshot& s) {
+  return {{{"x", &s.x}, {"y", &s.y}, {"z", &s.z}, {"vx", &s.vx}, {"vy", &s.vy}, {"vz", &s.vz},
+           {"qw", &s.qw}, {"qx", &s.qx}, {"qy", &s.qy}, {"qz", &s.qz}, {"wx", &s.wx}, {"wy", &s.wy},
+           {"wz", &s.wz}, {"applied_fx", &s.applied_fx}, {"applied_fy", &s.applied_fy},
+           {"applied_fz", &s.applied_fz}, {"fx", &s.fx}, {"fy", &s.fy}, {"fz", &s.fz},
+           {"mx", &s.mx}, {"my", &s.my}, {"mz", &s.mz}}};
+}
+
+void write_mechanics(h5::File& f, const MechanicsModel& m) {
+  const std::string g = "/checkpoint/mechanics";
+  f.create_group(g);
+  const MechanicsSettings& st = m.settings;
+  f.attribute(g, "young", st.beams.young);
+  f.attribute(g, "radius_ratio", st.beams.radius_ratio);
+  f.attribute(g, "poisson", st.beams.poisson);
+  f.attribute(g, "strength", st.beams.strength);
+  f.attribute(g, "damping", st.damping);
+  f.attribute(g, "length_tolerance", st.length_tolerance);
+  f.attribute(g, "contacts", st.contacts ? 1.0 : 0.0);
+  f.attribute(g, "solved_broken", static_cast<double>(m.solved_broken));
+  f.attribute(g, "conduction_pending_steps", static_cast<double>(m.conduction_pending.steps));
+  f.attribute(g, "conduction_pending_time", m.conduction_pending.time);
+  f.create_group(g + "/loads");
+  for (std::size_t k = 0; k < m.loads.size(); ++k) {
+    const std::string c = g + "/loads/" + std::to_string(k);
+    write_indices(f, c + "/elements", m.loads[k].elements);
+    f.attribute(c, "name", m.loads[k].name);
+    f.attribute(c, "kind", static_cast<double>(static_cast<int>(m.loads[k].kind)));
+    f.attribute(c, "value", std::vector<double>{m.loads[k].value.x(), m.loads[k].value.y(), m.loads[k].value.z()});
+  }
+  f.create_group(g + "/sensors");
+  for (std::size_t k = 0; k < m.sensors.size(); ++k) {
+    const std::string c = g + "/sensors/" + std::to_string(k);
+    write_indices(f, c + "/elements", m.sensors[k].elements);
+    f.attribute(c, "name", m.sensors[k].name);
+  }
+  auto vector = [&](const std::string& name, const std::vector<double>& v) { f.write(g + "/" + name, v, {v.size()}); };
+  vector("network_x", m.network_x), vector("network_y", m.network_y), vector("network_z", m.network_z);
+  vector("solved_length", m.solved_length);
+  BondedMechanics::Snapshot state = m.loop->snapshot();
+  for (const auto& [name, v] : element_arrays(state)) vector("loop/" + std::string(name), *v);
+  vector("loop/rest_length", state.rest_length);
+  vector("loop/list_x", state.list_x), vector("loop/list_y", state.list_y), vector("loop/list_z", state.list_z);
+  const std::string l = "loop/";
+  auto flags = [&](const std::string& name, const std::vector<std::uint8_t>& v) {
+    f.write(g + "/" + name, std::vector<std::int32_t>(v.begin(), v.end()), {v.size()});
+  };
+  flags(l + "driven", state.driven);
+  flags(l + "intact", state.intact);
+  f.attribute(g + "/loop", "time", state.time);
+  f.attribute(g + "/loop", "contacts", state.contacts ? 1.0 : 0.0);
+}
+
 // --- reading -----------------------------------------------------------------
 
 class Reader {
@@ -154,8 +221,23 @@ class Reader {
     }
     return out;
   }
+  // 0/1 flags stored as int32.
+  std::vector<std::uint8_t> flags(const std::string& name, std::size_t expected_size) const {
+    std::vector<hsize_t> dims;
+    const std::vector<std::int64_t> v = f_.read_int(name, dims);
+    check_size(name, dims, v.size(), expected_size);
+    std::vector<std::uint8_t> out(v.size());
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      if (v[k] != 0 && v[k] != 1) damaged(path_, name + " holds " + std::to_string(v[k]) + ", not 0 or 1");
+      out[k] = static_cast<std::uint8_t>(v[k]);
+    }
+    return out;
+  }
   double number(const std::string& object, const std::string& name) const {
     return f_.read_attribute_double(object, name);
+  }
+  double number(const std::string& object, const std::string& name, double fallback) const {
+    return f_.has_attribute(object, name) ? f_.read_attribute_double(object, name) : fallback;
   }
   std::string text(const std::string& object, const std::string& name) const {
     return f_.read_attribute_string(object, name);
@@ -251,6 +333,19 @@ ElectricModel read_electric(const Reader& in, const Domain& d) {
   e.solved_temperature = in.doubles(g + "/solved_temperature");
   if (!e.solved_temperature.empty() && e.solved_temperature.size() != n)
     damaged(in.path(), g + "/solved_temperature must be empty or hold one value per element");
+  e.contact_resistance = in.number(g, "contact_resistance", 0.0) != 0;
+  e.contacts = static_cast<std::size_t>(in.number(g, "contacts", 0.0));
+  if (in.file().exists(g + "/network")) {
+    const std::string w = g + "/network/";
+    ElectricalNetwork net;
+    net.surface = in.doubles(w + "surface", n);
+    net.volume_fraction = in.doubles(w + "volume_fraction", n);
+    net.bond_surface = in.doubles(w + "bond_surface", m);
+    net.conductance = in.doubles(w + "conductance", m);
+    net.first_share = in.doubles(w + "first_share", m);
+    net.resistivity = in.doubles(w + "resistivity", n);
+    e.network = std::move(net);
+  }
   const std::string s = g + "/solution";
   if (!in.file().exists(s)) return e;
   ElectricSolution r;
@@ -298,12 +393,66 @@ ThermalModel read_thermal(const Reader& in, const Domain& d) {
   return m;
 }
 
+MechanicsModel read_mechanics(const Reader& in, const Domain& d) {
+  const std::string g = "/checkpoint/mechanics";
+  const std::size_t n = d.count(), m = d.bond_count();
+  MechanicsSettings st;
+  st.beams.young = in.number(g, "young");
+  st.beams.radius_ratio = in.number(g, "radius_ratio");
+  st.beams.poisson = in.number(g, "poisson");
+  st.beams.strength = in.number(g, "strength");
+  st.damping = in.number(g, "damping");
+  st.length_tolerance = in.number(g, "length_tolerance");
+  st.contacts = in.number(g, "contacts") != 0;
+  MechanicsModel model(d, st);
+  model.solved_broken = static_cast<std::size_t>(in.number(g, "solved_broken"));
+  model.conduction_pending.steps = static_cast<std::size_t>(in.number(g, "conduction_pending_steps"));
+  model.conduction_pending.time = in.number(g, "conduction_pending_time");
+  // The loads' effects (driven flags, velocities, applied forces) are in the loop's state.
+  for (std::size_t k = 0, count = in.count(g + "/loads"); k < count; ++k) {
+    const std::string c = g + "/loads/" + std::to_string(k);
+    MechanicalLoad load;
+    load.elements = in.indices(c + "/elements", n);
+    load.name = in.text(c, "name");
+    const double kind = in.number(c, "kind");
+    if (kind != 0 && kind != 1 && kind != 2) damaged(in.path(), c + ": unknown load kind");
+    load.kind = static_cast<MechanicalLoad::Kind>(static_cast<int>(kind));
+    const std::vector<double> v = in.file().read_attribute_doubles(c, "value");
+    if (v.size() != 3) damaged(in.path(), c + ": value must hold 3 numbers");
+    load.value = Vec3(v[0], v[1], v[2]);
+    model.loads.push_back(std::move(load));
+  }
+  for (std::size_t k = 0, count = in.count(g + "/sensors"); k < count; ++k) {
+    const std::string c = g + "/sensors/" + std::to_string(k);
+    model.sensors.push_back({in.text(c, "name"), in.indices(c + "/elements", n)});
+  }
+  model.network_x = in.doubles(g + "/network_x", n);
+  model.network_y = in.doubles(g + "/network_y", n);
+  model.network_z = in.doubles(g + "/network_z", n);
+  model.solved_length = in.doubles(g + "/solved_length");
+  if (!model.solved_length.empty() && model.solved_length.size() != m)
+    damaged(in.path(), g + "/solved_length must be empty or hold one value per bond");
+  BondedMechanics::Snapshot state;
+  const std::string l = g + "/loop/";
+  const bool contacts = in.number(g + "/loop", "contacts") != 0;
+  for (const auto& [name, v] : element_arrays(state)) *v = in.doubles(l + name, n);
+  state.rest_length = in.doubles(l + "rest_length", m);
+  if (contacts) {
+    state.list_x = in.doubles(l + "list_x", n);
+    state.list_y = in.doubles(l + "list_y", n);
+    state.list_z = in.doubles(l + "list_z", n);
+  }
+  state.driven = in.flags(l + "driven", n);
+  state.intact = in.flags(l + "intact", m);
+  state.time = in.number(g + "/loop", "time");
+  state.contacts = contacts;
+  model.loop->restore(state);
+  return model;
+}
+
 }  // namespace
 
 void save_checkpoint(const Scene& s, const std::string& path) {
-  if (s.mechanics)
-    throw InputError("sim:checkpoint: " + path + ": a scene with mechanics cannot be checkpointed yet (the loop's "
-                     "velocities, orientations and broken bonds are not saved); use ohm.save for its state");
   Communicator::world().on_first_rank([&] {
     write_scene_file(s, path, [&](h5::File& f) {
       f.create_group("/checkpoint");
@@ -312,8 +461,10 @@ void save_checkpoint(const Scene& s, const std::string& path) {
       f.attribute("/checkpoint", "time", s.time);
       f.attribute("/checkpoint", "electric", s.electric ? 1.0 : 0.0);
       f.attribute("/checkpoint", "thermal", s.thermal ? 1.0 : 0.0);
+      f.attribute("/checkpoint", "mechanics", s.mechanics ? 1.0 : 0.0);
       if (s.electric) write_electric(f, *s.electric);
       if (s.thermal) write_thermal(f, *s.thermal);
+      if (s.mechanics) write_mechanics(f, *s.mechanics);
     });
   });
 }
@@ -332,12 +483,14 @@ Scene load_checkpoint(const std::string& path) {
     s.time = in.number("/checkpoint", "time");
     if (in.number("/checkpoint", "electric") != 0) s.electric = read_electric(in, *s.domain);
     if (in.number("/checkpoint", "thermal") != 0) s.thermal = read_thermal(in, *s.domain);
+    if (in.number("/checkpoint", "mechanics", 0.0) != 0) s.mechanics.emplace(read_mechanics(in, *s.domain));
   } catch (const InputError& e) {  // a setting no scene could have had
     damaged(path, e.what());
   }
   // The network of the last solve, rebuilt as solve_electric built it (at
   // the temperatures it was solved at): the Joule power uses it.
-  if (s.electric && s.electric->solution)
+  // (Files from before the network was kept.)
+  if (s.electric && s.electric->solution && !s.electric->network)
     s.electric->network = build_network(*s.domain, *s.electric->surfaces,
                                         s.thermal ? &s.electric->solved_temperature : nullptr);
   return s;

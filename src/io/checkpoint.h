@@ -22,6 +22,18 @@
 //   /checkpoint/thermal      attributes initial, eta, stepping, solver,
 //                            tolerance, surface_model, heat_in; surfaces;
 //                            fixed/<k>, fluxes/<k>; temperature [N]
+//   /checkpoint/mechanics    attributes young, radius_ratio, poisson,
+//                            strength, damping, length_tolerance, contacts,
+//                            solved_broken; loads/<k> (elements, name, kind,
+//                            value[3]), sensors/<k>; network_x/y/z and
+//                            solved_length (where the networks were built);
+//                            loop/ the loop's whole state
+//                            (BondedMechanics::Snapshot: positions,
+//                            velocities, orientations, loads, rest lengths,
+//                            driven and intact flags, the contact list's
+//                            positions, time)
+// With electric, /checkpoint/electric/network keeps the network as solved
+// (with mechanics it was built on the deformed body, not the stored one).
 // Every double is stored as float64, so each value comes back bit for bit;
 // the networks are rebuilt from them by the same code, hence the same bits.
 // The file is written through a temporary and renamed (a failed checkpoint

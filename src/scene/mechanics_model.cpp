@@ -11,6 +11,7 @@ MechanicsModel::MechanicsModel(const Domain& rest, const MechanicsSettings& s)
     : settings(s), loop(std::make_shared<BondedMechanics>(rest, s.beams)) {
   loop->set_damping(s.damping);
   if (s.contacts) loop->enable_contacts();
+  network_x = rest.x, network_y = rest.y, network_z = rest.z;
   if (!(s.length_tolerance > 0) || !std::isfinite(s.length_tolerance))
     throw InputError("mechanics: length_tolerance must be positive and finite, got " +
                      std::to_string(s.length_tolerance));
@@ -95,6 +96,7 @@ bool MechanicsModel::network_changed() const {
 }
 
 void MechanicsModel::note_network_built() {
+  network_x = loop->x, network_y = loop->y, network_z = loop->z;
   const std::size_t m = loop->bonds().bond_count();
   solved_length.resize(m);
 #pragma omp parallel for schedule(static)
@@ -120,10 +122,11 @@ void MechanicsModel::expand(const Domain& rest, const std::vector<double>& T, do
   loop->set_thermal_strain(strain);
 }
 
-Domain deformed_domain(const Domain& rest, const BondedMechanics& loop) {
+Domain deformed_domain(const Domain& rest, const MechanicsModel& m) {
   Domain d = rest;
-  d.x = loop.x, d.y = loop.y, d.z = loop.z;
-  for (std::size_t b = 0; b < d.bond_count(); ++b) d.bonds.length[b] = loop.bond_length(b);
+  d.x = m.network_x, d.y = m.network_y, d.z = m.network_z;
+  for (std::size_t b = 0; b < d.bond_count(); ++b)
+    d.bonds.length[b] = (d.position(d.bonds.second[b]) - d.position(d.bonds.first[b])).norm();
   return d;
 }
 

@@ -63,9 +63,19 @@ struct MechanicsModel {
   std::shared_ptr<BondedMechanics> loop;  // made with the scene, from its domain at rest
   std::vector<MechanicalLoad> loads;
   std::vector<Sensor> sensors;
-  // Bond lengths and broken-bond count of the last electrical network.
+  // The last electrical and thermal networks: the positions they were built
+  // at (the rest state until the first), their bond lengths and broken-bond
+  // count. Both networks are built at these positions, so a restarted run
+  // builds the same networks as the run it continues.
+  std::vector<double> network_x, network_y, network_z;
   std::vector<double> solved_length;
   std::size_t solved_broken = 0;
+  // With thermal: the mechanical steps (and their seconds) since the last
+  // conduction step (scene/time_loop.h).
+  struct Pending {
+    std::size_t steps = 0;
+    double time = 0.0;
+  } conduction_pending;
 
   MechanicsModel(const Domain& rest, const MechanicsSettings& s);
   // Adds the load and applies it to the loop; a load of the same name
@@ -77,6 +87,7 @@ struct MechanicsModel {
   // True if the bonds broke, or a bond's length moved by more than the
   // tolerance, since the last electrical network (or none was built).
   bool network_changed() const;
+  // Records the loop's present positions as those of the networks.
   void note_network_built();
   // The beams' rest lengths from the temperatures (see above); a no-op
   // when no material expands.
@@ -88,9 +99,10 @@ struct MechanicsModel {
   void remove(const MechanicalLoad& load);
 };
 
-// `rest` as the loop has deformed it: positions and bond lengths of now
-// (the bonds themselves, broken ones included, unchanged).
-Domain deformed_domain(const Domain& rest, const BondedMechanics& loop);
+// `rest` at the positions of the model's last network (see above), with
+// the bond lengths there (the bonds themselves, broken ones included,
+// unchanged).
+Domain deformed_domain(const Domain& rest, const MechanicsModel& m);
 
 // Zeroes the conductances of the bonds the loop has broken.
 void cut_broken_bonds(const BondedMechanics& loop, std::vector<double>& conductance);

@@ -20,10 +20,10 @@ const ElectricSolution& Scene::solve_electric() {
     return *e.solution;
   }
   // On the deformed body, without its broken bonds, through its contacts.
+  mechanics->note_network_built();
   Domain geometry = conducting_geometry();
   e.network = build_network(geometry, *e.surfaces, temperature);
   cut_broken_bonds(*mechanics->loop, e.network->conductance);
-  mechanics->note_network_built();
   std::vector<TouchingPair> touching;
   if (e.contact_resistance)
     for (const BondedMechanics::Contact& c : mechanics->loop->touching()) touching.push_back({c.first, c.second, c.overlap});
@@ -65,7 +65,7 @@ ThermalNetwork Scene::thermal_network() const {
 }
 
 Domain Scene::conducting_geometry() const {
-  return mechanics ? deformed_domain(*domain, *mechanics->loop) : *domain;
+  return mechanics ? deformed_domain(*domain, *mechanics) : *domain;
 }
 
 std::vector<double>& Scene::temperature() {

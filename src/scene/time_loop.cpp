@@ -155,9 +155,6 @@ RunReport run(Scene& s, const RunSettings& r) {
   if (!s.mechanics && (r.record_every > 0 || r.thermal_every > 0))
     throw InputError(std::string("sim:run: ") + (r.record_every > 0 ? "record_every" : "thermal_every") +
                      " = needs a scene with mechanics (it counts mechanical steps)");
-  if (s.mechanics && !r.checkpoint.empty())
-    throw InputError("sim:run: checkpoint = is not available with mechanics yet (the loop's velocities, "
-                     "orientations and broken bonds are not saved)");
   RunReport out;
   const auto start = Clock::now();
   std::optional<HeatConduction> heat;
@@ -220,7 +217,12 @@ RunReport run(Scene& s, const RunSettings& r) {
   }
   bool shown = false;
   auto last_shown = start;
-  std::size_t pending = 0;  // mechanical steps since the last conduction step
+  // Mechanical steps since the last conduction step, and their time: kept
+  // by the scene between runs, so that conduction steps fall every k
+  // mechanical steps counted from the scene's start and a run cut into
+  // pieces takes the same steps.
+  MechanicsModel::Pending local;
+  MechanicsModel::Pending& pending = s.mechanics ? s.mechanics->conduction_pending : local;
   const InterruptGuard guard;
   for (std::size_t k = 0; k < steps; ++k) {
     // 1. Mechanics; a network that changed is rebuilt for heat conduction too.
@@ -243,11 +245,12 @@ RunReport run(Scene& s, const RunSettings& r) {
     // 2-3. The electrical problem, only if its network changed, and its heat.
     if (s.electric && s.electric_stale()) solve_electric();
     // 4. Heat conduction, then thermal expansion.
-    ++pending;
-    if (heat && (pending == conduction_every || k + 1 == steps)) {
+    ++pending.steps;
+    pending.time += out.dt;
+    if (heat && pending.steps >= conduction_every) {
       const auto t0 = Clock::now();
       if (Q.empty()) update_sources();
-      const double step = static_cast<double>(pending) * out.dt;
+      const double step = pending.time;
       if (s.thermal->settings.stepping == Stepping::explicit_euler)
         heat->step_explicit(T, Q, step, s.thermal->settings.solver.ranks());
       else
@@ -256,7 +259,7 @@ RunReport run(Scene& s, const RunSettings& r) {
       ++out.thermal_steps;
       if (s.mechanics) s.mechanics->expand(*s.domain, T, s.thermal->settings.initial);
       out.thermal_seconds += seconds_since(t0);
-      pending = 0;
+      pending = {};
     }
     s.time += out.dt;
     if (s.mechanics && ((k + 1) % record_every == 0 || k + 1 == steps)) out.record.sample(s);
@@ -294,9 +297,6 @@ RunReport run(Scene& s, const RunSettings& r) {
       last_shown = now;
     }
   }
-  // The loads of the state the run ends in (the last conduction step has
-  // moved the beams' rest lengths since the last force evaluation).
-  if (s.mechanics && heat) s.mechanics->loop->compute_forces();
   if (series) {
     series->finish(out.record);
     out.outputs = series->steps();

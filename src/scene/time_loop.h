@@ -16,6 +16,9 @@
 // costs 1/k of a conduction step per mechanical step, while the beams' rest
 // lengths still change every few mechanical steps, not in jumps that would
 // ring the structure (the explicit limit is often 10^5 mechanical steps).
+// Conduction steps fall every k mechanical steps counted over the scene's
+// runs, so temperatures lag the mechanics by at most k - 1 steps and a run
+// cut into pieces (or continued from a checkpoint) takes the same steps.
 #include <string>
 
 #include "scene/run_record.h"

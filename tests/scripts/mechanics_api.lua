@@ -45,9 +45,7 @@ sim:sensor{ elements = d:face("zmin"), name = "base" }
 refused("a sensor named 'grip' exists already", sim.sensor, sim, { elements = d:face("zmin"), name = "grip" })
 refused("record_every = needs a scene with mechanics", ohm.scene{ domain = d, thermal = {} }.run,
   ohm.scene{ domain = d, thermal = {} }, { duration = 1e-3, record_every = 2 })
-refused("checkpoint = is not available with mechanics", sim.run, sim, { duration = 1e-6, checkpoint = "x.h5" })
 refused("exceeds the beam network's stable step", sim.run, sim, { duration = 1e-6, dt = 1e-6 })
-refused("cannot be checkpointed yet", sim.checkpoint, sim, "x.h5")
 
 local R0 = sim:solve().resistance
 local state = sim:mechanics_state()
@@ -94,5 +92,32 @@ local EA = beams.young * math.pi * (0.5 * s / 2) ^ 2
 local expected = -EA * 17.3e-6 * 50
 local got = hot:sensor_reading("top").reaction[3]
 assert(math.abs(got / expected - 1) < 1e-9, "thermal reaction " .. got .. " against " .. expected)
+-- A checkpoint of a bonded, heated, breaking scene continues bit for bit.
+local function pulled()
+  local p = ohm.scene{ domain = d, electric = { contact_resistance = "holm" }, thermal = {},
+    mechanics = { young = beams.young, radius_ratio = 0.5, strength = 2e-3 * beams.young, damping = 1e6 } }
+  p:potential{ elements = d:face("zmin"), value = 1, name = "bottom" }
+  p:potential{ elements = d:face("zmax"), value = 0, name = "top" }
+  p:fix{ elements = d:face("zmin"), name = "base" }
+  p:velocity{ elements = d:face("zmax"), value = {0, 0, 2}, name = "grip" }
+  p:sensor{ elements = d:face("zmax"), name = "grip" }
+  return p
+end
+local step = pulled():mechanics_state().stable_step
+local a = pulled()
+a:run{ duration = 1500 * step, dt = step, progress = false }
+local b = pulled()
+b:run{ duration = 700 * step, dt = step, progress = false }
+local checkpoint = (arg.dir or ".") .. "/mechanics_checkpoint.h5"
+b:checkpoint(checkpoint)
+local c = ohm.restart(checkpoint)
+c:run{ duration = 800 * step, dt = step, progress = false }
+assert(a:mechanics_state().broken_bonds > 0, "it broke")
+for _, key in ipairs({ "broken_bonds", "kinetic_energy", "strain_energy", "time" }) do
+  assert(c:mechanics_state()[key] == a:mechanics_state()[key], "restart: " .. key)
+end
+assert(c:sensor_reading("grip").reaction[3] == a:sensor_reading("grip").reaction[3], "restart: reaction")
+assert(c:thermal_state().max == a:thermal_state().max, "restart: temperatures")
+
 print(string.format("mechanics_api: R x %.6f at half the breaking strain, open after %d broken bonds, " ..
   "thermal reaction %.6g N; all checks passed", R / R0, pull.record.broken_bonds[last], got))

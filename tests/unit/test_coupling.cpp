@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "io/hdf5_file.h"
+#include "io/checkpoint.h"
 #include "io/state_file.h"
 #include "scene/time_loop.h"
 #include "test_domains.h"
@@ -69,6 +70,35 @@ RunSettings quiet(double duration) {
 // k_a L0 = E_mu pi r_mu^2: the axial force per unit strain of one beam (L0
 // of the domain: the loop's rest length includes the thermal strain).
 double axial_rigidity(const Scene& s) { return s.mechanics->loop->stiffness(0).axial * s.domain->bonds.length[0]; }
+// A 3 x 3 x 12 bar with everything on (beams that break, contacts, Holm
+// contacts, Joule heating), held at zmin and pulled at zmax at 0.2 m/s.
+Scene breaking_bar() {
+  MechanicsSettings m = beams(5e8, 3e7);
+  m.contacts = true;
+  Scene s = bonded(steel_bar(3, 3, 12), m, true, true);
+  s.electric->contact_resistance = true;
+  s.mechanics->add({"base", face(s, Face::zmin), MechanicalLoad::Kind::fixed, Vec3::Zero()});
+  s.mechanics->add({"grip", face(s, Face::zmax), MechanicalLoad::Kind::velocity, Vec3(0, 0, 0.2)});
+  s.mechanics->sensors.push_back({"grip", face(s, Face::zmax)});
+  return s;
+}
+
+// The loop's state, temperatures and potentials, end to end (bitwise comparisons).
+std::vector<double> state_of(Scene& s) {
+  std::vector<double> v = s.mechanics->loop->x;
+  for (const auto* w : {&s.mechanics->loop->z, &s.mechanics->loop->vz, &s.mechanics->loop->qx, &s.mechanics->loop->fz,
+                        &s.temperature(), &s.electric->solution->potential})
+    v.insert(v.end(), w->begin(), w->end());
+  v.push_back(static_cast<double>(s.mechanics->loop->broken_count()));
+  v.push_back(static_cast<double>(s.electric->contacts));
+  v.push_back(s.time);
+  v.push_back(s.thermal->heat_in);
+  return v;
+}
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
 }  // namespace
 
 TEST_CASE("a heated bar held at both ends bears N = E_mu A alpha dT per chain; a free one grows stress-free",
@@ -158,7 +188,7 @@ TEST_CASE("a bar pulled apart in a scene: broken bonds conduct nothing, the circ
   // and the resistance is finite until the first break, infinite after.
   CHECK(report.electric_solves >= 2);
   CHECK(report.electric_solves < report.mechanical_steps / 2);
-  CHECK(report.thermal_steps * 10 >= report.mechanical_steps);
+  CHECK(report.thermal_steps == report.mechanical_steps / 10);  // every 10 steps, none forced at the end
   const RunRecord& rec = report.record;
   REQUIRE(rec.rows() >= 3);
   CHECK(std::isfinite(rec.resistance.front()));
@@ -250,9 +280,6 @@ TEST_CASE("bad mechanical input is refused by name", "[coupling]") {
   RunSettings r = quiet(1e-6);
   r.dt = 2 * s.mechanics->loop->stable_time_step();
   CHECK_THROWS_WITH(run(s, r), Contains("exceeds the beam network's stable step"));
-  r.dt = 0;
-  r.checkpoint = "x.h5";
-  CHECK_THROWS_WITH(run(s, r), Contains("checkpoint = is not available with mechanics"));
   Domain no_density = *steel_bar(2, 2, 2);
   no_density.materials[0].density = Material::unset;
   CHECK_THROWS_WITH(MechanicsModel(no_density, beams()), Contains("has no density"));
@@ -375,26 +402,43 @@ TEST_CASE("touching pieces conduct through Holm's constriction resistance (rho_i
 TEST_CASE("a coupled run with fracture and contacts is the same bit for bit on 1 and 2 threads", "[coupling]") {
   auto pulled_apart_and_back = [](int threads) {
     omp_set_num_threads(threads);
-    MechanicsSettings m = beams(5e8, 3e7);
-    m.contacts = true;
-    Scene s = bonded(steel_bar(3, 3, 12), m, true, true);
-    s.electric->contact_resistance = true;
-    s.mechanics->add({"base", face(s, Face::zmin), MechanicalLoad::Kind::fixed, Vec3::Zero()});
-    s.mechanics->add({"grip", face(s, Face::zmax), MechanicalLoad::Kind::velocity, Vec3(0, 0, 0.2)});
+    Scene s = breaking_bar();
     run(s, quiet(1e-5));
     s.mechanics->add({"grip", face(s, Face::zmax), MechanicalLoad::Kind::velocity, Vec3(0, 0, -0.2)});
     run(s, quiet(1.5e-5));
-    std::vector<double> state = s.mechanics->loop->x;
-    for (const auto* v : {&s.mechanics->loop->z, &s.mechanics->loop->qx, &s.temperature(), &s.electric->solution->potential})
-      state.insert(state.end(), v->begin(), v->end());
-    state.push_back(static_cast<double>(s.mechanics->loop->broken_count()));
-    state.push_back(static_cast<double>(s.electric->contacts));
-    return state;
+    return state_of(s);
   };
   const std::vector<double> one = pulled_apart_and_back(1), two = pulled_apart_and_back(2);
   omp_set_num_threads(2);
   REQUIRE(one.size() == two.size());
-  CHECK(one[one.size() - 2] > 0);  // bonds broke
-  CHECK(one.back() > 0);           // and the crack closed on contacts
-  CHECK(std::memcmp(one.data(), two.data(), one.size() * sizeof(double)) == 0);
+  CHECK(one[one.size() - 4] > 0);  // bonds broke
+  CHECK(one[one.size() - 3] > 0);  // and the crack closed on conducting contacts
+  CHECK(same_bits(one, two));
+}
+
+TEST_CASE("a coupled run continues from a checkpoint with the same bits, and cut in pieces takes the same steps",
+          "[coupling]") {
+  const double dt = breaking_bar().mechanics->loop->stable_time_step();
+  auto steps = [&](int k) {
+    RunSettings r = quiet(k * dt);
+    r.dt = dt;
+    return r;
+  };
+  Scene whole = breaking_bar();
+  run(whole, steps(2003));  // through the break
+  REQUIRE(whole.mechanics->loop->broken_count() > 0);
+
+  Scene pieces = breaking_bar();
+  run(pieces, steps(1001));
+  const std::string path = (std::filesystem::temp_directory_path() / "ohmdem_test_mechanics_checkpoint.h5").string();
+  save_checkpoint(pieces, path);
+  Scene restarted = load_checkpoint(path);
+  run(pieces, steps(1002));
+  run(restarted, steps(1002));
+  CHECK(same_bits(state_of(pieces), state_of(whole)));
+  CHECK(same_bits(state_of(restarted), state_of(whole)));
+  CHECK(restarted.mechanics->loads.size() == 2);
+  CHECK(restarted.mechanics->sensors.front().name == "grip");
+  std::filesystem::remove(path);
+  std::filesystem::remove(xdmf_path_for(path));
 }
