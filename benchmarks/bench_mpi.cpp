@@ -13,7 +13,8 @@
 // Run:    mpirun -np 2 ./build/benchmarks/bench_mpi [max_elements]      (default 1.1e6)
 //         (as root add --allow-run-as-root)
 // Prints: per size and way: CG time, iterations, whole solve, time per
-//         explicit heat step, speed-up against 1 x 1; the communication per
+//         explicit heat step (gathered after each step, and exchanging only the
+//         halo), speed-up against 1 x 1; the communication per
 //         CG iteration per rank (halo values sent, reduction partials
 //         received) and per heat step; and what the measured costs predict
 //         for 64 ranks and 10^8 elements.
@@ -57,7 +58,7 @@ void on_rank0_alone(const std::function<void()>& work) {
 }
 
 struct Timing {
-  double solve = 0, cg = 0, step = 0;
+  double solve = 0, cg = 0, step = 0, halo_step = 0;  // heat steps: gathered after each, or halo only
   int iterations = 0;
 };
 
@@ -85,6 +86,11 @@ Timing measure(const ohm::Domain& d, const ohm::ElectricalNetwork& net, const oh
   const auto t0 = Clock::now();
   for (int k = 0; k < steps; ++k) heat.step_explicit(T, Q, dt, ranks);
   t.step = since(t0) / steps;
+  MPI_Barrier(ranks.handle());
+  const auto t1 = Clock::now();
+  for (int k = 0; k < steps; ++k) heat.step_explicit(T, Q, dt, ranks, false);
+  t.halo_step = since(t1) / steps;
+  heat.gather_temperatures(T, ranks);
   return t;
 }
 }  // namespace
@@ -107,7 +113,7 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories("benchmarks/results");
     csv.open("benchmarks/results/mpi_scaling.csv");
     csv << "elements,bonds,way,solver,ranks,threads,cg_seconds,iterations,solve_seconds,step_seconds,cg_speedup,step_speedup,"
-           "halo_values_per_rank,reduction_values_per_iteration\n";
+           "halo_values_per_rank,reduction_values_per_iteration,halo_step_seconds,halo_step_speedup\n";
     std::printf("Distributed scaling on this machine (2 cores): CG to 1e-10, explicit heat steps\n");
   }
   for (double spacing : {5e-3 / 93, 5e-3 / 200}) {
@@ -151,6 +157,7 @@ int main(int argc, char** argv) {
           t = measure(d, net, bc, heat, world, w.solver, repeats, steps);
         if (round == 0 || t.cg < w.t.cg) w.t.cg = t.cg, w.t.solve = t.solve, w.t.iterations = t.iterations;
         if (round == 0 || t.step < w.t.step) w.t.step = t.step;
+        if (round == 0 || t.halo_step < w.t.halo_step) w.t.halo_step = t.halo_step;
       }
     // Communication of the distributed CG: per iteration one halo exchange
     // (values sent by each rank) and two reproducible reductions gathering
@@ -164,21 +171,24 @@ int main(int argc, char** argv) {
     const long reduction_values = 3 * blocks;
     if (rank == 0) {
       std::printf("\ncubic lattice: %zu elements, %zu bonds (reduction block %zu)\n", n, m, part.block);
-      std::printf("%22s %7s %10s %6s %10s %12s %10s %10s\n", "way", "solver", "cg ms", "iter", "solve ms",
-                  "heat step ms", "cg x", "step x");
+      std::printf("%22s %7s %10s %6s %10s %12s %10s %10s %14s %8s\n", "way", "solver", "cg ms", "iter", "solve ms",
+                  "heat step ms", "cg x", "step x", "halo step ms", "x");
       const Timing& base = ways[0].t;
       for (const Way& w : ways) {
-        std::printf("%22s %7s %10.2f %6d %10.2f %12.3f %10.2f %10.2f\n", w.name, w.solver, 1e3 * w.t.cg,
-                    w.t.iterations, 1e3 * w.t.solve, 1e3 * w.t.step, base.cg / w.t.cg, base.step / w.t.step);
+        std::printf("%22s %7s %10.2f %6d %10.2f %12.3f %10.2f %10.2f %14.3f %8.2f\n", w.name, w.solver, 1e3 * w.t.cg,
+                    w.t.iterations, 1e3 * w.t.solve, 1e3 * w.t.step, base.cg / w.t.cg, base.step / w.t.step,
+                    1e3 * w.t.halo_step, base.step / w.t.halo_step);
         csv << n << "," << m << "," << w.name << "," << w.solver << "," << w.ranks << "," << w.threads << "," << w.t.cg << ","
             << w.t.iterations << "," << w.t.solve << "," << w.t.step << "," << base.cg / w.t.cg << ","
             << base.step / w.t.step << "," << (w.ranks > 1 ? halo_max : 0) << ","
-            << (w.ranks > 1 ? reduction_values : 0) << "\n";
+            << (w.ranks > 1 ? reduction_values : 0) << "," << w.t.halo_step << "," << base.step / w.t.halo_step << "\n";
       }
       std::printf("  per CG iteration per rank: halo %ld values (%.1f kB) sent, reductions %ld values (%.1f kB) "
-                  "received; per heat step: %zu values (%.1f MB) gathered (every rank receives the others' share)\n",
+                  "received; per heat step: %zu values (%.1f MB) gathered (every rank receives the others' share), "
+                  "or %ld values sent in a halo-only step\n",
                   halo_max, 8e-3 * static_cast<double>(halo_max), reduction_values,
-                  8e-3 * static_cast<double>(reduction_values), n / 2, 8e-6 * static_cast<double>(n / 2));
+                  8e-3 * static_cast<double>(reduction_values), n / 2, 8e-6 * static_cast<double>(n / 2),
+                  static_cast<long>(heat.halo_values_sent()));
 
       // What this predicts for P = 64 ranks and N = 10^8: compute per rank
       // scales with N/P (time per row per iteration measured here on one

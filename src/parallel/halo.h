@@ -31,6 +31,8 @@ class Halo {
   std::size_t first_owned() const { return first_; }
   // Local slot of global element j: owned or ghost; -1 if this rank holds neither.
   std::int64_t local(index_t j) const;
+  // Global index of ghost k (its slot is owned() + k).
+  index_t ghost(std::size_t k) const { return ghost_[k]; }
 
   void begin_exchange(std::vector<double>& x) const;  // x has owned() + ghosts() entries
   void finish_exchange(std::vector<double>& x) const;

@@ -223,6 +223,20 @@ RunReport run(Scene& s, const RunSettings& r) {
   // pieces takes the same steps.
   MechanicsModel::Pending local;
   MechanicsModel::Pending& pending = s.mechanics ? s.mechanics->conduction_pending : local;
+  // On several ranks an explicit step exchanges only the ghosts' new
+  // temperatures; the whole field is gathered when something needs it
+  // (outputs, checkpoints, the end of the run), or after every step when
+  // resistivities or the beams' rest lengths follow the temperatures.
+  const Communicator& ranks = s.thermal ? s.thermal->settings.solver.ranks() : Communicator::self();
+  bool dependent = false;
+  for (const Material& m : s.domain->materials) dependent = dependent || m.temperature_dependent();
+  const bool gather_each_step = (dependent && s.electric) || s.mechanics;
+  bool scattered = false;  // T right only on this rank's elements and their ghosts
+  auto whole_field = [&] {
+    if (!scattered) return;
+    heat->gather_temperatures(T, ranks);
+    scattered = false;
+  };
   const InterruptGuard guard;
   for (std::size_t k = 0; k < steps; ++k) {
     // 1. Mechanics; a network that changed is rebuilt for heat conduction too.
@@ -251,9 +265,10 @@ RunReport run(Scene& s, const RunSettings& r) {
       const auto t0 = Clock::now();
       if (Q.empty()) update_sources();
       const double step = pending.time;
-      if (s.thermal->settings.stepping == Stepping::explicit_euler)
-        heat->step_explicit(T, Q, step, s.thermal->settings.solver.ranks());
-      else
+      if (s.thermal->settings.stepping == Stepping::explicit_euler) {
+        heat->step_explicit(T, Q, step, ranks, gather_each_step);
+        scattered = ranks.distributed() && !gather_each_step;
+      } else
         heat->step_implicit(T, Q, step, s.thermal->settings.solver);
       s.thermal->heat_in += source_power * step;
       ++out.thermal_steps;
@@ -264,16 +279,18 @@ RunReport run(Scene& s, const RunSettings& r) {
     s.time += out.dt;
     if (s.mechanics && ((k + 1) % record_every == 0 || k + 1 == steps)) out.record.sample(s);
     const bool written = k + 1 == steps || (r.every > 0 && (k + 1) % r.every == 0);
-    if (series && written) series->write_step(s);
     const bool checkpointed = !r.checkpoint.empty() &&
                               (k + 1 == steps || (r.checkpoint_every > 0 && (k + 1) % r.checkpoint_every == 0));
+    const int signal = guard.received();
+    if (written || checkpointed || signal != 0 || k + 1 == steps) whole_field();
+    if (series && written) series->write_step(s);
     if (checkpointed) {
       save_checkpoint(s, r.checkpoint);
       ++out.checkpoints;
     }
     // 5. SIGINT / SIGTERM: this step is complete; write it, close the
     // output so that it loads, write the checkpoint, and stop.
-    if (const int signal = guard.received(); signal != 0 && k + 1 < steps) {
+    if (signal != 0 && k + 1 < steps) {
       std::string where;
       if (series) {
         if (!written) series->write_step(s);

@@ -77,7 +77,7 @@ double HeatConduction::explicit_step_limit() const {
 }
 
 void HeatConduction::step_explicit(std::vector<double>& T, const std::vector<double>& Q, double dt,
-                                   const Communicator& ranks) const {
+                                   const Communicator& ranks, bool gather) const {
   const BondGraph& g = d_.bonds;
   const std::size_t n = d_.count();
   std::vector<double>& next = next_;
@@ -97,9 +97,36 @@ void HeatConduction::step_explicit(std::vector<double>& T, const std::vector<dou
       flow += net_.conductance[g.bond[k]] * (T[g.neighbor[k]] - T[i]);
     next[i] = T[i] + dt * flow / net_.capacity[i];
   }
-  if (ranks.distributed()) ranks.allgather(next.data() + first, ranks.partition(n), next.data());
-  T.swap(next);
+  if (!ranks.distributed()) {
+    T.swap(next);
+    return;
+  }
+  if (gather) {
+    ranks.allgather(next.data() + first, ranks.partition(n), next.data());
+    T.swap(next);
+    return;
+  }
+  // Halo only: this rank's new values into T, the ghosts' from their owners.
+  if (!halo_) halo_ = std::make_unique<Halo>(g, ranks.partition(n), ranks);
+  const std::size_t owned = last - first;
+  local_.resize(owned + halo_->ghosts());
+  std::copy(next.begin() + static_cast<std::ptrdiff_t>(first), next.begin() + static_cast<std::ptrdiff_t>(last),
+            local_.begin());
+  halo_->begin_exchange(local_);
+  std::copy(local_.begin(), local_.begin() + static_cast<std::ptrdiff_t>(owned),
+            T.begin() + static_cast<std::ptrdiff_t>(first));
+  halo_->finish_exchange(local_);
+  for (std::size_t k = 0; k < halo_->ghosts(); ++k) T[halo_->ghost(k)] = local_[owned + k];
 }
+
+void HeatConduction::gather_temperatures(std::vector<double>& T, const Communicator& ranks) const {
+  if (!ranks.distributed()) return;
+  const std::size_t n = d_.count();
+  const std::size_t first = partition_start(n, ranks.size(), ranks.rank());
+  ranks.allgather(T.data() + first, ranks.partition(n), T.data());  // in place
+}
+
+std::size_t HeatConduction::halo_values_sent() const { return halo_ ? halo_->values_sent() : 0; }
 
 namespace {
 // A x = rhs_free + (fixed neighbours' share) on the free elements, A being

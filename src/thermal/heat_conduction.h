@@ -22,6 +22,7 @@
 #include "core/domain.h"
 #include "electric/network_laplacian.h"
 #include "electric/solvers.h"
+#include "parallel/halo.h"
 #include "thermal/thermal_network.h"
 
 namespace ohm {
@@ -65,10 +66,18 @@ class HeatConduction {
   std::vector<double> sources(const std::vector<double>& power) const;
 
   double explicit_step_limit() const;  // s; infinite if nothing conducts
-  // On several ranks each updates the elements it owns and the new
-  // temperatures are gathered to all (the same bits as one rank).
+  // On several ranks each updates the elements it owns (the same bits as
+  // one rank). With gather (the default) the new temperatures are then
+  // gathered to all, O(N) per step; without, only the ghosts its bonds
+  // reach are exchanged (halo_exchange, O(slab surface)), so that T is
+  // right on this rank's elements and their neighbours, enough for the
+  // next explicit step, and the caller gathers (gather_temperatures) when
+  // it needs the whole field: outputs, checkpoints, resistivities.
   void step_explicit(std::vector<double>& T, const std::vector<double>& Q, double dt,
-                     const Communicator& ranks = Communicator::self()) const;
+                     const Communicator& ranks = Communicator::self(), bool gather = true) const;
+  void gather_temperatures(std::vector<double>& T, const Communicator& ranks) const;
+  // Values a rank sends per halo exchange (0 until the first, or on one rank).
+  std::size_t halo_values_sent() const;
   SolveReport step_implicit(std::vector<double>& T, const std::vector<double>& Q, double dt,
                             const SolverSettings& solver) const;
   // Throws InputError if a component with a heat source has no fixed temperature.
@@ -88,6 +97,9 @@ class HeatConduction {
   // so it is laid out once, not at every step).
   mutable std::vector<double> next_;
   mutable std::unique_ptr<NetworkLaplacian> implicit_;
+  // The ghosts of this rank's elements, made on the first halo-only step.
+  mutable std::unique_ptr<Halo> halo_;
+  mutable std::vector<double> local_;  // owned then ghost values, for the exchange
   mutable double implicit_dt_ = 0.0;
 };
 

@@ -7,6 +7,7 @@
 //     rank, rows summed in the same order), and within 1e-10 relative, the
 //     requirement;
 //   - implicit heat steps and the steady state: the same bits;
+//   - explicit heat steps exchanging only the halo, then gathered: the same bits;
 //   - inconsistent inputs (one rank's conductances differ) are refused on
 //     every rank with a message, not left to hang.
 // Exit 0 when every rank passed; rank 0 prints the summary.
@@ -148,6 +149,16 @@ void check_domain(const Domain& d, const std::string& name) {
     heat.step_implicit(T_together, heat.sources(Q), dt, all_solver);
   }
   compare(T_together, T_alone, name + ": three implicit heat steps");
+  // Explicit steps that exchange only the ghosts' temperatures, the whole
+  // field gathered once at the end.
+  std::vector<double> E_alone(d.count(), 293.15), E_together(d.count(), 293.15);
+  const double h = heat.explicit_step_limit();
+  for (int step = 0; step < 20; ++step) {
+    heat.step_explicit(E_alone, heat.sources(Q), h);
+    heat.step_explicit(E_together, heat.sources(Q), h, all, false);
+  }
+  heat.gather_temperatures(E_together, all);
+  compare(E_together, E_alone, name + ": twenty explicit steps exchanging only the halo");
   heat.steady(T_alone, heat.sources(Q), self_solver);
   heat.steady(T_together, heat.sources(Q), all_solver);
   compare(T_together, T_alone, name + ": steady temperatures");
