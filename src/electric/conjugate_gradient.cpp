@@ -106,6 +106,10 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
     // diagonal M, r.z (z = M r, not stored).
     double *xs = x.data(), *rs = r.data(), *sa = sums.a.data(), *sb = sums.b.data();
     const double *ps = p.data(), *qs = q.data(), *ds = diagonal ? diagonal->data() : nullptr;
+    // Which path, from the preconditioner, not from ds: a rank that owns no
+    // rows has an empty diagonal (data() may be null) and must still take
+    // the same collective reductions as the others.
+    const bool jacobi = diagonal != nullptr;
 #pragma omp parallel for schedule(static)
     for (std::size_t c = 0; c < sums.blocks(); ++c) {
       double rr = 0.0, rzs = 0.0;
@@ -114,13 +118,13 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
         const double ri = rs[i] - alpha * qs[i];
         rs[i] = ri;
         rr += ri * ri;
-        if (ds) rzs += ri * ri * ds[i];
+        if (jacobi) rzs += ri * ri * ds[i];
       }
       sa[c] = rr;
       sb[c] = rzs;
     }
     double rr = 0.0, rz_next = 0.0;
-    if (ds) reduce.totals(rr, rz_next);
+    if (jacobi) reduce.totals(rr, rz_next);
     else rr = reduce.total(sums.a);
     r_norm = std::sqrt(rr);
     report.iterations = k;
@@ -129,7 +133,7 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
       return finish(r_norm);
     }
     double* pw = p.data();
-    if (ds) {
+    if (jacobi) {
       const double beta = rz_next / rz;
       rz = rz_next;
 #pragma omp parallel for schedule(static)

@@ -30,4 +30,20 @@ cold:run{ duration = 5e-2, dt = 1e-2, progress = false }
 ohm.save(cold, out .. "_implicit.h5")
 cold:steady()
 ohm.save(cold, out .. "_steady.h5")
+-- A bonded bar pulled apart with the current on (contacts, Holm, Joule
+-- heating, expansion): the loop runs on every rank, the solves across them.
+-- 320 elements, two reduction blocks: on 3 ranks one rank owns no rows.
+local bar = ohm.lattice{ shape = ohm.box{ min = {0, 0, 0}, max = {4e-4, 4e-4, 2e-3} }, spacing = 1e-4,
+  arrangement = "cubic", material = ohm.material{ name = "steel", density = 7900, resistivity = 0.73e-6,
+  specific_heat = 500, conductivity = 15, expansion = 17.3e-6 } }
+local pulled = ohm.scene{ domain = bar, electric = { contact_resistance = "holm" }, thermal = {},
+  mechanics = { young = 1.07e12, radius_ratio = 0.5, strength = 2e9, damping = 1e6 } }
+pulled:potential{ elements = bar:face("zmin"), value = 1.0, name = "top" }
+pulled:potential{ elements = bar:face("zmax"), value = 0.0, name = "bottom" }
+pulled:fix{ elements = bar:face("zmin"), name = "base" }
+pulled:velocity{ elements = bar:face("zmax"), value = {0, 0, 2}, name = "grip" }
+pulled:sensor{ elements = bar:face("zmax"), name = "grip" }
+local pull = pulled:run{ duration = 6e-6, output = out .. "_pulled.h5", every = 100, progress = false }
+print(string.format("pulled: %d mechanical steps, %d bonds broken", pull.mechanical_steps,
+  pulled:mechanics_state().broken_bonds))
 print("mpi_scene: done")
