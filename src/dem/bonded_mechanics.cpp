@@ -164,15 +164,20 @@ void BondedMechanics::index_contacts() {
 
 std::vector<BondedMechanics::Contact> BondedMechanics::touching() const {
   std::vector<Contact> out;
-  if (!contacts_) return out;
   for (std::size_t i = 0; i < count(); ++i)
-    for (auto k = list_.offset[i]; k < list_.offset[i + 1]; ++k) {
-      const index_t j = list_.neighbor[k], b = pair_bond_[k];
-      if (j <= static_cast<index_t>(i) || (b >= 0 && intact_[b])) continue;
-      const double overlap = contact_d0_[k] - (position(j) - position(i)).norm();
-      if (overlap > 0.0) out.push_back({static_cast<index_t>(i), j, overlap});
-    }
+    for_each_contact(i, [&](std::int64_t, index_t j, const Vec3&, double, double overlap) {
+      if (j > static_cast<index_t>(i)) out.push_back({static_cast<index_t>(i), j, overlap});
+    });
   return out;
+}
+
+std::size_t BondedMechanics::touching_count() const {
+  std::size_t pairs = 0;
+  for (std::size_t i = 0; i < count(); ++i)
+    for_each_contact(i, [&](std::int64_t, index_t j, const Vec3&, double, double) {
+      pairs += j > static_cast<index_t>(i);
+    });
+  return pairs;
 }
 
 void BondedMechanics::rotate(std::size_t i, const Vec3& theta) {
@@ -258,22 +263,29 @@ BondedMechanics::Snapshot BondedMechanics::snapshot() const {
   return s;
 }
 
-void BondedMechanics::restore(const Snapshot& s) {
+std::array<std::pair<const char*, std::vector<double>*>, 22> BondedMechanics::Snapshot::element_arrays() {
+  return {{{"x", &x}, {"y", &y}, {"z", &z}, {"vx", &vx}, {"vy", &vy}, {"vz", &vz}, {"qw", &qw}, {"qx", &qx},
+           {"qy", &qy}, {"qz", &qz}, {"wx", &wx}, {"wy", &wy}, {"wz", &wz}, {"applied_fx", &applied_fx},
+           {"applied_fy", &applied_fy}, {"applied_fz", &applied_fz}, {"fx", &fx}, {"fy", &fy}, {"fz", &fz},
+           {"mx", &mx}, {"my", &my}, {"mz", &mz}}};
+}
+
+void BondedMechanics::restore(Snapshot s) {
   const std::size_t n = count(), m = stiffness_.size();
   bool sizes = s.driven.size() == n && s.intact.size() == m && s.rest_length.size() == m;
-  for (const auto* v : {&s.x, &s.y, &s.z, &s.vx, &s.vy, &s.vz, &s.qw, &s.qx, &s.qy, &s.qz, &s.wx, &s.wy, &s.wz,
-                        &s.applied_fx, &s.applied_fy, &s.applied_fz, &s.fx, &s.fy, &s.fz, &s.mx, &s.my, &s.mz})
-    sizes = sizes && v->size() == n;
+  for (const auto& [name, v] : s.element_arrays()) sizes = sizes && v->size() == n;
   if (s.contacts) sizes = sizes && s.list_x.size() == n && s.list_y.size() == n && s.list_z.size() == n;
   if (!sizes)
     throw InputError("mechanics: a saved state of " + std::to_string(s.driven.size()) + " elements and " +
                      std::to_string(s.intact.size()) + " bonds does not fit this loop (" + std::to_string(n) + ", " +
                      std::to_string(m) + ")");
-  x = s.x, y = s.y, z = s.z, vx = s.vx, vy = s.vy, vz = s.vz;
-  qw = s.qw, qx = s.qx, qy = s.qy, qz = s.qz, wx = s.wx, wy = s.wy, wz = s.wz;
-  applied_fx = s.applied_fx, applied_fy = s.applied_fy, applied_fz = s.applied_fz;
-  driven_ = s.driven;
-  intact_ = s.intact;
+  x = std::move(s.x), y = std::move(s.y), z = std::move(s.z), vx = std::move(s.vx), vy = std::move(s.vy),
+  vz = std::move(s.vz);
+  qw = std::move(s.qw), qx = std::move(s.qx), qy = std::move(s.qy), qz = std::move(s.qz), wx = std::move(s.wx),
+  wy = std::move(s.wy), wz = std::move(s.wz);
+  applied_fx = std::move(s.applied_fx), applied_fy = std::move(s.applied_fy), applied_fz = std::move(s.applied_fz);
+  driven_ = std::move(s.driven);
+  intact_ = std::move(s.intact);
   broken_ = static_cast<std::size_t>(std::count(intact_.begin(), intact_.end(), std::uint8_t{0}));
   for (std::size_t b = 0; b < m; ++b) stiffness_[b].rest_length = s.rest_length[b];
   time_ = s.time;
@@ -286,19 +298,15 @@ void BondedMechanics::restore(const Snapshot& s) {
   // breaks here: the saved run tests them when it moves next), then the
   // element loads as saved (their drag used the half-step velocities).
   compute_loads(false);
-  fx = s.fx, fy = s.fy, fz = s.fz, mx = s.mx, my = s.my, mz = s.mz;
+  fx = std::move(s.fx), fy = std::move(s.fy), fz = std::move(s.fz), mx = std::move(s.mx), my = std::move(s.my),
+  mz = std::move(s.mz);
 }
 
 Vec3 BondedMechanics::contact_force_on(std::size_t i) const {
   Vec3 f = Vec3::Zero();
-  if (!contacts_) return f;
-  for (auto k = list_.offset[i]; k < list_.offset[i + 1]; ++k) {
-    const index_t j = list_.neighbor[k], b = pair_bond_[k];
-    if (b >= 0 && intact_[b]) continue;
-    const Vec3 d = position(j) - position(i);
-    const double distance = d.norm(), overlap = contact_d0_[k] - distance;
-    if (overlap > 0.0) f -= contact_k_[k] * overlap / distance * d;
-  }
+  for_each_contact(i, [&](std::int64_t k, index_t, const Vec3& d, double distance, double overlap) {
+    f -= contact_k_[k] * overlap / distance * d;
+  });
   return f;
 }
 
@@ -357,13 +365,9 @@ MechanicalEnergy BondedMechanics::energy() {
       const index_t b = bonds_.bond[k];
       if (bonds_.first[b] == static_cast<index_t>(i) && intact_[b]) s += beam_energy(stiffness_[b], ends_of(b));
     }
-    if (contacts_)  // 1/2 k_c overlap^2, once per pair
-      for (auto k = list_.offset[i]; k < list_.offset[i + 1]; ++k) {
-        const index_t j = list_.neighbor[k], b = pair_bond_[k];
-        if (j <= static_cast<index_t>(i) || (b >= 0 && intact_[b])) continue;
-        const double overlap = contact_d0_[k] - (position(j) - position(i)).norm();
-        if (overlap > 0.0) s += 0.5 * contact_k_[k] * overlap * overlap;
-      }
+    for_each_contact(i, [&](std::int64_t k, index_t j, const Vec3&, double, double overlap) {
+      if (j > static_cast<index_t>(i)) s += 0.5 * contact_k_[k] * overlap * overlap;  // once per pair
+    });
     return s;
   });
   return e;

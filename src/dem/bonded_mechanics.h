@@ -12,6 +12,8 @@
 // same bit for bit for any number of OpenMP threads. Bonds break by the
 // stress criterion of beam_bond.h when the model has a strength.
 #include <Eigen/Core>
+#include <array>
+#include <utility>
 #include <cstdint>
 #include <vector>
 
@@ -128,8 +130,9 @@ class BondedMechanics {
     index_t first, second;
     double overlap;  // d0 - |x_j - x_i| > 0, m
   };
-  // The pairs in contact now (first < second), in a fixed order.
+  // The pairs in contact now (first < second), in a fixed order, and their number.
   std::vector<Contact> touching() const;
+  std::size_t touching_count() const;
 
   // Everything the loop's future depends on beyond the domain and beams the
   // constructor takes (checkpoints, io/checkpoint.h): restore() of a
@@ -142,10 +145,12 @@ class BondedMechanics {
     std::vector<double> list_x, list_y, list_z;  // where the contact list was built (contacts on)
     double time = 0.0;
     bool contacts = false;
+    // The 22 per-element arrays by name (x ... mz): sizes checked, files named.
+    std::array<std::pair<const char*, std::vector<double>*>, 22> element_arrays();
   };
   Snapshot snapshot() const;
   // Throws InputError if the sizes are not this loop's.
-  void restore(const Snapshot& s);
+  void restore(Snapshot s);
 
   // The sum of the loads element i's bonds and contacts put on it in the
   // last compute_forces() (no applied force, no drag), N.
@@ -156,6 +161,19 @@ class BondedMechanics {
  private:
   BeamEnds ends_of(std::size_t bond) const;  // from rotation_
   Vec3 contact_force_on(std::size_t i) const;
+  // f(k, j, x_j - x_i, |x_j - x_i|, overlap) for each list entry k of
+  // element i whose pair touches (no intact bond, overlap > 0), in list order.
+  template <class F>
+  void for_each_contact(std::size_t i, F&& f) const {
+    if (!contacts_) return;
+    for (auto k = list_.offset[i]; k < list_.offset[i + 1]; ++k) {
+      const index_t j = list_.neighbor[k], b = pair_bond_[k];
+      if (b >= 0 && intact_[b]) continue;
+      const Vec3 d = position(j) - position(i);
+      const double distance = d.norm(), overlap = contact_d0_[k] - distance;
+      if (overlap > 0.0) f(k, j, d, distance, overlap);
+    }
+  }
   void update_stable_step();
   void compute_loads(bool fracture);  // compute_forces(), fracture tested or not
   void build_contacts();  // the neighbour list, then index_contacts()

@@ -1,6 +1,5 @@
 #include "io/checkpoint.h"
 
-#include <array>
 #include <cmath>
 #include <memory>
 
@@ -141,15 +140,6 @@ void write_thermal(h5::File& f, const ThermalModel& m) {
   f.write(g + "/temperature", m.temperature, {m.temperature.size()});
 }
 
-// The loop's per-element arrays by their names in /checkpoint/mechanics/loop.
-std::array<std::pair<const char*, std::vector<double>*>, 22> element_arrays(BondedMechanics::Snapshot& s) {
-  return {{{"x", &s.x}, {"y", &s.y}, {"z", &s.z}, {"vx", &s.vx}, {"vy", &s.vy}, {"vz", &s.vz},
-           {"qw", &s.qw}, {"qx", &s.qx}, {"qy", &s.qy}, {"qz", &s.qz}, {"wx", &s.wx}, {"wy", &s.wy},
-           {"wz", &s.wz}, {"applied_fx", &s.applied_fx}, {"applied_fy", &s.applied_fy},
-           {"applied_fz", &s.applied_fz}, {"fx", &s.fx}, {"fy", &s.fy}, {"fz", &s.fz},
-           {"mx", &s.mx}, {"my", &s.my}, {"mz", &s.mz}}};
-}
-
 void write_mechanics(h5::File& f, const MechanicsModel& m) {
   const std::string g = "/checkpoint/mechanics";
   f.create_group(g);
@@ -179,10 +169,13 @@ void write_mechanics(h5::File& f, const MechanicsModel& m) {
     f.attribute(c, "name", m.sensors[k].name);
   }
   auto vector = [&](const std::string& name, const std::vector<double>& v) { f.write(g + "/" + name, v, {v.size()}); };
-  vector("network_x", m.network_x), vector("network_y", m.network_y), vector("network_z", m.network_z);
-  vector("solved_length", m.solved_length);
+  // Where the networks were built: empty before the first.
+  const Domain* built = m.network_geometry.get();
+  const std::vector<double> none;
+  vector("network_x", built ? built->x : none), vector("network_y", built ? built->y : none);
+  vector("network_z", built ? built->z : none), vector("solved_length", built ? built->bonds.length : none);
   BondedMechanics::Snapshot state = m.loop->snapshot();
-  for (const auto& [name, v] : element_arrays(state)) vector("loop/" + std::string(name), *v);
+  for (const auto& [name, v] : state.element_arrays()) vector("loop/" + std::string(name), *v);
   vector("loop/rest_length", state.rest_length);
   vector("loop/list_x", state.list_x), vector("loop/list_y", state.list_y), vector("loop/list_z", state.list_z);
   const std::string l = "loop/";
@@ -426,16 +419,20 @@ MechanicsModel read_mechanics(const Reader& in, const Domain& d) {
     const std::string c = g + "/sensors/" + std::to_string(k);
     model.sensors.push_back({in.text(c, "name"), in.indices(c + "/elements", n)});
   }
-  model.network_x = in.doubles(g + "/network_x", n);
-  model.network_y = in.doubles(g + "/network_y", n);
-  model.network_z = in.doubles(g + "/network_z", n);
-  model.solved_length = in.doubles(g + "/solved_length");
-  if (!model.solved_length.empty() && model.solved_length.size() != m)
-    damaged(in.path(), g + "/solved_length must be empty or hold one value per bond");
+  std::vector<double> length = in.doubles(g + "/solved_length");
+  if (!length.empty()) {
+    if (length.size() != m) damaged(in.path(), g + "/solved_length must be empty or hold one value per bond");
+    auto built = std::make_shared<Domain>(d);
+    built->x = in.doubles(g + "/network_x", n);
+    built->y = in.doubles(g + "/network_y", n);
+    built->z = in.doubles(g + "/network_z", n);
+    built->bonds.length = std::move(length);
+    model.network_geometry = std::move(built);
+  }
   BondedMechanics::Snapshot state;
   const std::string l = g + "/loop/";
   const bool contacts = in.number(g + "/loop", "contacts") != 0;
-  for (const auto& [name, v] : element_arrays(state)) *v = in.doubles(l + name, n);
+  for (const auto& [name, v] : state.element_arrays()) *v = in.doubles(l + name, n);
   state.rest_length = in.doubles(l + "rest_length", m);
   if (contacts) {
     state.list_x = in.doubles(l + "list_x", n);
@@ -446,7 +443,7 @@ MechanicsModel read_mechanics(const Reader& in, const Domain& d) {
   state.intact = in.flags(l + "intact", m);
   state.time = in.number(g + "/loop", "time");
   state.contacts = contacts;
-  model.loop->restore(state);
+  model.loop->restore(std::move(state));
   return model;
 }
 

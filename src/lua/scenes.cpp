@@ -258,17 +258,22 @@ int scene_heat_flux(lua_State* L) {
   return 0;
 }
 
+// The table's elements = set, which must not be empty.
+std::vector<index_t> nonempty_elements(lua_State* L, TableReader& t, const char* what) {
+  t.push("elements");
+  const ElementSet set = *check_set(L, -1, t.context("elements"));
+  lua_pop(L, 1);
+  if (set.elements.empty()) throw InputError(std::string(what) + ": the element set (" + set.origin + ") is empty");
+  return set.elements;
+}
+
 // {elements = set, name =} and, with `vector_key`, that key as {x, y, z}.
 MechanicalLoad read_load(lua_State* L, const char* what, MechanicalLoad::Kind kind, const char* vector_key,
                          std::size_t existing) {
   TableReader t(L, 2, what);
   MechanicalLoad load;
   load.kind = kind;
-  t.push("elements");
-  const ElementSet set = *check_set(L, -1, t.context("elements"));
-  lua_pop(L, 1);
-  load.elements = set.elements;
-  if (load.elements.empty()) throw InputError(std::string(what) + ": the element set (" + set.origin + ") is empty");
+  load.elements = nonempty_elements(L, t, what);
   if (vector_key) load.value = t.required_vec3(vector_key);
   load.name = t.string("name", std::string(what + 4) + std::to_string(existing + 1));
   t.finish();
@@ -308,11 +313,7 @@ int scene_sensor(lua_State* L) {
   MechanicsModel& m = mechanics_of(*check_scene(L, 1, "sim:sensor"), "sim:sensor");
   TableReader t(L, 2, "sim:sensor");
   Sensor sensor;
-  t.push("elements");
-  const ElementSet set = *check_set(L, -1, t.context("elements"));
-  lua_pop(L, 1);
-  if (set.elements.empty()) throw InputError("sim:sensor: the element set (" + set.origin + ") is empty");
-  sensor.elements = set.elements;
+  sensor.elements = nonempty_elements(L, t, "sim:sensor");
   sensor.name = t.string("name", "sensor" + std::to_string(m.sensors.size() + 1));
   t.finish();
   for (const Sensor& other : m.sensors)
@@ -356,7 +357,7 @@ int scene_mechanics_state(lua_State* L) {
   set_number(L, "poisson", m.settings.beams.poisson);
   set_number(L, "strength", m.settings.beams.strength);
   set_boolean(L, "contacts", m.loop->contacts());
-  set_integer(L, "touching", static_cast<long long>(m.loop->touching().size()));
+  set_integer(L, "touching", static_cast<long long>(m.loop->touching_count()));
   set_integer(L, "broken_bonds", static_cast<long long>(m.loop->broken_count()));
   set_integer(L, "intact_bonds", static_cast<long long>(m.loop->bonds().bond_count() - m.loop->broken_count()));
   set_number(L, "stable_step", m.loop->stable_time_step());

@@ -11,7 +11,6 @@ MechanicsModel::MechanicsModel(const Domain& rest, const MechanicsSettings& s)
     : settings(s), loop(std::make_shared<BondedMechanics>(rest, s.beams)) {
   loop->set_damping(s.damping);
   if (s.contacts) loop->enable_contacts();
-  network_x = rest.x, network_y = rest.y, network_z = rest.z;
   if (!(s.length_tolerance > 0) || !std::isfinite(s.length_tolerance))
     throw InputError("mechanics: length_tolerance must be positive and finite, got " +
                      std::to_string(s.length_tolerance));
@@ -85,7 +84,8 @@ SensorReading MechanicsModel::read(const Sensor& s) const {
 }
 
 bool MechanicsModel::network_changed() const {
-  if (solved_length.size() != loop->bonds().bond_count() || loop->broken_count() != solved_broken) return true;
+  if (!network_geometry || loop->broken_count() != solved_broken) return true;
+  const std::vector<double>& solved_length = network_geometry->bonds.length;
   const std::size_t m = solved_length.size();
   const double tolerance = settings.length_tolerance;
   bool moved = false;
@@ -95,12 +95,13 @@ bool MechanicsModel::network_changed() const {
   return moved;
 }
 
-void MechanicsModel::note_network_built() {
-  network_x = loop->x, network_y = loop->y, network_z = loop->z;
-  const std::size_t m = loop->bonds().bond_count();
-  solved_length.resize(m);
+void MechanicsModel::note_network_built(const Domain& rest) {
+  auto d = std::make_shared<Domain>(rest);
+  d->x = loop->x, d->y = loop->y, d->z = loop->z;
+  std::vector<double>& length = d->bonds.length;
 #pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < m; ++b) solved_length[b] = loop->bond_length(b);
+  for (std::size_t b = 0; b < length.size(); ++b) length[b] = loop->bond_length(b);
+  network_geometry = std::move(d);
   solved_broken = loop->broken_count();
 }
 
@@ -109,7 +110,8 @@ void MechanicsModel::expand(const Domain& rest, const std::vector<double>& T, do
   for (const Material& m : rest.materials) expands = expands || (!std::isnan(m.expansion) && m.expansion != 0.0);
   if (!expands) return;
   const BondGraph& g = rest.bonds;
-  std::vector<double> strain(g.bond_count());
+  std::vector<double>& strain = thermal_strain_;
+  strain.resize(g.bond_count());
   auto free_strain = [&](index_t i) {  // alpha_i r_i (theta_i - theta_0)
     const double alpha = rest.materials[rest.material[i]].expansion;
     return std::isnan(alpha) ? 0.0 : alpha * rest.radius[i] * (T[i] - initial);
@@ -120,14 +122,6 @@ void MechanicsModel::expand(const Domain& rest, const std::vector<double>& T, do
     strain[b] = (free_strain(i) + free_strain(j)) / (rest.radius[i] + rest.radius[j]);
   }
   loop->set_thermal_strain(strain);
-}
-
-Domain deformed_domain(const Domain& rest, const MechanicsModel& m) {
-  Domain d = rest;
-  d.x = m.network_x, d.y = m.network_y, d.z = m.network_z;
-  for (std::size_t b = 0; b < d.bond_count(); ++b)
-    d.bonds.length[b] = (d.position(d.bonds.second[b]) - d.position(d.bonds.first[b])).norm();
-  return d;
 }
 
 void cut_broken_bonds(const BondedMechanics& loop, std::vector<double>& conductance) {

@@ -63,12 +63,12 @@ struct MechanicsModel {
   std::shared_ptr<BondedMechanics> loop;  // made with the scene, from its domain at rest
   std::vector<MechanicalLoad> loads;
   std::vector<Sensor> sensors;
-  // The last electrical and thermal networks: the positions they were built
-  // at (the rest state until the first), their bond lengths and broken-bond
-  // count. Both networks are built at these positions, so a restarted run
+  // What the last electrical and thermal networks were built on: the rest
+  // domain at the loop's positions of then, with their bond lengths (null
+  // until the first: the networks are then the rest state's), and how many
+  // bonds were broken. Both networks are built on it, so a restarted run
   // builds the same networks as the run it continues.
-  std::vector<double> network_x, network_y, network_z;
-  std::vector<double> solved_length;
+  std::shared_ptr<const Domain> network_geometry;
   std::size_t solved_broken = 0;
   // With thermal: the mechanical steps (and their seconds) since the last
   // conduction step (scene/time_loop.h).
@@ -87,22 +87,18 @@ struct MechanicsModel {
   // True if the bonds broke, or a bond's length moved by more than the
   // tolerance, since the last electrical network (or none was built).
   bool network_changed() const;
-  // Records the loop's present positions as those of the networks.
-  void note_network_built();
+  // Makes the networks' geometry `rest` at the loop's present positions.
+  void note_network_built(const Domain& rest);
   // The beams' rest lengths from the temperatures (see above); a no-op
   // when no material expands.
   void expand(const Domain& rest, const std::vector<double>& temperature, double initial_temperature);
 
  private:
+  std::vector<double> thermal_strain_;  // expand()'s buffer, one per bond
   void check(const MechanicalLoad& load) const;
   void apply(const MechanicalLoad& load, double sign);  // sign -1 takes a force off
   void remove(const MechanicalLoad& load);
 };
-
-// `rest` at the positions of the model's last network (see above), with
-// the bond lengths there (the bonds themselves, broken ones included,
-// unchanged).
-Domain deformed_domain(const Domain& rest, const MechanicsModel& m);
 
 // Zeroes the conductances of the bonds the loop has broken.
 void cut_broken_bonds(const BondedMechanics& loop, std::vector<double>& conductance);

@@ -20,8 +20,8 @@ const ElectricSolution& Scene::solve_electric() {
     return *e.solution;
   }
   // On the deformed body, without its broken bonds, through its contacts.
-  mechanics->note_network_built();
-  Domain geometry = conducting_geometry();
+  mechanics->note_network_built(*domain);
+  const Domain& geometry = conducting_geometry();
   e.network = build_network(geometry, *e.surfaces, temperature);
   cut_broken_bonds(*mechanics->loop, e.network->conductance);
   std::vector<TouchingPair> touching;
@@ -38,10 +38,10 @@ const ElectricSolution& Scene::solve_electric() {
   return *e.solution;
 }
 
-bool Scene::electric_stale() {
+bool Scene::electric_stale(bool geometry_checked) {
   if (!electric || !electric->solution) return true;
-  if (mechanics && mechanics->network_changed()) return true;
-  if (mechanics && electric->contact_resistance && mechanics->loop->touching().size() != electric->contacts) return true;
+  if (mechanics && !geometry_checked && mechanics->network_changed()) return true;
+  if (mechanics && electric->contact_resistance && mechanics->loop->touching_count() != electric->contacts) return true;
   if (!thermal || electric->solved_temperature.size() != domain->count()) return false;
   return resistivity_change(*domain, electric->solved_temperature, temperature()) > electric->resolve_tolerance;
 }
@@ -64,8 +64,8 @@ ThermalNetwork Scene::thermal_network() const {
   return net;
 }
 
-Domain Scene::conducting_geometry() const {
-  return mechanics ? deformed_domain(*domain, *mechanics) : *domain;
+const Domain& Scene::conducting_geometry() const {
+  return mechanics && mechanics->network_geometry ? *mechanics->network_geometry : *domain;
 }
 
 std::vector<double>& Scene::temperature() {

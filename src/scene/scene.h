@@ -64,7 +64,10 @@ struct Scene {
   // True if the electrical network has changed enough since its last solve
   // to be solved again: resistivities moved with the temperature, bonds
   // broke, or bond lengths moved (mechanics).
-  bool electric_stale();
+  // geometry_checked: the caller has just handled MechanicsModel::
+  // network_changed() (the time loop), so only contacts and temperatures
+  // are looked at.
+  bool electric_stale(bool geometry_checked = false);
 
   // The heat sources of the scene as it is: the Joule power of the last
   // electrical solution (solving first if there is none), or none.
@@ -76,9 +79,9 @@ struct Scene {
   ThermalNetwork thermal_network() const;
 
   // The domain the networks are built on: the domain itself, or with
-  // mechanics its deformed copy (deformed_domain), whose broken bonds the
-  // networks then cut.
-  Domain conducting_geometry() const;
+  // mechanics the geometry of its last network (MechanicsModel::
+  // network_geometry), whose broken bonds the networks then cut.
+  const Domain& conducting_geometry() const;
 };
 
 }  // namespace ohm

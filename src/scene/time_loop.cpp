@@ -88,16 +88,21 @@ double mechanical_step(const BondedMechanics& loop, const RunSettings& r, std::s
 // Thermal sub-cycling with mechanics: conduction steps every k mechanical
 // steps of dt, k dt within the explicit limit, and k at most `most` (the
 // rest lengths then follow the temperatures closely; see time_loop.h).
-std::size_t thermal_every(double limit, double dt, std::size_t most) {
+std::size_t steps_within_limit(double limit, double dt, std::size_t most) {
   const double k = std::floor(limit / dt);
   return !(k >= 1) ? 1 : k >= static_cast<double>(most) ? most : static_cast<std::size_t>(k);
+}
+
+bool resistivity_follows_temperature(const Domain& d) {
+  for (const Material& m : d.materials)
+    if (m.temperature_dependent()) return true;
+  return false;
 }
 
 // What the run will do, said at its start.
 std::string plan_text(const Scene& s, double duration, std::size_t steps, double dt, const std::string& why,
                       std::size_t conduction_every) {
-  bool dependent = false;  // does any resistivity follow the temperature?
-  for (const Material& m : s.domain->materials) dependent = dependent || m.temperature_dependent();
+  const bool dependent = resistivity_follows_temperature(*s.domain);
   std::string electric;
   if (s.electric) {
     std::vector<std::string> changes;
@@ -135,7 +140,7 @@ std::string plan_text(const Scene& s, double duration, std::size_t steps, double
 
 // With mechanics: conduction steps every this many mechanical steps of dt.
 std::size_t conduction_interval(const ThermalSettings& ts, const RunSettings& r, double dt, double limit) {
-  if (r.thermal_every == 0) return thermal_every(limit, dt, 10);
+  if (r.thermal_every == 0) return steps_within_limit(limit, dt, 10);
   if (ts.stepping == Stepping::explicit_euler && static_cast<double>(r.thermal_every) * dt > limit && !r.force_step)
     throw InputError("sim:run: thermal_every = " + std::to_string(r.thermal_every) + " mechanical steps of " +
                      seconds_text(dt) + " is a thermal step above the explicit limit " + seconds_text(limit) +
@@ -228,9 +233,7 @@ RunReport run(Scene& s, const RunSettings& r) {
   // (outputs, checkpoints, the end of the run), or after every step when
   // resistivities or the beams' rest lengths follow the temperatures.
   const Communicator& ranks = s.thermal ? s.thermal->settings.solver.ranks() : Communicator::self();
-  bool dependent = false;
-  for (const Material& m : s.domain->materials) dependent = dependent || m.temperature_dependent();
-  const bool gather_each_step = (dependent && s.electric) || s.mechanics;
+  const bool gather_each_step = (resistivity_follows_temperature(*s.domain) && s.electric) || s.mechanics;
   bool scattered = false;  // T right only on this rank's elements and their ghosts
   auto whole_field = [&] {
     if (!scattered) return;
@@ -247,17 +250,18 @@ RunReport run(Scene& s, const RunSettings& r) {
       out.mechanical_seconds += seconds_since(t0);
       if (s.mechanics->network_changed()) {
         if (s.electric) solve_electric();
-        else s.mechanics->note_network_built();
+        else s.mechanics->note_network_built(*s.domain);
         if (heat) {
           heat.emplace(*s.domain, s.thermal_network(), s.thermal->conditions);
           if (r.thermal_every == 0)
-            conduction_every = std::min(conduction_every, thermal_every(heat->explicit_step_limit(), out.dt, 10));
+            conduction_every = std::min(conduction_every, steps_within_limit(heat->explicit_step_limit(), out.dt, 10));
           Q.clear();
         }
       }
     }
-    // 2-3. The electrical problem, only if its network changed, and its heat.
-    if (s.electric && s.electric_stale()) solve_electric();
+    // 2-3. The electrical problem, only if its network changed, and its heat
+    // (the bonds and lengths were checked in 1).
+    if (s.electric && s.electric_stale(s.mechanics.has_value())) solve_electric();
     // 4. Heat conduction, then thermal expansion.
     ++pending.steps;
     pending.time += out.dt;

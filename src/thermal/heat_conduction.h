@@ -69,7 +69,7 @@ class HeatConduction {
   // On several ranks each updates the elements it owns (the same bits as
   // one rank). With gather (the default) the new temperatures are then
   // gathered to all, O(N) per step; without, only the ghosts its bonds
-  // reach are exchanged (halo_exchange, O(slab surface)), so that T is
+  // reach are exchanged (parallel/halo.h, O(slab surface)), so that T is
   // right on this rank's elements and their neighbours, enough for the
   // next explicit step, and the caller gathers (gather_temperatures) when
   // it needs the whole field: outputs, checkpoints, resistivities.
