@@ -12,7 +12,7 @@
 //         so the large sizes can be run on their own.
 //         solvers: Table 1: on the 5000-element packed cylinder and on cubic
 //         lattices of ~10^5 and ~10^6 elements, with 1 thread: our
-//         matrix-free CG (Jacobi and multigrid-preconditioned), eigen-cg,
+//         matrix-free CG (Jacobi-, multigrid- and SSOR-preconditioned), eigen-cg,
 //         cholesky (LLT) and lu (factorisation and solve timed apart), to the
 //         relative residual 1e-10, plus our CGs with 2 threads; time, iterations, ratio to our CG on 1 thread, and the CG
 //         time per iteration against the memory-bandwidth bound (bytes one
@@ -21,6 +21,9 @@
 //         ./build/benchmarks/bench_electric solvers_packed [count=1e5]: the
 //         same on a packed cylinder of count elements only (the packing takes
 //         ~10 ms per element on 2 threads); CSV electric_solvers_packed.csv.
+//         ./build/benchmarks/bench_electric ssor [max_elements=1e6]: ssor-cg's
+//         relaxation factor and block size on the same domains (iterations,
+//         time on 1 and 2 threads); CSV electric_ssor.csv.
 #include <omp.h>
 
 #include <Eigen/IterativeLinearSolvers>
@@ -40,6 +43,7 @@
 #include "kept_rows.h"
 #include "electric/electric_solve.h"
 #include "electric/network_laplacian.h"
+#include "electric/ssor_cg.h"
 #include "geometry/cylinder.h"
 #include "packing/compaction.h"
 #include "packing/lattice.h"
@@ -160,6 +164,31 @@ double best_of(int repeats, F&& f) {
   return best;
 }
 
+// The system solve_electric solves, built here for the solvers that are
+// called on K directly: free = neither imposed nor floating (the packed
+// domain has a few rattlers: NaN potentials), rhs = the electrodes' share
+// of K u.
+struct FreeSystem {
+  std::vector<char> free;
+  std::vector<double> rhs;
+  FreeSystem(const ohm::Domain& d, const ohm::ElectricalNetwork& net, const ohm::ElectricalConditions& bc) {
+    const std::size_t n = d.count();
+    free.assign(n, 1);
+    std::vector<double> imposed(n, 0.0);
+    for (const auto& p : bc.potentials)
+      for (ohm::index_t i : p.elements) free[i] = 0, imposed[i] = p.value;
+    const auto run = ohm::solve_electric(d, net, bc, ohm::ElectricSettings{});
+    for (std::size_t i = 0; i < n; ++i)
+      if (std::isnan(run.potential[i])) free[i] = 0;
+    rhs.assign(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!free[i]) continue;
+      for (std::int64_t k = d.bonds.offset[i]; k < d.bonds.offset[i + 1]; ++k)
+        if (!free[d.bonds.neighbor[k]]) rhs[i] += net.conductance[d.bonds.bond[k]] * imposed[d.bonds.neighbor[k]];
+    }
+  }
+};
+
 // The operator's sliced-ELLPACK product against the plain CSR row loop it
 // replaced (kept here only as the reference), one thread, same vectors.
 void operator_layouts(const ohm::Domain& d, const ohm::ElectricalNetwork& net) {
@@ -229,13 +258,13 @@ void solvers(double max_elements, std::size_t packed_count = 0) {
                 "ratio");
     ohm::ElectricSettings s;
     s.solver.tolerance = 1e-10;
-    // Our CG (Jacobi, then multigrid-preconditioned), 1 and 2 threads.
+    // Our CG (Jacobi, multigrid- and SSOR-preconditioned), 1 and 2 threads.
     // Setup: components, right-hand side, operator and (amg-cg) the
-    // multigrid hierarchy; solve: the CG iterations; total: the whole
-    // solve_electric call.
+    // multigrid hierarchy or (ssor-cg) the split couplings; solve: the CG
+    // iterations; total: the whole solve_electric call.
     double cg1 = 0, cg1_solve = 0;
     int cg1_iterations = 0;
-    for (const char* solver : {"cg", "amg-cg"}) {
+    for (const char* solver : {"cg", "amg-cg", "ssor-cg"}) {
       s.solver.name = solver;
       for (int threads : {1, 2}) {
         omp_set_num_threads(threads);
@@ -272,28 +301,15 @@ void solvers(double max_elements, std::size_t packed_count = 0) {
 
     // Eigen on the assembled K (1 thread), factorisation and solve apart.
     omp_set_num_threads(1);
-    std::vector<char> free(n, 1);
-    for (const auto& p : bc.potentials)
-      for (ohm::index_t i : p.elements) free[i] = 0;
-    // Drop floating elements as solve_electric does: keep only elements whose
-    // component holds an electrode (the packed domain has a few rattlers).
-    const auto run = ohm::solve_electric(d, net, bc, s);
-    for (std::size_t i = 0; i < n; ++i)
-      if (std::isnan(run.potential[i])) free[i] = 0;
-    const ohm::NetworkLaplacian K(d.bonds, net.conductance, free);
+    const FreeSystem system(d, net, bc);
+    const ohm::NetworkLaplacian K(d.bonds, net.conductance, system.free);
     std::vector<std::int64_t> compact;
     const auto t_assemble = Clock::now();
     const Eigen::SparseMatrix<double> A = K.assemble(compact);
     const double assemble = since(t_assemble);
-    // The same right-hand side as the CG solves: the electrodes' share of K u.
     Eigen::VectorXd b = Eigen::VectorXd::Zero(A.rows());
-    std::vector<double> imposed(n, 0.0);
-    for (ohm::index_t i : bc.potentials[0].elements) imposed[i] = bc.potentials[0].value;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!free[i]) continue;
-      for (std::int64_t k = d.bonds.offset[i]; k < d.bonds.offset[i + 1]; ++k)
-        if (!free[d.bonds.neighbor[k]]) b[compact[i]] += net.conductance[d.bonds.bond[k]] * imposed[d.bonds.neighbor[k]];
-    }
+    for (std::size_t i = 0; i < n; ++i)
+      if (system.free[i]) b[compact[i]] = system.rhs[i];
     auto time_direct = [&](const char* name, auto& solver) {
       if (A.rows() > 200000) {
         std::printf("%10s %7d %12s   (skipped above 2 x 10^5 unknowns: fill-in)\n", name, 1, "-");
@@ -325,6 +341,62 @@ void solvers(double max_elements, std::size_t packed_count = 0) {
   }
   std::printf("\npaper (5000 elements, i7-4980HQ, 1 core): CG 24 ms, Cholesky 33 ms, LU 114 ms\n");
 }
+
+// ssor-cg's two choices on the same domains as Table 1, one solve each to
+// 1e-10 from zero: the relaxation factor (blocks of the default size, 1
+// thread), then the block size at the automatic factor on 1 and 2 threads,
+// beside Jacobi's cg. CSV: benchmarks/results/electric_ssor.csv.
+void ssor_choices(double max_elements) {
+  const ohm::TableSurfaces surfaces(ohm::terreros_table());
+  std::filesystem::create_directories("benchmarks/results");
+  std::ofstream csv("benchmarks/results/electric_ssor.csv");
+  csv << "domain,elements,solver,relaxation,block_rows,threads,iterations,seconds\n";
+  std::printf("ssor-cg: relaxation factor and block size; relative residual 1e-10, solves from zero\n");
+  const std::pair<const char*, double> cases[] = {{"packed cylinder", 0.0}, {"cubic lattice", 5e-3 / 93}, {"cubic lattice", 5e-3 / 200}};
+  for (const auto& [name, spacing] : cases) {
+    ohm::Domain d;
+    if (spacing == 0) {
+      d = packed(5000, 1);
+    } else {
+      if (std::numbers::pi * 1e-6 * 5e-3 / std::pow(spacing, 3) > max_elements * 1.2) break;
+      ohm::LatticeParameters p;
+      p.shape = paper_cylinder();
+      p.spacing = spacing;
+      p.material.resistivity = 0.73e-6;
+      d = ohm::make_lattice(p);
+    }
+    const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
+    const FreeSystem system(d, net, end_faces(d));
+    const ohm::NetworkLaplacian K(d.bonds, net.conductance, system.free);
+    const std::size_t n = d.count();
+    const std::size_t unknowns = static_cast<std::size_t>(std::count(system.free.begin(), system.free.end(), 1));
+    const int repeats = n > 200000 ? 1 : n > 20000 ? 3 : 9;
+    std::printf("\n%s: %zu elements, %zu unknowns, automatic relaxation %.3f\n", name, n, unknowns,
+                ohm::automatic_relaxation(unknowns));
+    std::printf("%8s %10s %10s %7s %6s %10s\n", "solver", "relaxation", "block rows", "threads", "iter", "ms");
+    auto run = [&](const char* solver, double omega, std::size_t block, int threads) {
+      omp_set_num_threads(threads);
+      ohm::SolverSettings s;
+      s.name = solver;
+      s.tolerance = 1e-10;
+      s.relaxation = omega;
+      ohm::SolveReport r;
+      const double t = best_of(repeats, [&] {
+        std::vector<double> x(n, 0.0);
+        r = std::string(solver) == "cg" ? ohm::solve_network(K, system.rhs, x, s) : ohm::ssor_cg(K, system.rhs, x, s, block);
+      });
+      const double shown = omega == 0 ? ohm::automatic_relaxation(unknowns) : omega;
+      std::printf("%8s %10.3f %10zu %7d %6d %10.2f\n", solver, std::string(solver) == "cg" ? 0.0 : shown,
+                  std::string(solver) == "cg" ? 0 : block, threads, r.iterations, 1e3 * t);
+      csv << name << "," << n << "," << solver << "," << shown << "," << block << "," << threads << "," << r.iterations
+          << "," << t << "\n";
+    };
+    run("cg", 0, 0, 1);
+    for (double omega : {1.0, 1.3, 1.5, 1.7, 1.8, 1.9, 0.0}) run("ssor-cg", omega, ohm::SsorSystem::default_block_rows, 1);
+    for (std::size_t block : {std::size_t{8192}, std::size_t{32768}, std::size_t{131072}, std::size_t{262144}, std::size_t{524288}, n})
+      for (int threads : {1, 2}) run("ssor-cg", 0.0, block, threads);
+  }
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -333,8 +405,9 @@ int main(int argc, char** argv) {
     accuracy(argc > 2 ? std::atof(argv[2]) : 20000, argc > 3 ? std::atoi(argv[3]) : 3, argc > 4 ? std::atof(argv[4]) : 0);
   else if (what == "solvers") solvers(argc > 2 ? std::atof(argv[2]) : 1e6);
   else if (what == "solvers_packed") solvers(0, argc > 2 ? static_cast<std::size_t>(std::atof(argv[2])) : 100000);
+  else if (what == "ssor") ssor_choices(argc > 2 ? std::atof(argv[2]) : 1e6);
   else {
-    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] [min_count] | solvers [max_elements] | solvers_packed [count]\n");
+    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] [min_count] | solvers [max_elements] | solvers_packed [count] | ssor [max_elements]\n");
     return 2;
   }
 }

@@ -76,20 +76,45 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) r[i] = b[i] - q[i];
   const double b_norm = std::sqrt(reduce.dot(b, b));
-  auto finish = [&](double r_norm) {
-    report.residual = b_norm > 0 ? r_norm / b_norm : r_norm;
+  // The stopping test: ||r|| <= threshold, and with a residual map also
+  // ||S r|| <= tolerance ||S b||, the threshold tightened when it is not.
+  const LinearOperator* map = settings.residual_map;
+  std::vector<double> mapped;
+  double mapped_b_norm = b_norm, relative = 0.0;
+  if (map) {
+    map->apply(b, mapped);
+    mapped_b_norm = std::sqrt(reduce.dot(mapped, mapped));
+  }
+  double threshold = settings.tolerance * b_norm;
+  auto converged = [&](double r_norm) {
+    relative = b_norm > 0 ? r_norm / b_norm : r_norm;
+    if (r_norm > threshold) return false;
+    if (!map) return true;
+    map->apply(r, mapped);
+    const double s_norm = std::sqrt(reduce.dot(mapped, mapped));
+    relative = mapped_b_norm > 0 ? s_norm / mapped_b_norm : s_norm;
+    if (relative <= settings.tolerance) return true;
+    threshold = r_norm * std::max(0.01, 0.5 * settings.tolerance / relative);
+    return false;
+  };
+  auto finish = [&]() {
+    if (map && !report.converged && b_norm > 0) {  // a failure reports the original residual too
+      map->apply(r, mapped);
+      relative = std::sqrt(reduce.dot(mapped, mapped)) / mapped_b_norm;
+    }
+    report.residual = relative;
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return report;
   };
   if (b_norm == 0.0) {
     std::fill(x.begin(), x.end(), 0.0);
     report.converged = true;
-    return finish(0.0);
+    return finish();
   }
   double r_norm = std::sqrt(reduce.dot(r, r));
-  if (r_norm <= settings.tolerance * b_norm) {
+  if (converged(r_norm)) {
     report.converged = true;
-    return finish(r_norm);
+    return finish();
   }
   M.apply(r, p);
   double rz = reduce.dot(r, p);
@@ -99,7 +124,7 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
     if (!(pq > 0.0)) {
       report.iterations = k;
       report.failure = "breakdown: p^T K p = " + std::to_string(pq) + " (the system is not positive definite)";
-      return finish(r_norm);
+      return finish();
     }
     const double alpha = rz / pq;
     // One pass: x += alpha p, r -= alpha q, and the sums r.r and, for a
@@ -128,9 +153,9 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
     else rr = reduce.total(sums.a);
     r_norm = std::sqrt(rr);
     report.iterations = k;
-    if (r_norm <= settings.tolerance * b_norm) {
+    if (converged(r_norm)) {
       report.converged = true;
-      return finish(r_norm);
+      return finish();
     }
     double* pw = p.data();
     if (jacobi) {
@@ -149,7 +174,7 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
     }
   }
   report.failure = "no convergence in " + std::to_string(max_iterations) + " iterations";
-  return finish(r_norm);
+  return finish();
 }
 
 }  // namespace ohm

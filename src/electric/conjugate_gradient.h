@@ -3,7 +3,8 @@
 // Saad, Iterative Methods, alg. 9.1) with any symmetric positive definite
 // preconditioner (electric/preconditioner.h); a diagonal one is folded into
 // the vector updates.
-// Stops when ||b - A x|| <= tolerance ||b|| (relative residual). Dot products
+// Stops when ||b - A x|| <= tolerance ||b|| (relative residual; see
+// CgSettings::residual_map for a transformed system). Dot products
 // are summed in fixed blocks, so iterates are the same for any thread count.
 // A breakdown (p^T A p <= 0: the operator is not positive definite) or the
 // iteration limit is reported as such, never as a result.
@@ -34,6 +35,11 @@ struct CgSettings {
   // (parallel/communicator.h). Null: one rank.
   const Communicator* communicator = nullptr;
   const Partition* partition = nullptr;
+  // A CG on a transformed system (ssor_cg.h) stops on the residual of the
+  // original one, S r (S = residual_map), relative to S b: its norm is taken
+  // whenever ||r|| passes a threshold, which starts at the tolerance and is
+  // tightened by the ratio seen until S r passes too. Null: on r itself.
+  const LinearOperator* residual_map = nullptr;
 };
 
 // x holds the starting guess (warm start) on entry and the iterate on exit.

@@ -43,6 +43,10 @@ class NetworkLaplacian final : public LinearOperator {
   std::size_t size() const override { return rows_; }
   void apply(const std::vector<double>& x, std::vector<double>& y) const override;
 
+  // The graph and bond conductances K is built from (another layout of the
+  // same couplings: ssor_cg.h).
+  const BondGraph& graph() const { return graph_; }
+  const std::vector<double>& conductance() const { return conductance_; }
   // Free mask of all elements (global numbering).
   const std::vector<char>& free() const { return free_; }
   // Local row r is element first_row() + r.

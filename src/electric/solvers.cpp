@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "electric/amg_preconditioner.h"
+#include "electric/ssor_cg.h"
 
 namespace ohm {
 
@@ -120,7 +121,8 @@ struct SolverEntry {
   bool distributed;  // runs on several ranks
 };
 const SolverEntry registry[] = {
-    {"cg", matrix_free_cg, true, true},   {"amg-cg", multigrid_cg, true, true}, {"cholesky", cholesky, false, false},
+    {"cg", matrix_free_cg, true, true},   {"amg-cg", multigrid_cg, true, true}, {"ssor-cg", ssor_cg, true, false},
+    {"cholesky", cholesky, false, false},
     {"ldlt", ldlt, false, false},         {"lu", lu, false, false},             {"eigen-cg", eigen_cg, true, false},
 };
 

@@ -5,6 +5,10 @@
 //   "amg-cg"    the same CG preconditioned by one algebraic-multigrid V-cycle
 //               (hypre BoomerAMG on the assembled K): far fewer iterations,
 //               a setup to pay; pays off on one thread from ~10^5 elements
+//   "ssor-cg"   the same CG preconditioned by SSOR through Eisenstat's trick
+//               (ssor_cg.h): 2.7 to 4.8 times fewer iterations than "cg",
+//               each about one product with K, a setup of one pass over
+//               the bonds; one rank
 //   "cholesky"  Eigen SimplicialLLT on the assembled K
 //   "ldlt"      Eigen SimplicialLDLT
 //   "lu"        Eigen SparseLU
@@ -23,6 +27,7 @@ struct SolverSettings {
   std::string name = "cg";
   double tolerance = 1e-10;  // relative residual, iterative solvers
   int max_iterations = 0;    // 0: solver default
+  double relaxation = 0.0;   // omega of "ssor-cg", in (0, 2); 0: from the unknown count (ssor_cg.h)
   // The ranks that share the solve (the operator is built over them); null:
   // this process alone. Only "cg" and "amg-cg" run on several ranks.
   const Communicator* communicator = nullptr;

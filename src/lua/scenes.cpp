@@ -76,13 +76,27 @@ void run_on_all_ranks(SolverSettings& solver) {
   solver.communicator = &world;
 }
 
-// electric = { solver =, tolerance =, max_iterations =, floating =, surfaces =, resolve_tolerance =,
+// relaxation = omega of "ssor-cg" (electric and thermal tables); refused
+// with any other solver, where it would do nothing.
+double read_relaxation(TableReader& t, const std::string& solver) {
+  const double fallback = SolverSettings{}.relaxation;  // chosen from the size
+  if (!t.has("relaxation")) return fallback;
+  if (solver != "ssor-cg")
+    throw InputError(t.context("relaxation") + " applies to solver = \"ssor-cg\" only (solver is \"" + solver + "\")");
+  const double omega = t.number("relaxation", fallback);
+  if (!(omega > 0 && omega < 2))
+    throw InputError(t.context("relaxation") + " must be in (0, 2), where SSOR converges, got " + std::to_string(omega));
+  return omega;
+}
+
+// electric = { solver =, tolerance =, relaxation =, max_iterations =, floating =, surfaces =, resolve_tolerance =,
 //              contact_resistance = "none" | "holm" }
 ElectricModel read_electric(lua_State* L, int index, const Domain& d, LaguerreScene& voronoi) {
   TableReader t(L, index, "ohm.scene: electric");
   ElectricModel e;
   e.settings.solver.name = t.string("solver", "cg");
   e.settings.solver.tolerance = t.positive("tolerance", 1e-10);
+  e.settings.solver.relaxation = read_relaxation(t, e.settings.solver.name);
   t.push("max_iterations");
   if (!lua_isnil(L, -1))
     e.settings.solver.max_iterations =
@@ -104,7 +118,7 @@ ElectricModel read_electric(lua_State* L, int index, const Domain& d, LaguerreSc
   return e;
 }
 
-// thermal = { initial =, eta =, stepping =, solver =, tolerance =, surfaces = }
+// thermal = { initial =, eta =, stepping =, solver =, tolerance =, relaxation =, surfaces = }
 ThermalModel read_thermal(lua_State* L, int index, const Domain& d, LaguerreScene& voronoi) {
   TableReader t(L, index, "ohm.scene: thermal");
   ThermalModel m;
@@ -115,6 +129,7 @@ ThermalModel read_thermal(lua_State* L, int index, const Domain& d, LaguerreScen
   m.settings.stepping = parse_stepping(t.string("stepping", "explicit"));
   m.settings.solver.name = t.string("solver", "cg");
   m.settings.solver.tolerance = t.positive("tolerance", 1e-12);
+  m.settings.solver.relaxation = read_relaxation(t, m.settings.solver.name);
   m.surfaces = read_surfaces(L, t, d, voronoi);
   t.finish();
   try {

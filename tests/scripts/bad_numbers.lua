@@ -29,6 +29,7 @@ case("ohm.lattice", "spacing", true, function(v) return ohm.lattice{ shape = box
 case("ohm.pack", "count", true, function(v) return ohm.pack{ shape = box, count = v, material = ohm.material(steel), progress = false } end)
 case("ohm.pack", "mean_radius", true, function(v) return ohm.pack{ shape = box, mean_radius = v, material = ohm.material(steel), progress = false } end)
 case("ohm.scene", "tolerance", true, function(v) return ohm.scene{ domain = d, electric = { tolerance = v } } end)
+case("ohm.scene", "relaxation", true, function(v) return ohm.scene{ domain = d, electric = { solver = "ssor-cg", relaxation = v } } end)
 case("ohm.scene", "initial", true, function(v) return ohm.scene{ domain = d, thermal = { initial = v } } end)
 case("domain:face", "tolerance", nil, function(v) return d:face("zmin", { tolerance = v }) end)  -- zero or positive
 local function solved(setup)

@@ -5,8 +5,8 @@ local m = ohm.material{ name = "m", resistivity = rho }
 local d = ohm.lattice{ shape = ohm.box{ min = {0, 0, 0}, max = {4 * s, 3 * s, 6 * s} }, spacing = s, material = m }
 local expected = 5 * rho / (12 * s)
 
-for _, solver in ipairs{ "cg", "cholesky", "ldlt", "lu", "eigen-cg" } do
-  local sim = ohm.scene{ domain = d, electric = { solver = solver, tolerance = 1e-12 } }
+for _, solver in ipairs{ "cg", "ssor-cg", "cholesky", "ldlt", "lu", "eigen-cg" } do
+  local sim = ohm.scene{ domain = d, electric = { solver = solver, tolerance = 1e-12, relaxation = solver == "ssor-cg" and 1.4 or nil } }
   sim:potential{ elements = d:face("zmin"), value = 2.0, name = "top" }
   sim:potential{ elements = d:face("zmax"), value = 0.0, name = "bottom" }
   local r = sim:solve()
@@ -40,6 +40,13 @@ local ok, err = pcall(ohm.scene, { domain = d, electric = { solvr = "cg" } })
 assert(not ok and err:match("unknown key 'solvr' %(did you mean 'solver'%?%)"), err)
 ok, err = pcall(ohm.scene, { domain = d, electric = { solver = "magic" } })
 assert(not ok and err:match("unknown solver 'magic'"), err)
+-- SSOR converges for a relaxation factor in (0, 2) only.
+ok, err = pcall(ohm.scene, { domain = d, electric = { solver = "ssor-cg", relaxation = 2 } })
+assert(not ok and err:match("electric: key 'relaxation' must be in %(0, 2%)"), err)
+ok, err = pcall(ohm.scene, { domain = d, thermal = { solver = "ssor-cg", relaxation = 0 } })
+assert(not ok and err:match("thermal: key 'relaxation' must be in %(0, 2%)"), err)
+ok, err = pcall(ohm.scene, { domain = d, electric = { solver = "cg", relaxation = 1.5 } })
+assert(not ok and err:match("key 'relaxation' applies to solver = \"ssor%-cg\" only"), err)
 ok, err = pcall(ohm.scene, { domain = d, mechanics = {} })
 assert(not ok and err:match("mechanics: give young = .* or calibrate them"), err)
 local bare = ohm.scene{ domain = d }

@@ -16,6 +16,7 @@
 #include "electric/electric_solve.h"
 #include "electric/network.h"
 #include "electric/network_laplacian.h"
+#include "electric/ssor_cg.h"
 #include "geometry/box.h"
 #include "geometry/csg.h"
 #include "geometry/cylinder.h"
@@ -222,6 +223,77 @@ TEST_CASE("multigrid-preconditioned CG: the direct solution, in a number of iter
   CHECK(jacobi_fine > 1.6 * jacobi_coarse);
   CHECK(amg_fine <= 1.3 * amg_coarse + 1);
   CHECK(4 * amg_fine < jacobi_fine);
+}
+
+TEST_CASE("SSOR-preconditioned CG (Eisenstat's trick): the direct solution in fewer iterations, the same bits for any thread count") {
+  const Domain d = test::packed_cylinder(603);
+  const ElectricalNetwork net = build_network(d, terreros);
+  const auto bc = between_faces(d, Face::zmin, Face::zmax);
+  const auto lu = solve_electric(d, net, bc, with_solver("lu"));
+  const auto ssor = solve_electric(d, net, bc, with_solver("ssor-cg"));
+  const auto jacobi = solve_electric(d, net, bc, with_solver("cg"));
+  CHECK(ssor.report.solver == "ssor-cg");
+  CHECK(ssor.report.converged);
+  CHECK(ssor.report.residual <= 1e-12);
+  CHECK_THAT(ssor.resistance, WithinRel(lu.resistance, 1e-9));
+  for (std::size_t i = 0; i < d.count(); ++i)
+    if (std::isfinite(lu.potential[i])) CHECK(std::abs(ssor.potential[i] - lu.potential[i]) < 1e-9);
+  CHECK(ssor.kirchhoff_residual < 1e-9);
+  INFO("iterations: Jacobi " << jacobi.report.iterations << ", SSOR " << ssor.report.iterations);
+  CHECK(ssor.report.iterations < 0.6 * jacobi.report.iterations);
+  // A warm start from the solution converges at once.
+  CHECK(solve_electric(d, net, bc, with_solver("ssor-cg"), &ssor.potential).report.iterations <= 1);
+
+  // The transformed operator against its definition, with blocks of 64 rows
+  // (10 blocks, so the couplings between blocks are exercised):
+  // A^ v = (D~ + L)^-1 K (D~ + U)^-1 v, and the two products undo the sweeps.
+  // Free: off the zmin electrode and bonded to it (not a rattler: NaN
+  // potential, or an unbonded element of the zmax face).
+  std::vector<char> free(d.count(), 1);
+  for (index_t i : bc.potentials[0].elements) free[i] = 0;
+  for (std::size_t i = 0; i < d.count(); ++i)
+    if (std::isnan(lu.potential[i]) || d.bonds.degree(static_cast<index_t>(i)) == 0) free[i] = 0;
+  const NetworkLaplacian K(d.bonds, net.conductance, free);
+  const SsorSystem A(K, 1.3, 64);
+  std::vector<double> v(d.count()), y, t, kt, reference, back;
+  for (std::size_t i = 0; i < d.count(); ++i) v[i] = free[i] ? std::sin(0.37 * static_cast<double>(i)) : 0.0;
+  A.apply(v, y);
+  A.backward_sweep(v, t);
+  K.apply(t, kt);
+  A.forward_sweep(kt, reference);
+  double scale = 0;
+  for (double r : reference) scale = std::max(scale, std::abs(r));
+  for (std::size_t i = 0; i < d.count(); ++i) CHECK(std::abs(y[i] - reference[i]) <= 1e-12 * scale);
+  A.original_residual().apply(reference, back);  // (D~ + L) (D~ + L)^-1 K t = K t
+  A.upper_product(t, y);                          // (D~ + U) (D~ + U)^-1 v = v
+  for (std::size_t i = 0; i < d.count(); ++i) {
+    CHECK(std::abs(back[i] - kt[i]) <= 1e-12 * std::abs(kt[i]) + 1e-300);
+    CHECK(std::abs(y[i] - v[i]) <= 1e-12);
+  }
+
+  // A manufactured solution, blocks of 64 rows, 1 and 2 threads: x_true
+  // back to the tolerance times K's condition number, the same bits.
+  std::vector<double> truth(d.count(), 0.0), rhs;
+  for (std::size_t i = 0; i < d.count(); ++i) truth[i] = free[i] ? 1.0 + std::cos(0.11 * static_cast<double>(i)) : 0.0;
+  K.apply(truth, rhs);
+  SolverSettings settings;
+  settings.tolerance = 1e-13;
+  std::vector<double> x1(d.count(), 0.0), x2(d.count(), 0.0);
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const SolveReport r1 = ssor_cg(K, rhs, x1, settings, 64);
+  omp_set_num_threads(2);
+  const SolveReport r2 = ssor_cg(K, rhs, x2, settings, 64);
+  omp_set_num_threads(threads);
+  CHECK(r1.converged);
+  CHECK(r1.residual <= 1e-13);
+  CHECK(r1.iterations == r2.iterations);
+  CHECK(std::memcmp(x1.data(), x2.data(), x1.size() * sizeof(double)) == 0);
+  for (std::size_t i = 0; i < d.count(); ++i) CHECK(std::abs(x1[i] - truth[i]) <= 1e-8);
+
+  // Relaxation outside (0, 2), where SSOR diverges, is refused by name.
+  settings.relaxation = 2.0;
+  CHECK_THROWS_WITH(ssor_cg(K, rhs, x1, settings), Catch::Contains("relaxation = 2.0") && Catch::Contains("(0, 2)"));
 }
 
 TEST_CASE("floating components are detected, dropped by default or refused") {

@@ -111,7 +111,7 @@ TEST_CASE("resistivity contrasts up to 1e12 in one domain: R follows the series 
       const double expected =
           series ? (3 * rho1 / s + 0.5 * (rho1 + rho2) / s + 3 * rho2 / s) / 9
                  : 1.0 / (6.0 / (7 * rho1 / s) + 3.0 / (7 * rho2 / s));
-      for (const char* solver : {"cg", "amg-cg", "ldlt"}) {
+      for (const char* solver : {"cg", "amg-cg", "ssor-cg", "ldlt"}) {
         INFO("contrast " << contrast << (series ? " series " : " parallel ") << solver);
         const auto r = solve_electric(d, net, between(d, Face::zmin, Face::zmax), with_solver(solver));
         CHECK(r.report.converged);
@@ -170,7 +170,7 @@ TEST_CASE("an isolated element and an open circuit: no current, infinite resista
   cut.bonds.second = {1, 3};
   cut.bonds.length = {1e-4, 1e-4};
   cut.bonds.build_adjacency(4);
-  for (const char* solver : {"cg", "amg-cg", "ldlt"}) {
+  for (const char* solver : {"cg", "amg-cg", "ssor-cg", "ldlt"}) {
     INFO(solver);
     const auto r = solve_electric(cut, build_network(cut, terreros), ends_of_chain(), with_solver(solver));
     // Found from the graph: R is +infinity, not V over a round-off current.
@@ -197,7 +197,7 @@ TEST_CASE("nearly coincident elements: the bond's resistance tends to zero, exac
     INFO("gap " << gap / s << " s");
     const Domain d = chain_with_gap(s, gap, rho);
     const double exact = rho * (2 * s + gap) / (s * s);
-    for (const char* solver : {"lu", "cg", "amg-cg"}) {
+    for (const char* solver : {"lu", "cg", "amg-cg", "ssor-cg"}) {
       INFO(solver);
       const bool direct = std::string(solver) == "lu";
       if (!direct && gap < 1e-12 * s) continue;  // the bound is no longer a statement

@@ -91,9 +91,13 @@ TEST_CASE("Joule power: the heat handed to the elements sums to eta V I, with tw
 }
 
 TEST_CASE("adiabatic heating: stored heat rises by exactly the heat put in, explicit and implicit") {
-  for (Stepping stepping : {Stepping::explicit_euler, Stepping::implicit_euler}) {
-    INFO(stepping_name(stepping));
+  // Implicit steps with cg and with ssor-cg (whose diagonal carries C / dt).
+  const std::pair<Stepping, const char*> ways[] = {
+      {Stepping::explicit_euler, "cg"}, {Stepping::implicit_euler, "cg"}, {Stepping::implicit_euler, "ssor-cg"}};
+  for (const auto& [stepping, solver] : ways) {
+    INFO(stepping_name(stepping) << " " << solver);
     Scene s = heated(steel_block(3, 3, 8), 1e-3, stepping);
+    s.thermal->settings.solver.name = solver;
     const HeatConduction h = s.heat_conduction();
     const double before = h.stored_heat(s.temperature());
     const double limit = h.explicit_step_limit();
@@ -128,14 +132,19 @@ TEST_CASE("steady state between two held faces: the parabola theta0 + (V/l)^2 z 
   s.thermal->conditions.fixed.push_back({"top", face_elements(*s.domain, Face::zmin).elements, 293.15});
   s.thermal->conditions.fixed.push_back({"bottom", face_elements(*s.domain, Face::zmax).elements, 293.15});
   const HeatConduction h = s.heat_conduction();
-  std::vector<double>& T = s.temperature();
-  h.steady(T, h.sources(s.joule_power()), s.thermal->settings.solver);
   const double l = 10 * spacing, V = 0.01;
   const double peak = (V / l) * (V / l) * (l / 2) * (l / 2) / (2 * rho_e * lambda);
-  for (std::size_t i = 0; i < s.domain->count(); ++i) {
-    const double z = layer(*s.domain, i) * spacing;
-    const double expected = (V / l) * (V / l) * z * (l - z) / (2 * rho_e * lambda);
-    CHECK(std::abs(T[i] - 293.15 - expected) < 1e-10 * peak);
+  for (const char* solver : {"cg", "ssor-cg"}) {
+    INFO(solver);
+    std::vector<double> T(s.domain->count(), 293.15);
+    SolverSettings settings = s.thermal->settings.solver;
+    settings.name = solver;
+    h.steady(T, h.sources(s.joule_power()), settings);
+    for (std::size_t i = 0; i < s.domain->count(); ++i) {
+      const double z = layer(*s.domain, i) * spacing;
+      const double expected = (V / l) * (V / l) * z * (l - z) / (2 * rho_e * lambda);
+      CHECK(std::abs(T[i] - 293.15 - expected) < 1e-10 * peak);
+    }
   }
   // No fixed temperature and a heat source: no steady state, said so.
   Scene adiabatic = heated(steel_block(2, 2, 5), 0.01);

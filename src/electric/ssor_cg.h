@@ -1,0 +1,123 @@
+#pragma once
+// "ssor-cg": the conjugate gradient preconditioned by symmetric successive
+// over-relaxation, applied by Eisenstat's trick (S. C. Eisenstat, SIAM J.
+// Sci. Stat. Comput. 2 (1981) 1-4; Saad, Iterative Methods, sec. 9.2.2), so
+// that an iteration costs about one product with K instead of two.
+//
+// Split K's free rows as K = D + L + U + E: D the diagonal, L and U the
+// couplings to earlier and later rows of the same block of consecutive rows,
+// E those between blocks. With D~ = D / omega the preconditioner is
+//   M = (D~ + L) D~^-1 (D~ + U)                     (block SSOR)
+// and CG runs on the transformed system, preconditioned by the diagonal D~:
+//   A^ x^ = b^,  A^ = (D~ + L)^-1 K (D~ + U)^-1,  b^ = (D~ + L)^-1 b,
+//   x = (D~ + U)^-1 x^.
+// Since K = (D~ + L) + (D~ + U) + (D - 2 D~) + E,
+//   A^ v = t + (D~ + L)^-1 (v + (D - 2 D~) t + E t),  t = (D~ + U)^-1 v:
+// one backward and one forward sweep, each over half the couplings. The
+// tolerance applies to the residual of the original system,
+// r = b - K x = (D~ + L) r^.
+//
+// Blocks are a fixed number of rows (block_rows), not one per thread: each
+// block is swept by one thread in row order, so the iterates are the same
+// bits for any thread count. Below block_rows there is one block (plain
+// SSOR). Fewer blocks take fewer iterations, more blocks use more threads:
+// on the 974 400-element lattice, 119 iterations as one block, 144 in two
+// blocks of 2^19 rows, 228 in blocks of 2^15; on 2 threads two blocks solve
+// in 0.72 s against 1.11 s as one. 2^19 rows is that balance. Elements are
+// numbered along the Morton curve, so a block is a compact cluster and E is
+// small.
+//
+// The relaxation factor: omega = 2 / (1 + 8 n^(-1/3)) for n unknowns unless
+// given. The best omega of SSOR grows towards 2 as the mesh refines (as
+// 2 / (1 + c h)); c = 8 was fitted on the paper's cylinder, 1 thread,
+// tolerance 1e-10; iterations at omega = 1.0 / 1.3 / 1.5 / 1.7 / 1.8 / 1.9
+// (benchmarks/README.md, bench_electric ssor):
+//   5000 packed       54 /  49 /  50 /  62 /  71 /  91  -> omega 1.36: 49
+//   95 511 lattice   123 / 100 /  83 /  71 /  70 /  86  -> omega 1.70: 71
+//   974 400 lattice  307 / 248 / 207 / 165 / 150 / 154  -> omega 1.85: 144
+// Jacobi's cg needs 134, 340 and 590.
+//
+// One rank only for now: under mpirun "cg" and "amg-cg" are the solvers.
+#include <cstdint>
+#include <vector>
+
+#include "electric/linear_operator.h"
+#include "electric/network_laplacian.h"
+#include "electric/solvers.h"
+
+namespace ohm {
+
+class SsorSystem final : public LinearOperator {
+ public:
+  static constexpr std::size_t default_block_rows = 524288;
+
+  // omega in (0, 2): the relaxation factor (1: symmetric Gauss-Seidel);
+  // block_rows: rows per block (smaller only to test or measure blocking).
+  SsorSystem(const NetworkLaplacian& K, double omega, std::size_t block_rows = default_block_rows);
+  std::size_t size() const override { return n_; }
+  // y = A^ v.
+  void apply(const std::vector<double>& v, std::vector<double>& y) const override;
+
+  // b^ = (D~ + L)^-1 b, and x = (D~ + U)^-1 x^.
+  void forward_sweep(const std::vector<double>& b, std::vector<double>& b_hat) const;
+  void backward_sweep(const std::vector<double>& x_hat, std::vector<double>& x) const;
+  // x^ = (D~ + U) x: a starting guess moved into the transformed system.
+  void upper_product(const std::vector<double>& x, std::vector<double>& x_hat) const;
+  // D~ (zero outside the system): the diagonal preconditioner of A^.
+  const std::vector<double>& scaled_diagonal() const { return scaled_diagonal_; }
+  std::size_t block_count() const { return blocks(); }
+  // r = (D~ + L) r^: maps a residual of the transformed system to K's.
+  const LinearOperator& original_residual() const { return original_residual_; }
+
+ private:
+  class LowerProduct final : public LinearOperator {
+   public:
+    explicit LowerProduct(const SsorSystem& s) : s_(s) {}
+    std::size_t size() const override { return s_.n_; }
+    void apply(const std::vector<double>& r_hat, std::vector<double>& r) const override;
+
+   private:
+    const SsorSystem& s_;
+  };
+
+  std::size_t blocks() const { return (n_ + block_rows_ - 1) / block_rows_; }
+  // out = (D~ + L) x (lower) or (D~ + U) x.
+  void triangle_product(bool lower, const std::vector<double>& x, std::vector<double>& out) const;
+  struct Rows;
+  Rows rows() const;
+
+  // Couplings of one kind, conductances c > 0 (K's entries are -c), row
+  // after row in row order: each sweep streams the parts it needs once.
+  struct Couplings {
+    std::vector<index_t> column;
+    std::vector<double> conductance;
+    std::vector<std::int64_t> block_start;  // first entry of each block's rows
+  };
+  // How many couplings row i has to earlier and later rows of its block, and
+  // to other blocks.
+  struct RowCounts {
+    std::uint16_t lower = 0, upper = 0, between = 0;
+  };
+
+  std::size_t n_ = 0, block_rows_;
+  Couplings lower_, upper_, between_;
+  std::vector<RowCounts> counts_;
+  std::vector<double> scaled_diagonal_;   // D~ = D / omega, 0 outside the system
+  std::vector<double> inverse_scaled_;    // 1 / D~, 0 outside the system
+  std::vector<double> diagonal_shift_;    // D - 2 D~
+  mutable std::vector<double> t_, y_;     // sweep buffers of apply()
+  LowerProduct original_residual_{*this};
+};
+
+// omega for n unknowns when none is given.
+double automatic_relaxation(std::size_t unknowns);
+
+// The "ssor-cg" row of the solver registry: on one rank, x warm start on
+// entry, solution on exit; report.residual is that of K u = rhs.
+SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
+                    const SolverSettings& settings);
+// The same with blocks of block_rows rows.
+SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
+                    const SolverSettings& settings, std::size_t block_rows);
+
+}  // namespace ohm
