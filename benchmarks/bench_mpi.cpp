@@ -4,8 +4,8 @@
 //   1 rank  x 1 thread     (rank 0 alone, Communicator::self)
 //   1 rank  x 2 threads    (the same, OMP 2)
 //   2 ranks x 1 thread     (both ranks, Communicator::world)
-// each with the Jacobi CG ("cg") and the multigrid one ("amg-cg", whose
-// setup is counted in its CG time).
+// each with the Jacobi CG ("cg"), the multigrid one ("amg-cg", whose
+// setup is counted in its CG time) and the SSOR one ("ssor-cg").
 // While rank 0 runs alone, rank 1 waits in a sleeping poll (not a spinning
 // barrier), so it does not steal the second core. The ways take turns over
 // three rounds and each keeps its best time.
@@ -144,7 +144,9 @@ int main(int argc, char** argv) {
     };
     Way ways[] = {{"1 rank x 1 thread", "cg", 1, 1, {}},      {"1 rank x 2 threads", "cg", 1, 2, {}},
                   {"2 ranks x 1 thread", "cg", 2, 1, {}},     {"1 rank x 1 thread", "amg-cg", 1, 1, {}},
-                  {"1 rank x 2 threads", "amg-cg", 1, 2, {}}, {"2 ranks x 1 thread", "amg-cg", 2, 1, {}}};
+                  {"1 rank x 2 threads", "amg-cg", 1, 2, {}}, {"2 ranks x 1 thread", "amg-cg", 2, 1, {}},
+                  {"1 rank x 1 thread", "ssor-cg", 1, 1, {}}, {"1 rank x 2 threads", "ssor-cg", 1, 2, {}},
+                  {"2 ranks x 1 thread", "ssor-cg", 2, 1, {}}};
     // Three rounds through all the ways, keeping each one's best: a slow
     // spell of this shared machine then hits every way, not just one.
     for (int round = 0; round < 3; ++round)

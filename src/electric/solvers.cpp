@@ -121,7 +121,7 @@ struct SolverEntry {
   bool distributed;  // runs on several ranks
 };
 const SolverEntry registry[] = {
-    {"cg", matrix_free_cg, true, true},   {"amg-cg", multigrid_cg, true, true}, {"ssor-cg", ssor_cg, true, false},
+    {"cg", matrix_free_cg, true, true},   {"amg-cg", multigrid_cg, true, true}, {"ssor-cg", ssor_cg, true, true},
     {"cholesky", cholesky, false, false},
     {"ldlt", ldlt, false, false},         {"lu", lu, false, false},             {"eigen-cg", eigen_cg, true, false},
 };
@@ -137,7 +137,7 @@ void check_runs_on(const std::string& name, const Communicator& ranks) {
   const SolverEntry* e = find_solver(name);
   if (ranks.distributed() && e && !e->distributed)
     throw InputError("solver '" + name + "' runs on one rank only; with " + std::to_string(ranks.size()) +
-                     " ranks use \"cg\" or \"amg-cg\"");
+                     " ranks use \"cg\", \"ssor-cg\" or \"amg-cg\"");
 }
 
 bool is_iterative(const std::string& name) {

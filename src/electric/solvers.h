@@ -8,7 +8,7 @@
 //   "ssor-cg"   the same CG preconditioned by SSOR through Eisenstat's trick
 //               (ssor_cg.h): 2.7 to 4.8 times fewer iterations than "cg",
 //               each about one product with K, a setup of one pass over
-//               the bonds; one rank
+//               the bonds
 //   "cholesky"  Eigen SimplicialLLT on the assembled K
 //   "ldlt"      Eigen SimplicialLDLT
 //   "lu"        Eigen SparseLU
@@ -29,7 +29,7 @@ struct SolverSettings {
   int max_iterations = 0;    // 0: solver default
   double relaxation = 0.0;   // omega of "ssor-cg", in (0, 2); 0: from the unknown count (ssor_cg.h)
   // The ranks that share the solve (the operator is built over them); null:
-  // this process alone. Only "cg" and "amg-cg" run on several ranks.
+  // this process alone. "cg", "ssor-cg" and "amg-cg" run on several ranks.
   const Communicator* communicator = nullptr;
   const Communicator& ranks() const { return communicator ? *communicator : Communicator::self(); }
 };
@@ -42,8 +42,8 @@ struct SolverSettings {
 SolveReport solve_network(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                           const SolverSettings& settings);
 
-// Throws InputError unless solver `name` can run on these ranks ("cg" and
-// "amg-cg" run on several; the others assemble K on one).
+// Throws InputError unless solver `name` can run on these ranks ("cg",
+// "ssor-cg" and "amg-cg" run on several; the others assemble K on one).
 void check_runs_on(const std::string& name, const Communicator& ranks);
 // Iterative solvers stop at a tolerance (and can be tightened); direct ones do not.
 bool is_iterative(const std::string& name);

@@ -13,35 +13,40 @@
 namespace ohm {
 
 SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t block_rows)
-    : n_(K.size()), block_rows_(std::max<std::size_t>(1, block_rows)) {
+    : n_(K.size()), halo_(K.halo()) {
+  block_rows = std::max<std::size_t>(1, block_rows);
   if (!(omega > 0.0 && omega < 2.0))
     throw InputError("ssor-cg: relaxation = " + std::to_string(omega) + " is outside (0, 2), where SSOR converges");
-  if (K.distributed()) throw std::logic_error("SsorSystem: one rank only");
   const BondGraph& g = K.graph();
   const std::vector<double>& c = K.conductance();
   const std::vector<char>& free = K.free();
-  // Which kind the coupling k of row i (in the block of rows [first, last))
-  // is: 0 lower, 1 upper, 2 between blocks, 3 not a coupling of the system.
-  // Without branches: j < i is a coin toss, and mispredicting it made this
-  // set-up as slow as five iterations.
-  auto kind = [&](std::size_t i, std::int64_t k, std::size_t first, std::size_t last) {
+  const std::size_t first = K.first_row();  // global index of local row 0
+  // This rank's rows cut at the global multiples of block_rows.
+  block_first_.push_back(0);
+  for (std::size_t i = (first / block_rows + 1) * block_rows; i < first + n_; i += block_rows)
+    block_first_.push_back(i - first);
+  block_first_.push_back(n_);
+  if (n_ == 0) block_first_.assign(1, 0);  // a rank with no rows has no block
+  // Which kind the coupling k of global row i (in the block of global rows
+  // [begin, end)) is: 0 lower, 1 upper, 2 between blocks (or ranks), 3 not
+  // a coupling of the system. Without branches: j < i is a coin toss, and
+  // mispredicting it made this set-up as slow as five iterations.
+  auto kind = [&](std::size_t i, std::int64_t k, std::size_t begin, std::size_t end) {
     const auto j = static_cast<std::size_t>(g.neighbor[k]);
     const bool coupled = free[i] & free[j] & (c[g.bond[k]] != 0.0);
     const int inside = j > i ? 1 : 0;
-    const int part = (j < first) | (j >= last) ? 2 : inside;
+    const int part = (j < begin) | (j >= end) ? 2 : inside;
     return coupled ? part : 3;
   };
-  auto first_row = [&](std::size_t block) { return block * block_rows_; };
-  auto last_row = [&](std::size_t block) { return std::min(n_, (block + 1) * block_rows_); };
   counts_.assign(n_, RowCounts{});
   for (std::size_t block = 0; block < blocks(); ++block) {
-    const std::size_t first = first_row(block), last = last_row(block);
+    const std::size_t begin = first + block_first_[block], end = first + block_first_[block + 1];
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = first; i < last; ++i) {
+    for (std::size_t i = begin; i < end; ++i) {
       std::uint64_t packed = 0;  // four 16-bit counters, one per kind
-      for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) packed += std::uint64_t{1} << (16 * kind(i, k, first, last));
-      counts_[i] = {static_cast<std::uint16_t>(packed), static_cast<std::uint16_t>(packed >> 16),
-                    static_cast<std::uint16_t>(packed >> 32)};
+      for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) packed += std::uint64_t{1} << (16 * kind(i, k, begin, end));
+      counts_[i - first] = {static_cast<std::uint16_t>(packed), static_cast<std::uint16_t>(packed >> 16),
+                            static_cast<std::uint16_t>(packed >> 32)};
     }
   }
   // Each block's first entry of each kind (a running sum over the rows).
@@ -50,10 +55,10 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
   std::int64_t total[3] = {0, 0, 0};
   for (std::size_t block = 0; block < blocks(); ++block) {
     for (int p = 0; p < 3; ++p) parts[p]->block_start[block] = total[p];
-    for (std::size_t i = first_row(block); i < last_row(block); ++i) {
-      total[0] += counts_[i].lower;
-      total[1] += counts_[i].upper;
-      total[2] += counts_[i].between;
+    for (std::size_t r = block_first_[block]; r < block_first_[block + 1]; ++r) {
+      total[0] += counts_[r].lower;
+      total[1] += counts_[r].upper;
+      total[2] += counts_[r].between;
     }
   }
   for (int p = 0; p < 3; ++p) {
@@ -61,28 +66,32 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
     parts[p]->column.resize(static_cast<std::size_t>(total[p]));
     parts[p]->conductance.resize(static_cast<std::size_t>(total[p]));
   }
+  // Columns are local: rows of this rank for the sweeps' own couplings, and
+  // for those between blocks the slot in t_ (this rank's rows, then ghosts).
+  auto slot = [&](index_t j) { return static_cast<index_t>(halo_ ? halo_->local(j) : j); };
   scaled_diagonal_.assign(n_, 0.0);
   inverse_scaled_.assign(n_, 0.0);
   diagonal_shift_.assign(n_, 0.0);
 #pragma omp parallel for schedule(static)
   for (std::size_t block = 0; block < blocks(); ++block) {
     std::int64_t next[3] = {lower_.block_start[block], upper_.block_start[block], between_.block_start[block]};
-    const std::size_t first = first_row(block), last = last_row(block);
-    for (std::size_t i = first; i < last; ++i) {
+    const std::size_t begin = first + block_first_[block], end = first + block_first_[block + 1];
+    for (std::size_t i = begin; i < end; ++i) {
       for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k)  // CSR order inside each kind
-        if (const int p = kind(i, k, first, last); p < 3) {
-          parts[p]->column[next[p]] = g.neighbor[k];
+        if (const int p = kind(i, k, begin, end); p < 3) {
+          const index_t j = g.neighbor[k];
+          parts[p]->column[next[p]] = p == 2 ? slot(j) : static_cast<index_t>(static_cast<std::size_t>(j) - first);
           parts[p]->conductance[next[p]++] = c[g.bond[k]];
         }
-      const double d = K.diagonal()[i];
+      const double d = K.diagonal()[i - first];
       if (free[i] && d > 0.0) {
-        scaled_diagonal_[i] = d / omega;
-        inverse_scaled_[i] = omega / d;
-        diagonal_shift_[i] = d - 2.0 * scaled_diagonal_[i];
+        scaled_diagonal_[i - first] = d / omega;
+        inverse_scaled_[i - first] = omega / d;
+        diagonal_shift_[i - first] = d - 2.0 * scaled_diagonal_[i - first];
       }
     }
   }
-  t_.assign(n_, 0.0);
+  t_.assign(n_ + (halo_ ? halo_->ghosts() : 0), 0.0);
   y_.assign(n_, 0.0);
 }
 
@@ -99,9 +108,9 @@ struct SsorSystem::Rows {
   Part lower, upper, between;
   const RowCounts* counts;
   const double *scaled, *inverse, *shift;
-  std::size_t n, block_rows;
-  std::size_t first(std::size_t block) const { return block * block_rows; }
-  std::size_t last(std::size_t block) const { return std::min(n, (block + 1) * block_rows); }
+  const std::size_t* block_first;
+  std::size_t first(std::size_t block) const { return block_first[block]; }
+  std::size_t last(std::size_t block) const { return block_first[block + 1]; }
 };
 
 SsorSystem::Rows SsorSystem::rows() const {
@@ -109,7 +118,7 @@ SsorSystem::Rows SsorSystem::rows() const {
     return Rows::Part{c.column.data(), c.conductance.data(), c.block_start.data()};
   };
   return {part(lower_),      part(upper_),          part(between_),          counts_.data(),
-          scaled_diagonal_.data(), inverse_scaled_.data(), diagonal_shift_.data(), n_, block_rows_};
+          scaled_diagonal_.data(), inverse_scaled_.data(), diagonal_shift_.data(), block_first_.data()};
 }
 
 void SsorSystem::forward_sweep(const std::vector<double>& b, std::vector<double>& b_hat) const {
@@ -129,7 +138,7 @@ void SsorSystem::forward_sweep(const std::vector<double>& b, std::vector<double>
 }
 
 void SsorSystem::backward_sweep(const std::vector<double>& x_hat, std::vector<double>& x) const {
-  x.resize(n_);
+  if (x.size() < n_) x.resize(n_);  // t_ keeps its ghost slots after the rows
   const Rows k = rows();
   const double* in = x_hat.data();
   double* t = x.data();
@@ -175,8 +184,13 @@ void SsorSystem::LowerProduct::apply(const std::vector<double>& r_hat, std::vect
 
 void SsorSystem::apply(const std::vector<double>& v, std::vector<double>& out) const {
   out.resize(n_);
-  // t = (D~ + U)^-1 v, block by block.
+  // t = (D~ + U)^-1 v, block by block; on several ranks, the ghosts' t
+  // from their owners (E reaches them).
   backward_sweep(v, t_);
+  if (halo_) {
+    halo_->begin_exchange(t_);
+    halo_->finish_exchange(t_);
+  }
   // y = (D~ + L)^-1 (v + (D - 2 D~) t + E t), and A^ v = y + t. E reaches
   // other blocks' t, all known after the first sweep.
   const Rows k = rows();
@@ -226,14 +240,25 @@ SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, s
   } limit(A.block_count() == 1);
   const JacobiPreconditioner scaling(A.scaled_diagonal());
   const double setup = std::chrono::duration<double>(Clock::now() - start).count();
-  x.resize(K.size(), 0.0);
-  std::vector<double> b_hat, x_hat;
-  A.forward_sweep(rhs, b_hat);
-  A.upper_product(x, x_hat);
+  // On several ranks each solves for its slice of rhs and x, and the slices
+  // are gathered to every rank after (as for cg).
+  const auto first = static_cast<std::ptrdiff_t>(K.first_row()), rows = static_cast<std::ptrdiff_t>(K.size());
+  x.resize(K.free().size(), 0.0);
+  const std::vector<double> rhs_here(rhs.begin() + first, rhs.begin() + first + rows);
+  const std::vector<double> x_here(x.begin() + first, x.begin() + first + rows);
+  std::vector<double> b_hat, x_hat, solution;
+  A.forward_sweep(rhs_here, b_hat);
+  A.upper_product(x_here, x_hat);
   CgSettings cg{settings.tolerance, settings.max_iterations};
+  if (K.distributed()) {
+    cg.communicator = &K.communicator();
+    cg.partition = &K.partition();
+  }
   cg.residual_map = &A.original_residual();
   SolveReport report = conjugate_gradient(A, b_hat, x_hat, scaling, cg);
-  A.backward_sweep(x_hat, x);
+  A.backward_sweep(x_hat, solution);
+  if (K.distributed()) K.communicator().allgather(solution.data(), K.partition(), x.data());
+  else x = std::move(solution);
   report.solver = "ssor-cg";
   report.setup_seconds = setup;
   report.seconds = std::chrono::duration<double>(Clock::now() - start).count();

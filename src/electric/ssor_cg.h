@@ -37,7 +37,11 @@
 //   974 400 lattice  307 / 248 / 207 / 165 / 150 / 154  -> omega 1.85: 144
 // Jacobi's cg needs 134, 340 and 590.
 //
-// One rank only for now: under mpirun "cg" and "amg-cg" are the solvers.
+// On several ranks each rank sweeps its own rows: the global blocks are cut
+// at the rank boundaries, and t's ghosts are exchanged (K's halo) before
+// the couplings between blocks are applied. The blocks then follow the
+// ranks, so the answer agrees with one rank's to the tolerance, not to the
+// bit (as for amg-cg).
 #include <cstdint>
 #include <vector>
 
@@ -80,7 +84,7 @@ class SsorSystem final : public LinearOperator {
     const SsorSystem& s_;
   };
 
-  std::size_t blocks() const { return (n_ + block_rows_ - 1) / block_rows_; }
+  std::size_t blocks() const { return block_first_.size() - 1; }
   // out = (D~ + L) x (lower) or (D~ + U) x.
   void triangle_product(bool lower, const std::vector<double>& x, std::vector<double>& out) const;
   struct Rows;
@@ -99,7 +103,9 @@ class SsorSystem final : public LinearOperator {
     std::uint16_t lower = 0, upper = 0, between = 0;
   };
 
-  std::size_t n_ = 0, block_rows_;
+  std::size_t n_ = 0;                     // this rank's rows
+  const Halo* halo_ = nullptr;            // several ranks: K's ghosts
+  std::vector<std::size_t> block_first_;  // first local row of each block, then n_
   Couplings lower_, upper_, between_;
   std::vector<RowCounts> counts_;
   std::vector<double> scaled_diagonal_;   // D~ = D / omega, 0 outside the system
@@ -112,8 +118,9 @@ class SsorSystem final : public LinearOperator {
 // omega for n unknowns when none is given.
 double automatic_relaxation(std::size_t unknowns);
 
-// The "ssor-cg" row of the solver registry: on one rank, x warm start on
-// entry, solution on exit; report.residual is that of K u = rhs.
+// The "ssor-cg" row of the solver registry: rhs and x whole vectors (every
+// element) on every rank, x the warm start on entry and the solution on
+// exit (gathered to every rank); report.residual is that of K u = rhs.
 SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                     const SolverSettings& settings);
 // The same with blocks of block_rows rows.

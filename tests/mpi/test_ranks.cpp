@@ -130,6 +130,20 @@ void check_domain(const Domain& d, const std::string& name) {
   check(relative_difference(m.potential, c.potential) <= 1e-9,
         name + ": amg-cg on all ranks agrees with cg on one (" + std::to_string(relative_difference(m.potential, c.potential)) + ")");
   check(m.report.iterations < c.report.iterations / 3, name + ": amg-cg needs far fewer iterations");
+  // SSOR across the ranks: each rank sweeps its own rows and t's ghosts are
+  // exchanged; the blocks follow the ranks, so again to the tolerance. On
+  // one rank (any thread count) it is the same bits as ssor-cg alone.
+  ElectricSettings ssor = amg, ssor_alone = tight;
+  ssor.solver.name = ssor_alone.solver.name = "ssor-cg";
+  const ElectricSolution s = solve_electric(d, net, bc, ssor);
+  const ElectricSolution s1 = solve_electric(d, net, bc, ssor_alone);
+  check(s.report.converged && s.report.residual <= 1e-12, name + ": ssor-cg on all ranks converges to 1e-12");
+  check(relative_difference(s.potential, c.potential) <= 1e-9,
+        name + ": ssor-cg on all ranks agrees with cg on one (" + std::to_string(relative_difference(s.potential, c.potential)) + ")");
+  check(relative_difference(s1.potential, c.potential) <= 1e-9, name + ": ssor-cg on one rank agrees with cg");
+  check(s.report.iterations < 0.6 * c.report.iterations, name + ": ssor-cg on all ranks needs under 0.6 of cg's iterations (" +
+                                                           std::to_string(s.report.iterations) + " against " +
+                                                           std::to_string(c.report.iterations) + ")");
 
   // Heat: Joule sources, one face held, an implicit step and the steady state.
   ThermalConditions tc;
