@@ -37,11 +37,6 @@ NetworkLaplacian::NetworkLaplacian(const BondGraph& g, const std::vector<double>
     halo_ = std::make_unique<Halo>(g, partition_, communicator);
     extended_.assign(halo_->owned() + halo_->ghosts(), 0.0);
   }
-  // Local slot of element j (serial: j itself).
-  auto slot = [&](index_t j) -> index_t {
-    return halo_ ? static_cast<index_t>(halo_->local(j)) : j;
-  };
-  const std::size_t chunks = (rows_ + C - 1) / C;
   diagonal_.assign(rows_, 0.0);
 #pragma omp parallel for schedule(static)
   for (std::size_t r = 0; r < rows_; ++r) {
@@ -51,6 +46,17 @@ NetworkLaplacian::NetworkLaplacian(const BondGraph& g, const std::vector<double>
     for (std::int64_t k = graph_.offset[i]; k < graph_.offset[i + 1]; ++k) d += conductance_[graph_.bond[k]];
     diagonal_[r] = d;
   }
+  // The sliced-ELLPACK layout waits for the first product: a solver that
+  // never applies K (ssor-cg keeps its own layout) does not pay for it.
+}
+
+// Lays out the couplings in sliced ELLPACK (once, on the first product).
+void NetworkLaplacian::build_layout() const {
+  // Local slot of element j (serial: j itself).
+  auto slot = [&](index_t j) -> index_t {
+    return halo_ ? static_cast<index_t>(halo_->local(j)) : j;
+  };
+  const std::size_t chunks = (rows_ + C - 1) / C;
   // Chunk widths (its longest row), then their running sum.
   chunk_start_.assign(chunks + 1, 0);
   for (std::size_t c = 0; c < chunks; ++c) {
@@ -111,6 +117,7 @@ void NetworkLaplacian::apply_chunks(const double* in, double* out, const std::ve
 }
 
 void NetworkLaplacian::apply(const std::vector<double>& x, std::vector<double>& y) const {
+  std::call_once(layout_built_, [this] { build_layout(); });
   y.resize(rows_);
   if (!halo_) {
     apply_chunks(x.data(), y.data(), nullptr);

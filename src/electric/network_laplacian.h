@@ -24,6 +24,7 @@
 #include <Eigen/SparseCore>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "core/bond_graph.h"
@@ -77,6 +78,7 @@ class NetworkLaplacian final : public LinearOperator {
 
  private:
   void apply_chunks(const double* in, double* out, const std::vector<long>* chunks) const;
+  void build_layout() const;
 
   const BondGraph& graph_;
   const std::vector<double>& conductance_;
@@ -85,7 +87,9 @@ class NetworkLaplacian final : public LinearOperator {
   Partition partition_;
   std::size_t first_row_ = 0, rows_ = 0;
   std::unique_ptr<Halo> halo_;
-  std::vector<long> inner_chunks_, halo_chunks_;  // distributed: chunks without / with ghost columns
+  // The layout below is built on the first apply() (build_layout).
+  mutable std::once_flag layout_built_;
+  mutable std::vector<long> inner_chunks_, halo_chunks_;  // distributed: chunks without / with ghost columns
   mutable std::vector<double> extended_;           // distributed: owned values, then ghosts
   std::vector<double> diagonal_;
   // SELL-C layout. Chunk c holds rows [C c, C c + C); its entries start at
@@ -93,9 +97,9 @@ class NetworkLaplacian final : public LinearOperator {
   // column_ is the neighbour (its local slot), value_ the bond conductance, zero where the
   // neighbour is not free; padding points at the row itself with value 0.
   static constexpr std::size_t C = 8;
-  std::vector<std::int64_t> chunk_start_;
-  std::vector<index_t> column_;
-  std::vector<double> value_;
+  mutable std::vector<std::int64_t> chunk_start_;
+  mutable std::vector<index_t> column_;
+  mutable std::vector<double> value_;
 };
 
 }  // namespace ohm
