@@ -221,6 +221,30 @@ void operator_layouts(const ohm::Domain& d, const ohm::ElectricalNetwork& net) {
               repeats, 1e6 * sell_s / repeats, 1e6 * csr_s / repeats, csr_s / sell_s, difference);
 }
 
+// The domains of Table 1: a packed cylinder (spacing 0) and cubic lattices
+// of ~10^5 and ~10^6 elements filling the same cylinder.
+struct Table1Case {
+  const char* name;
+  double spacing;  // 0: packed; else the lattice spacing
+};
+const Table1Case table1_cases[] = {{"packed cylinder", 0.0}, {"cubic lattice", 5e-3 / 93}, {"cubic lattice", 5e-3 / 200}};
+
+// Builds the case's domain (packed_count elements for the packing); false
+// when a lattice would have more than max_elements.
+bool table1_domain(const Table1Case& c, double max_elements, std::size_t packed_count, ohm::Domain& d) {
+  if (c.spacing == 0) {
+    d = packed(packed_count, 1);
+    return true;
+  }
+  if (std::numbers::pi * 1e-6 * 5e-3 / std::pow(c.spacing, 3) > max_elements * 1.2) return false;
+  ohm::LatticeParameters p;
+  p.shape = paper_cylinder();
+  p.spacing = c.spacing;
+  p.material.resistivity = 0.73e-6;
+  d = ohm::make_lattice(p);
+  return true;
+}
+
 // packed_count > 0: only a packed cylinder of that many elements (Table 1
 // on a packing instead of a lattice), into electric_solvers_packed.csv.
 void solvers(double max_elements, std::size_t packed_count = 0) {
@@ -231,25 +255,11 @@ void solvers(double max_elements, std::size_t packed_count = 0) {
                                  : "benchmarks/results/electric_solvers.csv");
   csv << "domain,elements,bonds,solver,threads,setup_seconds,solve_seconds,total_seconds,iterations,ratio_to_cg\n";
   std::printf("Table 1 on this machine: triad bandwidth %.1f GB/s (1 thread), relative residual 1e-10\n", bandwidth);
-  struct Case {
-    const char* name;
-    double spacing;  // 0: the packed 5000-element cylinder; else it divides the length
-  };
-  std::vector<Case> cases = {{"packed cylinder", 0.0}, {"cubic lattice", 5e-3 / 93}, {"cubic lattice", 5e-3 / 200}};
-  if (packed_count) cases.resize(1);
-  for (const Case& c : cases) {
+  const std::size_t cases = packed_count ? 1 : std::size(table1_cases);
+  for (std::size_t k = 0; k < cases; ++k) {
+    const Table1Case& c = table1_cases[k];
     ohm::Domain d;
-    if (c.spacing == 0) {
-      d = packed(packed_count ? packed_count : 5000, 1);
-    } else {
-      const double estimate = std::numbers::pi * 1e-6 * 5e-3 / std::pow(c.spacing, 3);
-      if (estimate > max_elements * 1.2) break;
-      ohm::LatticeParameters p;
-      p.shape = paper_cylinder();
-      p.spacing = c.spacing;
-      p.material.resistivity = 0.73e-6;
-      d = ohm::make_lattice(p);
-    }
+    if (!table1_domain(c, max_elements, packed_count ? packed_count : 5000, d)) break;
     const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
     const auto bc = end_faces(d);
     const std::size_t n = d.count(), m = d.bond_count();
@@ -352,19 +362,10 @@ void ssor_choices(double max_elements) {
   std::ofstream csv("benchmarks/results/electric_ssor.csv");
   csv << "domain,elements,solver,relaxation,block_rows,threads,iterations,seconds\n";
   std::printf("ssor-cg: relaxation factor and block size; relative residual 1e-10, solves from zero\n");
-  const std::pair<const char*, double> cases[] = {{"packed cylinder", 0.0}, {"cubic lattice", 5e-3 / 93}, {"cubic lattice", 5e-3 / 200}};
-  for (const auto& [name, spacing] : cases) {
+  for (const Table1Case& c : table1_cases) {
+    const char* name = c.name;
     ohm::Domain d;
-    if (spacing == 0) {
-      d = packed(5000, 1);
-    } else {
-      if (std::numbers::pi * 1e-6 * 5e-3 / std::pow(spacing, 3) > max_elements * 1.2) break;
-      ohm::LatticeParameters p;
-      p.shape = paper_cylinder();
-      p.spacing = spacing;
-      p.material.resistivity = 0.73e-6;
-      d = ohm::make_lattice(p);
-    }
+    if (!table1_domain(c, max_elements, 5000, d)) break;
     const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
     const FreeSystem system(d, net, end_faces(d));
     const ohm::NetworkLaplacian K(d.bonds, net.conductance, system.free);

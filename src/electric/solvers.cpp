@@ -22,18 +22,12 @@ JacobiPreconditioner jacobi(const NetworkLaplacian& K) {
   return JacobiPreconditioner(std::move(inverse_diagonal));
 }
 
-// Our CG with preconditioner M on K; on several ranks, on this rank's slice
-// of rhs and x, then every rank's slice of x gathered to all.
+// Our CG with preconditioner M on K.
 SolveReport our_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                    const Preconditioner& M, const SolverSettings& s) {
-  if (!K.distributed()) return conjugate_gradient(K, rhs, x, M, {s.tolerance, s.max_iterations});
-  const auto first = static_cast<std::ptrdiff_t>(K.first_row()), count = static_cast<std::ptrdiff_t>(K.size());
-  const std::vector<double> rhs_here(rhs.begin() + first, rhs.begin() + first + count);
-  std::vector<double> x_here(x.begin() + first, x.begin() + first + count);
-  const CgSettings cg{s.tolerance, s.max_iterations, &K.communicator(), &K.partition()};
-  const SolveReport report = conjugate_gradient(K, rhs_here, x_here, M, cg);
-  K.communicator().allgather(x_here.data(), K.partition(), x.data());
-  return report;
+  return solve_on_this_rank(K, rhs, x, s, [&](const std::vector<double>& b, std::vector<double>& y, const CgSettings& cg) {
+    return conjugate_gradient(K, b, y, M, cg);
+  });
 }
 
 SolveReport matrix_free_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
@@ -132,6 +126,20 @@ const SolverEntry* find_solver(const std::string& name) {
   return nullptr;
 }
 }  // namespace
+
+SolveReport solve_on_this_rank(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
+                               const SolverSettings& s, const RowSolve& solve) {
+  CgSettings cg{s.tolerance, s.max_iterations};
+  if (!K.distributed()) return solve(rhs, x, cg);
+  cg.communicator = &K.communicator();
+  cg.partition = &K.partition();
+  const auto first = static_cast<std::ptrdiff_t>(K.first_row()), count = static_cast<std::ptrdiff_t>(K.size());
+  const std::vector<double> rhs_here(rhs.begin() + first, rhs.begin() + first + count);
+  std::vector<double> x_here(x.begin() + first, x.begin() + first + count);
+  const SolveReport report = solve(rhs_here, x_here, cg);
+  K.communicator().allgather(x_here.data(), K.partition(), x.data());
+  return report;
+}
 
 void check_runs_on(const std::string& name, const Communicator& ranks) {
   const SolverEntry* e = find_solver(name);

@@ -15,6 +15,7 @@
 //   "eigen-cg"  Eigen ConjugateGradient (diagonal preconditioner) on the assembled K
 // The last four assemble K from the same graph, for checking and for the
 // timing comparison of the paper's Table 1.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,14 @@ struct SolverSettings {
 // unknown solver name (listing the known ones).
 SolveReport solve_network(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                           const SolverSettings& settings);
+
+// An iterative solve on this rank's rows: with one rank on rhs and x
+// themselves, on several on this rank's slices of them, with the CG
+// settings bound to K's ranks, and x's slices gathered to every rank after.
+// `solve` gets (rhs, x, CG settings) and returns its report.
+using RowSolve = std::function<SolveReport(const std::vector<double>&, std::vector<double>&, const CgSettings&)>;
+SolveReport solve_on_this_rank(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
+                               const SolverSettings& settings, const RowSolve& solve);
 
 // Throws InputError unless solver `name` can run on these ranks ("cg",
 // "ssor-cg" and "amg-cg" run on several; the others assemble K on one).

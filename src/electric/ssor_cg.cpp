@@ -237,28 +237,21 @@ SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, s
     int before = omp_get_max_threads();
     explicit ThreadLimit(bool one) { if (one) omp_set_num_threads(1); }
     ~ThreadLimit() { omp_set_num_threads(before); }
-  } limit(A.block_count() == 1);
+  } limit(A.blocks() == 1);
   const JacobiPreconditioner scaling(A.scaled_diagonal());
   const double setup = std::chrono::duration<double>(Clock::now() - start).count();
-  // On several ranks each solves for its slice of rhs and x, and the slices
-  // are gathered to every rank after (as for cg).
-  const auto first = static_cast<std::ptrdiff_t>(K.first_row()), rows = static_cast<std::ptrdiff_t>(K.size());
   x.resize(K.free().size(), 0.0);
-  const std::vector<double> rhs_here(rhs.begin() + first, rhs.begin() + first + rows);
-  const std::vector<double> x_here(x.begin() + first, x.begin() + first + rows);
-  std::vector<double> b_hat, x_hat, solution;
-  A.forward_sweep(rhs_here, b_hat);
-  A.upper_product(x_here, x_hat);
-  CgSettings cg{settings.tolerance, settings.max_iterations};
-  if (K.distributed()) {
-    cg.communicator = &K.communicator();
-    cg.partition = &K.partition();
-  }
-  cg.residual_map = &A.original_residual();
-  SolveReport report = conjugate_gradient(A, b_hat, x_hat, scaling, cg);
-  A.backward_sweep(x_hat, solution);
-  if (K.distributed()) K.communicator().allgather(solution.data(), K.partition(), x.data());
-  else x = std::move(solution);
+  SolveReport report = solve_on_this_rank(
+      K, rhs, x, settings, [&](const std::vector<double>& b, std::vector<double>& u, const CgSettings& ranks) {
+        std::vector<double> b_hat, u_hat;
+        A.forward_sweep(b, b_hat);
+        A.upper_product(u, u_hat);
+        CgSettings cg = ranks;
+        cg.residual_map = &A.original_residual();
+        const SolveReport r = conjugate_gradient(A, b_hat, u_hat, scaling, cg);
+        A.backward_sweep(u_hat, u);
+        return r;
+      });
   report.solver = "ssor-cg";
   report.setup_seconds = setup;
   report.seconds = std::chrono::duration<double>(Clock::now() - start).count();

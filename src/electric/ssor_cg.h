@@ -69,7 +69,8 @@ class SsorSystem final : public LinearOperator {
   void upper_product(const std::vector<double>& x, std::vector<double>& x_hat) const;
   // D~ (zero outside the system): the diagonal preconditioner of A^.
   const std::vector<double>& scaled_diagonal() const { return scaled_diagonal_; }
-  std::size_t block_count() const { return blocks(); }
+  // Blocks of this rank's rows (0 on a rank with none).
+  std::size_t blocks() const { return block_first_.size() - 1; }
   // r = (D~ + L) r^: maps a residual of the transformed system to K's.
   const LinearOperator& original_residual() const { return original_residual_; }
 
@@ -84,7 +85,6 @@ class SsorSystem final : public LinearOperator {
     const SsorSystem& s_;
   };
 
-  std::size_t blocks() const { return block_first_.size() - 1; }
   // out = (D~ + L) x (lower) or (D~ + U) x.
   void triangle_product(bool lower, const std::vector<double>& x, std::vector<double>& out) const;
   struct Rows;

@@ -40,6 +40,14 @@ ElectricalConditions between_faces(const Domain& d, Face a, Face b, double va = 
   return bc;
 }
 
+// An iterative solution against lu's on the same network: R and every
+// connected element's potential to 1e-9.
+void check_against_lu(const Domain& d, const ElectricSolution& s, const ElectricSolution& lu) {
+  CHECK_THAT(s.resistance, WithinRel(lu.resistance, 1e-9));
+  for (std::size_t i = 0; i < d.count(); ++i)
+    if (std::isfinite(lu.potential[i])) CHECK(std::abs(s.potential[i] - lu.potential[i]) < 1e-9);
+}
+
 ElectricSettings with_solver(const char* name, double tolerance = 1e-12) {
   ElectricSettings s;
   s.solver.name = name;
@@ -148,9 +156,7 @@ TEST_CASE("random packing: CG agrees with the direct solvers and is independent 
   REQUIRE(cg1.potential.size() == cg2.potential.size());
   CHECK(std::memcmp(cg1.potential.data(), cg2.potential.data(), cg1.potential.size() * sizeof(double)) == 0);
   CHECK(cg1.report.iterations == cg2.report.iterations);
-  CHECK_THAT(cg1.resistance, WithinRel(lu.resistance, 1e-9));
-  for (std::size_t i = 0; i < d.count(); ++i)
-    if (std::isfinite(lu.potential[i])) CHECK(std::abs(cg1.potential[i] - lu.potential[i]) < 1e-9);
+  check_against_lu(d, cg1, lu);
   // Kirchhoff's current law at every free element: bond currents sum to zero.
   std::vector<char> fixed(d.count(), 0);
   for (const auto& c : bc.potentials)
@@ -206,9 +212,7 @@ TEST_CASE("multigrid-preconditioned CG: the direct solution, in a number of iter
   CHECK(amg.report.solver == "amg-cg");
   CHECK(amg.report.residual <= 1e-12);
   CHECK(amg.report.setup_seconds > 0);
-  CHECK_THAT(amg.resistance, WithinRel(lu.resistance, 1e-9));
-  for (std::size_t i = 0; i < d.count(); ++i)
-    if (std::isfinite(lu.potential[i])) CHECK(std::abs(amg.potential[i] - lu.potential[i]) < 1e-9);
+  check_against_lu(d, amg, lu);
   // Cubic bars 8 x 8 x 32 and 16 x 16 x 64 (h halved): Jacobi-CG needs about
   // twice the iterations (it scales as h^-1), multigrid about as many.
   auto iterations = [](int k, const char* solver) {
@@ -235,9 +239,7 @@ TEST_CASE("SSOR-preconditioned CG (Eisenstat's trick): the direct solution in fe
   CHECK(ssor.report.solver == "ssor-cg");
   CHECK(ssor.report.converged);
   CHECK(ssor.report.residual <= 1e-12);
-  CHECK_THAT(ssor.resistance, WithinRel(lu.resistance, 1e-9));
-  for (std::size_t i = 0; i < d.count(); ++i)
-    if (std::isfinite(lu.potential[i])) CHECK(std::abs(ssor.potential[i] - lu.potential[i]) < 1e-9);
+  check_against_lu(d, ssor, lu);
   CHECK(ssor.kirchhoff_residual < 1e-9);
   INFO("iterations: Jacobi " << jacobi.report.iterations << ", SSOR " << ssor.report.iterations);
   CHECK(ssor.report.iterations < 0.6 * jacobi.report.iterations);
