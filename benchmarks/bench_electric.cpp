@@ -24,6 +24,12 @@
 //         ./build/benchmarks/bench_electric ssor [max_elements=1e6]: ssor-cg's
 //         relaxation factor and block size on the same domains (iterations,
 //         time on 1 and 2 threads); CSV electric_ssor.csv.
+//         ./build/benchmarks/bench_electric regions [max_elements=1e5]: what
+//         entering an OpenMP region costs (an empty parallel loop, 1 and 2
+//         threads), and whole solves of cg and ssor-cg on the Table 1
+//         domains with loops below core/parallel_for.h's threshold run on
+//         one thread (the default) against every loop shared (as before it),
+//         interleaved, best of 5; CSV electric_regions.csv.
 #include <omp.h>
 
 #include <Eigen/IterativeLinearSolvers>
@@ -40,6 +46,7 @@
 #include <numbers>
 #include <string>
 
+#include "core/parallel_for.h"
 #include "kept_rows.h"
 #include "electric/electric_solve.h"
 #include "electric/network_laplacian.h"
@@ -398,6 +405,51 @@ void ssor_choices(double max_elements) {
       for (int threads : {1, 2}) run("ssor-cg", 0.0, block, threads);
   }
 }
+// The fork-join cost and what running short loops on one thread saves.
+void regions(double max_elements) {
+  std::printf("An empty omp parallel for over 8 entries, best of 5 x 100000:\n");
+  std::vector<double> a(8, 0.0);
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    const double t = best_of(5, [&] {
+      for (int r = 0; r < 100000; ++r) {
+#pragma omp parallel for schedule(static)
+        for (int i = 0; i < 8; ++i) a[i] += 1.0;
+      }
+    });
+    std::printf("  %d thread(s): %.2f us per region\n", threads, 1e6 * t / 100000);
+  }
+  const ohm::TableSurfaces surfaces(ohm::terreros_table());
+  std::filesystem::create_directories("benchmarks/results");
+  std::ofstream csv("benchmarks/results/electric_regions.csv");
+  csv << "domain,elements,solver,threads,short_loops_one_thread_ms,every_loop_shared_ms,ratio\n";
+  const std::size_t default_rows = ohm::serial_below_rows;
+  for (const Table1Case& c : table1_cases) {
+    ohm::Domain d;
+    if (!table1_domain(c, max_elements, 5000, d)) break;
+    const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
+    const auto bc = end_faces(d);
+    std::printf("\n%s, %zu elements: whole solve_electric, relative residual 1e-10\n", c.name, d.count());
+    std::printf("%10s %7s %18s %18s %7s\n", "solver", "threads", "short loops 1T ms", "all shared ms", "ratio");
+    ohm::ElectricSettings s;
+    s.solver.tolerance = 1e-10;
+    for (const char* solver : {"cg", "ssor-cg"})
+      for (int threads : {1, 2}) {
+        s.solver.name = solver;
+        omp_set_num_threads(threads);
+        double best[2] = {1e300, 1e300};  // [0]: default threshold, [1]: every loop shared
+        for (int round = 0; round < 5; ++round)
+          for (int k = 0; k < 2; ++k) {
+            ohm::serial_below_rows = k == 0 ? default_rows : 0;
+            best[k] = std::min(best[k], best_of(1, [&] { ohm::solve_electric(d, net, bc, s); }));
+          }
+        ohm::serial_below_rows = default_rows;
+        std::printf("%10s %7d %18.3f %18.3f %7.2f\n", solver, threads, 1e3 * best[0], 1e3 * best[1], best[0] / best[1]);
+        csv << c.name << "," << d.count() << "," << solver << "," << threads << "," << 1e3 * best[0] << ","
+            << 1e3 * best[1] << "," << best[0] / best[1] << "\n";
+      }
+  }
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -407,8 +459,9 @@ int main(int argc, char** argv) {
   else if (what == "solvers") solvers(argc > 2 ? std::atof(argv[2]) : 1e6);
   else if (what == "solvers_packed") solvers(0, argc > 2 ? static_cast<std::size_t>(std::atof(argv[2])) : 100000);
   else if (what == "ssor") ssor_choices(argc > 2 ? std::atof(argv[2]) : 1e6);
+  else if (what == "regions") regions(argc > 2 ? std::atof(argv[2]) : 1e5);
   else {
-    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] [min_count] | solvers [max_elements] | solvers_packed [count] | ssor [max_elements]\n");
+    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] [min_count] | solvers [max_elements] | solvers_packed [count] | ssor [max_elements] | regions [max_elements]\n");
     return 2;
   }
 }

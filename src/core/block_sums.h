@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "core/parallel_for.h"
 #include "parallel/partition.h"
 
 namespace ohm {
@@ -36,12 +37,11 @@ class BlockSums {
   template <class Term>
   double sum(Term&& term) {
     double* partial = a.data();
-#pragma omp parallel for schedule(static)
-    for (std::size_t c = 0; c < blocks_; ++c) {
+    parallel_for(blocks_, n_, [&](std::size_t c) {
       double s = 0.0;
       for (std::size_t i = begin(c); i < end(c); ++i) s += term(i);
       partial[c] = s;
-    }
+    });
     return total(a);
   }
 

@@ -1,5 +1,7 @@
 #include "dem/bonded_mechanics.h"
 
+#include "core/parallel_for.h"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -54,11 +56,10 @@ BondedMechanics::BondedMechanics(const Domain& d, const BeamModel& beams)
 
   // Stable step: omega_max^2 <= max over elements of the sum of their bonds' bounds.
   bond_bound_.resize(m);
-#pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < m; ++b) {
+  parallel_for(m, [&](std::size_t b) {
     const index_t i = bonds_.first[b], j = bonds_.second[b];
     bond_bound_[b] = beam_frequency_bound(stiffness_[b], mass[i], inertia[i], mass[j], inertia[j]);
-  }
+  });
   update_stable_step();
   compute_forces();
 }
@@ -229,8 +230,7 @@ void BondedMechanics::compute_loads(bool fracture) {
   }
   broken_ += newly_broken;
   // Per element, along its bonds in adjacency order.
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
+  parallel_for(n, [&](std::size_t i) {
     Vec3 f(applied_fx[i], applied_fy[i], applied_fz[i]);
     Vec3 moment = Vec3::Zero();
     for (auto k = bonds_.offset[i]; k < bonds_.offset[i + 1]; ++k) {
@@ -251,7 +251,7 @@ void BondedMechanics::compute_loads(bool fracture) {
     }
     fx[i] = f.x(), fy[i] = f.y(), fz[i] = f.z();
     mx[i] = moment.x(), my[i] = moment.y(), mz[i] = moment.z();
-  }
+  });
 }
 
 BondedMechanics::Snapshot BondedMechanics::snapshot() const {
@@ -322,22 +322,20 @@ Vec3 BondedMechanics::internal_force_on(std::size_t i) const {
 
 void BondedMechanics::half_kick(double h) {
   const std::size_t n = count();
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (driven_[i]) continue;
+  parallel_for(n, [&](std::size_t i) {
+    if (driven_[i]) return;
     const double a = h / mass[i], alpha = h / inertia[i];
     vx[i] += a * fx[i], vy[i] += a * fy[i], vz[i] += a * fz[i];
     wx[i] += alpha * mx[i], wy[i] += alpha * my[i], wz[i] += alpha * mz[i];
-  }
+  });
 }
 
 void BondedMechanics::drift(double dt) {
   const std::size_t n = count();
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
+  parallel_for(n, [&](std::size_t i) {
     x[i] += dt * vx[i], y[i] += dt * vy[i], z[i] += dt * vz[i];
     rotate(i, dt * angular_velocity(i));
-  }
+  });
 }
 
 void BondedMechanics::step(double dt, bool force) {

@@ -1,5 +1,7 @@
 #include "dem/cell_list.h"
 
+#include "core/parallel_for.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -37,11 +39,10 @@ CellList::CellList(const std::vector<double>& x, const std::vector<double>& y,
   }
   const long cell_count = dims_[0] * dims_[1] * dims_[2];
   std::vector<long> cell(n);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
+  parallel_for(n, [&](std::size_t i) {
     const auto c = cell_of(x[i], y[i], z[i]);
     cell[i] = (c[2] * dims_[1] + c[1]) * dims_[0] + c[0];
-  }
+  });
   start_.assign(cell_count + 1, 0);
   for (std::size_t i = 0; i < n; ++i) ++start_[cell[i] + 1];
   for (long c = 0; c < cell_count; ++c) start_[c + 1] += start_[c];

@@ -1,5 +1,7 @@
 #include "dem/dem_system.h"
 
+#include "core/parallel_for.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -35,23 +37,21 @@ void DemSystem::step() {
 
 void DemSystem::half_kick() {
   const double h = 0.5 * parameters_.time_step;
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < count(); ++i) {
+  parallel_for(count(), [&](std::size_t i) {
     const double a = h / mass[i];
     vx[i] += a * fx[i];
     vy[i] += a * fy[i];
     vz[i] += a * fz[i];
-  }
+  });
 }
 
 void DemSystem::drift() {
   const double dt = parameters_.time_step;
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < count(); ++i) {
+  parallel_for(count(), [&](std::size_t i) {
     x[i] += dt * vx[i];
     y[i] += dt * vy[i];
     z[i] += dt * vz[i];
-  }
+  });
 }
 
 void DemSystem::refresh_neighbors() {

@@ -1,6 +1,7 @@
 #include "electric/conjugate_gradient.h"
 
 #include "core/block_sums.h"
+#include "core/parallel_for.h"
 
 #include <algorithm>
 #include <chrono>
@@ -73,8 +74,7 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
   Reductions reduce(n, settings);
   BlockSums& sums = reduce.sums;
   A.apply(x, q);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) r[i] = b[i] - q[i];
+  parallel_for(n, [&](std::size_t i) { r[i] = b[i] - q[i]; });
   const double b_norm = std::sqrt(reduce.dot(b, b));
   // The stopping test: ||r|| <= threshold, and with a residual map also
   // ||S r|| <= tolerance ||S b||, the threshold tightened when it is not.
@@ -135,8 +135,7 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
     // rows has an empty diagonal (data() may be null) and must still take
     // the same collective reductions as the others.
     const bool jacobi = diagonal != nullptr;
-#pragma omp parallel for schedule(static)
-    for (std::size_t c = 0; c < sums.blocks(); ++c) {
+    parallel_for(sums.blocks(), n, [&](std::size_t c) {
       double rr = 0.0, rzs = 0.0;
       for (std::size_t i = sums.begin(c); i < sums.end(c); ++i) {
         xs[i] += alpha * ps[i];
@@ -147,7 +146,7 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
       }
       sa[c] = rr;
       sb[c] = rzs;
-    }
+    });
     double rr = 0.0, rz_next = 0.0;
     if (jacobi) reduce.totals(rr, rz_next);
     else rr = reduce.total(sums.a);
@@ -161,16 +160,14 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
     if (jacobi) {
       const double beta = rz_next / rz;
       rz = rz_next;
-#pragma omp parallel for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) pw[i] = ds[i] * rs[i] + beta * pw[i];
+      parallel_for(n, [&](std::size_t i) { pw[i] = ds[i] * rs[i] + beta * pw[i]; });
     } else {
       M.apply(r, z);
       rz_next = reduce.dot(r, z);
       const double beta = rz_next / rz;
       rz = rz_next;
       const double* zs = z.data();
-#pragma omp parallel for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) pw[i] = zs[i] + beta * pw[i];
+      parallel_for(n, [&](std::size_t i) { pw[i] = zs[i] + beta * pw[i]; });
     }
   }
   report.failure = "no convergence in " + std::to_string(max_iterations) + " iterations";

@@ -1,5 +1,7 @@
 #include "electric/electric_solve.h"
 
+#include "core/parallel_for.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -123,11 +125,10 @@ std::vector<double> right_hand_side(const Domain& d, const ElectricalNetwork& ne
     }
   for (const CurrentCondition& c : bc.currents)
     for (index_t i : c.elements) rhs[i] += c.value / static_cast<double>(c.elements.size());
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
+  parallel_for(n, [&](std::size_t i) {
     if (role[i] != free_element) {
       rhs[i] = 0.0;
-      continue;
+      return;
     }
     double s = rhs[i];
     for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {
@@ -138,7 +139,7 @@ std::vector<double> right_hand_side(const Domain& d, const ElectricalNetwork& ne
       if (role[j] == fixed_element) s += c * u[j];
     }
     rhs[i] = s;
-  }
+  });
   shift.clear();
   for (const PotentialCondition& p : bc.potentials) {
     if (p.held()) continue;
@@ -191,14 +192,13 @@ ElectricSolution solve_electric(const Domain& d, const ElectricalNetwork& net, c
                                                     : std::numeric_limits<double>::quiet_NaN();
     out.current.assign(g.bond_count(), 0.0);
     out.voltage_drop.assign(g.bond_count(), 0.0);
-  #pragma omp parallel for schedule(static)
-    for (std::size_t b = 0; b < g.bond_count(); ++b) {
+    parallel_for(g.bond_count(), [&](std::size_t b) {
       const index_t i = g.first[b], j = g.second[b];
       // (i and j float together, unless a broken bond, conductance 0, joins them)
-      if (role[i] == floating_element || role[j] == floating_element) continue;
+      if (role[i] == floating_element || role[j] == floating_element) return;
       out.voltage_drop[b] = out.potential[i] - out.potential[j];
       out.current[b] = net.conductance[b] * (out.voltage_drop[b] + emf[b]);
-    }
+    });
 
     // 4. Electrode currents (bonds inside the set cancel) and the resistance.
     auto leaving_one = [&](index_t i) {

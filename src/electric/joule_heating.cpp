@@ -1,5 +1,7 @@
 #include "electric/joule_heating.h"
 
+#include "core/parallel_for.h"
+
 namespace ohm {
 
 std::vector<double> joule_power(const Domain& d, const ElectricalNetwork& net, const ElectricSolution& solution,
@@ -8,8 +10,7 @@ std::vector<double> joule_power(const Domain& d, const ElectricalNetwork& net, c
   const std::size_t n = d.count();
   std::vector<double> power(n, 0.0);
   // Gathered per element over its CSR row (no atomics, any thread count).
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
+  parallel_for(n, [&](std::size_t i) {
     double p = 0.0;
     for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {
       const index_t b = g.bond[k];
@@ -21,7 +22,7 @@ std::vector<double> joule_power(const Domain& d, const ElectricalNetwork& net, c
     // The part of its cell between the element and a face electrode.
     if (!solution.contact_power.empty()) p += solution.contact_power[i];
     power[i] = eta * p;
-  }
+  });
   return power;
 }
 

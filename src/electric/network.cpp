@@ -1,5 +1,7 @@
 #include "electric/network.h"
 
+#include "core/parallel_for.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -28,15 +30,14 @@ ElectricalNetwork build_network(const Domain& d, const SurfaceModel& surfaces, c
   const std::size_t m = g.bond_count();
   net.conductance.resize(m);
   net.first_share.resize(m);
-#pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < m; ++b) {
+  parallel_for(m, [&](std::size_t b) {
     const index_t i = g.first[b], j = g.second[b];
     const double s = net.bond_surface[b], l = g.length[b], cut = fields.first_fraction[b];
     const double first = resistivity[i] * l * cut;
     const double second = resistivity[j] * l * (1.0 - cut);
     net.conductance[b] = 1.0 / ((first + second) / s);
     net.first_share[b] = first / (first + second);
-  }
+  });
   return net;
 }
 

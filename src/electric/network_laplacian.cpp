@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "core/error.h"
+#include "core/parallel_for.h"
 
 namespace ohm {
 
@@ -38,14 +39,13 @@ NetworkLaplacian::NetworkLaplacian(const BondGraph& g, const std::vector<double>
     extended_.assign(halo_->owned() + halo_->ghosts(), 0.0);
   }
   diagonal_.assign(rows_, 0.0);
-#pragma omp parallel for schedule(static)
-  for (std::size_t r = 0; r < rows_; ++r) {
+  parallel_for(rows_, [&](std::size_t r) {
     const std::size_t i = first_row_ + r;
-    if (!free_[i]) continue;
+    if (!free_[i]) return;
     double d = shift.empty() ? 0.0 : shift[i];
     for (std::int64_t k = graph_.offset[i]; k < graph_.offset[i + 1]; ++k) d += conductance_[graph_.bond[k]];
     diagonal_[r] = d;
-  }
+  });
   // The sliced-ELLPACK layout waits for the first product: a solver that
   // never applies K (ssor-cg keeps its own layout) does not pay for it.
 }
@@ -68,8 +68,7 @@ void NetworkLaplacian::build_layout() const {
   column_.resize(static_cast<std::size_t>(chunk_start_[chunks]));
   value_.resize(column_.size());
   std::vector<char> touches_ghost(chunks, 0);
-#pragma omp parallel for schedule(static)
-  for (std::size_t c = 0; c < chunks; ++c) {
+  parallel_for(chunks, rows_, [&](std::size_t c) {
     const std::int64_t width = (chunk_start_[c + 1] - chunk_start_[c]) / static_cast<std::int64_t>(C);
     for (std::size_t r = 0; r < C; ++r) {
       const std::size_t local_row = c * C + r, i = first_row_ + local_row;
@@ -87,7 +86,7 @@ void NetworkLaplacian::build_layout() const {
         }
       }
     }
-  }
+  });
   if (halo_)
     for (std::size_t c = 0; c < chunks; ++c) (touches_ghost[c] ? halo_chunks_ : inner_chunks_).push_back(static_cast<long>(c));
 }
@@ -102,9 +101,8 @@ void NetworkLaplacian::apply_chunks(const double* in, double* out, const std::ve
   const double* diagonal = diagonal_.data();
   const long* list = chunks ? chunks->data() : nullptr;
   const std::size_t n = rows_;
-#pragma omp parallel for schedule(static)
-  for (long k = 0; k < count; ++k) {
-    const long c = list ? list[k] : k;
+  parallel_for(static_cast<std::size_t>(count), static_cast<std::size_t>(count) * C, [&](std::size_t k) {
+    const long c = list ? list[k] : static_cast<long>(k);
     // Rows of elements that are not free have a zero diagonal and zero
     // couplings, so y is zero there whatever x holds.
     const std::size_t row0 = static_cast<std::size_t>(c) * C, rows = std::min(C, n - row0);
@@ -113,7 +111,7 @@ void NetworkLaplacian::apply_chunks(const double* in, double* out, const std::ve
     for (std::int64_t e = start[c]; e < start[c + 1]; e += static_cast<std::int64_t>(C))
       for (std::size_t r = 0; r < C; ++r) s[r] -= value[e + r] * in[column[e + r]];
     for (std::size_t r = 0; r < rows; ++r) out[row0 + r] = s[r];
-  }
+  });
 }
 
 void NetworkLaplacian::apply(const std::vector<double>& x, std::vector<double>& y) const {

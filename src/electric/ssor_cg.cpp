@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/parallel_for.h"
 
 namespace ohm {
 
@@ -31,9 +32,13 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
   // [begin, end)) is: 0 lower, 1 upper, 2 between blocks (or ranks), 3 not
   // a coupling of the system. Without branches: j < i is a coin toss, and
   // mispredicting it made this set-up as slow as five iterations.
-  auto kind = [&](std::size_t i, std::int64_t k, std::size_t begin, std::size_t end) {
-    const auto j = static_cast<std::size_t>(g.neighbor[k]);
-    const bool coupled = free[i] & free[j] & (c[g.bond[k]] != 0.0);
+  const index_t* neighbor = g.neighbor.data();
+  const index_t* bond = g.bond.data();
+  const double* conductance_of = c.data();
+  const char* is_free = free.data();
+  auto kind = [=](std::size_t i, std::int64_t k, std::size_t begin, std::size_t end) {
+    const auto j = static_cast<std::size_t>(neighbor[k]);
+    const bool coupled = is_free[i] & is_free[j] & (conductance_of[bond[k]] != 0.0);
     const int inside = j > i ? 1 : 0;
     const int part = (j < begin) | (j >= end) ? 2 : inside;
     return coupled ? part : 3;
@@ -41,13 +46,13 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
   counts_.assign(n_, RowCounts{});
   for (std::size_t block = 0; block < blocks(); ++block) {
     const std::size_t begin = first + block_first_[block], end = first + block_first_[block + 1];
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = begin; i < end; ++i) {
+    parallel_for(end - begin, [&](std::size_t r) {
+      const std::size_t i = begin + r;
       std::uint64_t packed = 0;  // four 16-bit counters, one per kind
       for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) packed += std::uint64_t{1} << (16 * kind(i, k, begin, end));
       counts_[i - first] = {static_cast<std::uint16_t>(packed), static_cast<std::uint16_t>(packed >> 16),
                             static_cast<std::uint16_t>(packed >> 32)};
-    }
+    });
   }
   // Each block's first entry of each kind (a running sum over the rows).
   Couplings* parts[3] = {&lower_, &upper_, &between_};
@@ -72,25 +77,33 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
   scaled_diagonal_.assign(n_, 0.0);
   inverse_scaled_.assign(n_, 0.0);
   diagonal_shift_.assign(n_, 0.0);
-#pragma omp parallel for schedule(static)
-  for (std::size_t block = 0; block < blocks(); ++block) {
-    std::int64_t next[3] = {lower_.block_start[block], upper_.block_start[block], between_.block_start[block]};
+  const double* diagonal = K.diagonal().data();
+  parallel_for(blocks(), n_, [&](std::size_t block) {
+    // Destinations by kind; kind 3 (not a coupling) writes into a scratch
+    // slot and does not advance, so the loop has no branch on the kind.
+    index_t scratch_column = 0;
+    double scratch_conductance = 0.0;
+    index_t* column[4] = {lower_.column.data(), upper_.column.data(), between_.column.data(), &scratch_column};
+    double* conductance[4] = {lower_.conductance.data(), upper_.conductance.data(), between_.conductance.data(),
+                              &scratch_conductance};
+    std::int64_t next[4] = {lower_.block_start[block], upper_.block_start[block], between_.block_start[block], 0};
     const std::size_t begin = first + block_first_[block], end = first + block_first_[block + 1];
     for (std::size_t i = begin; i < end; ++i) {
-      for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k)  // CSR order inside each kind
-        if (const int p = kind(i, k, begin, end); p < 3) {
-          const index_t j = g.neighbor[k];
-          parts[p]->column[next[p]] = p == 2 ? slot(j) : static_cast<index_t>(static_cast<std::size_t>(j) - first);
-          parts[p]->conductance[next[p]++] = c[g.bond[k]];
-        }
-      const double d = K.diagonal()[i - first];
+      for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {  // CSR order inside each kind
+        const int p = kind(i, k, begin, end);
+        const index_t j = neighbor[k];
+        column[p][next[p]] = p == 2 && halo_ ? slot(j) : static_cast<index_t>(static_cast<std::size_t>(j) - first);
+        conductance[p][next[p]] = conductance_of[bond[k]];
+        next[p] += p < 3;
+      }
+      const double d = diagonal[i - first];
       if (free[i] && d > 0.0) {
         scaled_diagonal_[i - first] = d / omega;
         inverse_scaled_[i - first] = omega / d;
         diagonal_shift_[i - first] = d - 2.0 * scaled_diagonal_[i - first];
       }
     }
-  }
+  });
   t_.assign(n_ + (halo_ ? halo_->ghosts() : 0), 0.0);
   y_.assign(n_, 0.0);
 }
@@ -126,15 +139,14 @@ void SsorSystem::forward_sweep(const std::vector<double>& b, std::vector<double>
   const Rows k = rows();
   const double* in = b.data();
   double* y = b_hat.data();
-#pragma omp parallel for schedule(static)
-  for (std::size_t block = 0; block < blocks(); ++block) {
+  parallel_for(blocks(), n_, [&](std::size_t block) {
     std::int64_t e = k.lower.block_start[block];
     for (std::size_t i = k.first(block); i < k.last(block); ++i) {
       double s = in[i];
       for (const std::int64_t end = e + k.counts[i].lower; e < end; ++e) s += k.lower.conductance[e] * y[k.lower.column[e]];
       y[i] = s * k.inverse[i];
     }
-  }
+  });
 }
 
 void SsorSystem::backward_sweep(const std::vector<double>& x_hat, std::vector<double>& x) const {
@@ -142,8 +154,7 @@ void SsorSystem::backward_sweep(const std::vector<double>& x_hat, std::vector<do
   const Rows k = rows();
   const double* in = x_hat.data();
   double* t = x.data();
-#pragma omp parallel for schedule(static)
-  for (std::size_t block = 0; block < blocks(); ++block) {
+  parallel_for(blocks(), n_, [&](std::size_t block) {
     std::int64_t e = k.upper.block_start[block + 1];
     for (std::size_t i = k.last(block); i-- > k.first(block);) {
       double s = in[i];
@@ -153,7 +164,7 @@ void SsorSystem::backward_sweep(const std::vector<double>& x_hat, std::vector<do
       }
       t[i] = s * k.inverse[i];
     }
-  }
+  });
 }
 
 void SsorSystem::triangle_product(bool lower, const std::vector<double>& x, std::vector<double>& out) const {
@@ -163,15 +174,14 @@ void SsorSystem::triangle_product(bool lower, const std::vector<double>& x, std:
   const std::uint16_t RowCounts::*count = lower ? &RowCounts::lower : &RowCounts::upper;
   const double* in = x.data();
   double* o = out.data();
-#pragma omp parallel for schedule(static)
-  for (std::size_t block = 0; block < blocks(); ++block) {
+  parallel_for(blocks(), n_, [&](std::size_t block) {
     std::int64_t e = part.block_start[block];
     for (std::size_t i = k.first(block); i < k.last(block); ++i) {
       double s = k.scaled[i] * in[i];
       for (const std::int64_t end = e + k.counts[i].*count; e < end; ++e) s -= part.conductance[e] * in[part.column[e]];
       o[i] = s;
     }
-  }
+  });
 }
 
 void SsorSystem::upper_product(const std::vector<double>& x, std::vector<double>& x_hat) const {
@@ -198,8 +208,7 @@ void SsorSystem::apply(const std::vector<double>& v, std::vector<double>& out) c
   const double* t = t_.data();
   double* y = y_.data();
   double* o = out.data();
-#pragma omp parallel for schedule(static)
-  for (std::size_t block = 0; block < blocks(); ++block) {
+  parallel_for(blocks(), n_, [&](std::size_t block) {
     std::int64_t e = k.lower.block_start[block], f = k.between.block_start[block];
     for (std::size_t i = k.first(block); i < k.last(block); ++i) {
       double s = in[i] + k.shift[i] * t[i];
@@ -210,7 +219,7 @@ void SsorSystem::apply(const std::vector<double>& v, std::vector<double>& out) c
       y[i] = yi;
       o[i] = yi + t[i];
     }
-  }
+  });
 }
 
 double automatic_relaxation(std::size_t unknowns) {

@@ -1,5 +1,7 @@
 #include "electric/transmission_surface.h"
 
+#include "core/parallel_for.h"
+
 #include <cmath>
 #include <numbers>
 
@@ -40,21 +42,19 @@ SurfaceFields TableSurfaces::compute(const Domain& d) const {
   SurfaceFields f;
   f.element.resize(n);
   f.volume_fraction.resize(n);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
+  parallel_for(n, [&](std::size_t i) {
     const SurfaceRow row = at(d.bonds.degree(static_cast<index_t>(i)));
     f.element[i] = row.alpha * d.radius[i] * d.radius[i];
     f.volume_fraction[i] = row.fv;
-  }
+  });
   f.bond.resize(m);
   f.first_fraction.resize(m);
   const BondGraph& g = d.bonds;
-#pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < m; ++b) {
+  parallel_for(m, [&](std::size_t b) {
     const index_t i = g.first[b], j = g.second[b];
     f.bond[b] = std::sqrt(f.element[i] * f.element[j]);
     f.first_fraction[b] = d.radius[i] / (d.radius[i] + d.radius[j]);
-  }
+  });
   return f;
 }
 

@@ -1,5 +1,7 @@
 #include "scene/mechanics_model.h"
 
+#include "core/parallel_for.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -116,11 +118,10 @@ void MechanicsModel::expand(const Domain& rest, const std::vector<double>& T, do
     const double alpha = rest.materials[rest.material[i]].expansion;
     return std::isnan(alpha) ? 0.0 : alpha * rest.radius[i] * (T[i] - initial);
   };
-#pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < g.bond_count(); ++b) {
+  parallel_for(g.bond_count(), [&](std::size_t b) {
     const index_t i = g.first[b], j = g.second[b];
     strain[b] = (free_strain(i) + free_strain(j)) / (rest.radius[i] + rest.radius[j]);
-  }
+  });
   loop->set_thermal_strain(strain);
 }
 

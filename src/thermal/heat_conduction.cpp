@@ -1,5 +1,7 @@
 #include "thermal/heat_conduction.h"
 
+#include "core/parallel_for.h"
+
 #include <cmath>
 #include <limits>
 
@@ -86,17 +88,17 @@ void HeatConduction::step_explicit(std::vector<double>& T, const std::vector<dou
   // range is computed, not a partition built: this runs every step).
   const std::size_t first = partition_start(n, ranks.size(), ranks.rank());
   const std::size_t last = partition_start(n, ranks.size(), ranks.rank() + 1);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = first; i < last; ++i) {
+  parallel_for(last - first, [&](std::size_t r) {
+    const std::size_t i = first + r;  // row r of this rank
     if (!free_[i]) {
       next[i] = imposed_[i];
-      continue;
+      return;
     }
     double flow = Q[i];
     for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k)
       flow += net_.conductance[g.bond[k]] * (T[g.neighbor[k]] - T[i]);
     next[i] = T[i] + dt * flow / net_.capacity[i];
-  }
+  });
   if (!ranks.distributed()) {
     T.swap(next);
     return;
@@ -137,14 +139,13 @@ SolveReport solve_free(const Domain& d, const ThermalNetwork& net, const std::ve
   const BondGraph& g = d.bonds;
   const std::size_t n = d.count();
   std::vector<double> rhs(n, 0.0);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!free[i]) continue;
+  parallel_for(n, [&](std::size_t i) {
+    if (!free[i]) return;
     double s = rhs_free[i];
     for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k)
       if (!free[g.neighbor[k]]) s += net.conductance[g.bond[k]] * imposed[g.neighbor[k]];
     rhs[i] = s;
-  }
+  });
   std::vector<double> x(n, 0.0);
   for (std::size_t i = 0; i < n; ++i)
     if (free[i]) x[i] = T[i];  // warm start from the current temperatures

@@ -1,5 +1,7 @@
 #include "thermal/thermal_network.h"
 
+#include "core/parallel_for.h"
+
 #include <cmath>
 #include <numbers>
 
@@ -19,21 +21,19 @@ ThermalNetwork build_thermal_network(const Domain& d, const SurfaceModel& surfac
   ThermalNetwork net;
   const std::size_t n = d.count(), m = d.bond_count();
   net.capacity.resize(n);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
+  parallel_for(n, [&](std::size_t i) {
     const double r = d.radius[i];
     net.capacity[i] = rho_c[d.material[i]] * (4.0 / 3.0 * std::numbers::pi * r * r * r) / fields.volume_fraction[i];
-  }
+  });
   const BondGraph& g = d.bonds;
   net.conductance.resize(m);
-#pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < m; ++b) {
+  parallel_for(m, [&](std::size_t b) {
     const index_t i = g.first[b], j = g.second[b];
     const double l = g.length[b], cut = fields.first_fraction[b];
     const double resistance =
         (l * cut / lambda[d.material[i]] + l * (1.0 - cut) / lambda[d.material[j]]) / fields.bond[b];
     net.conductance[b] = 1.0 / resistance;
-  }
+  });
   return net;
 }
 

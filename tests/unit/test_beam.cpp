@@ -11,6 +11,7 @@
 #include <cmath>
 #include <random>
 
+#include "core/parallel_for.h"
 #include "dem/beam_calibration.h"
 #include "dem/beam_statics.h"
 #include "dem/bonded_mechanics.h"
@@ -362,6 +363,7 @@ TEST_CASE("an undamped vibrating bonded bar keeps its energy: no drift, an O(dt^
 }
 
 TEST_CASE("the bonded loop is the same bit for bit on 1 and 2 threads", "[beam]") {
+  const ShareEveryLoop share;  // short loops too run on both threads
   auto run = [](int threads) {
     omp_set_num_threads(threads);
     BondedMechanics m(cubic_bar(4, 4, 10), steel_beams());

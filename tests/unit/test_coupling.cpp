@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "core/parallel_for.h"
 #include "core/error.h"
 #include "io/hdf5_file.h"
 #include "io/checkpoint.h"
@@ -400,6 +401,7 @@ TEST_CASE("touching pieces conduct through Holm's constriction resistance (rho_i
 }
 
 TEST_CASE("a coupled run with fracture and contacts is the same bit for bit on 1 and 2 threads", "[coupling]") {
+  const ShareEveryLoop share;  // short loops too run on both threads
   auto pulled_apart_and_back = [](int threads) {
     omp_set_num_threads(threads);
     Scene s = breaking_bar();

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <numbers>
 
+#include "core/parallel_for.h"
 #include "core/error.h"
 #include "dem/bond_detection.h"
 #include "electric/components.h"
@@ -144,6 +145,7 @@ TEST_CASE("an imposed current gives V = I R against the grounded face") {
 }
 
 TEST_CASE("random packing: CG agrees with the direct solvers and is independent of the thread count") {
+  const ShareEveryLoop share;  // short loops too run on both threads
   const Domain d = test::packed_cylinder(603);  // not a multiple of the operator's chunk of 8 rows
   const ElectricalNetwork net = build_network(d, terreros);
   const auto bc = between_faces(d, Face::zmin, Face::zmax);
@@ -230,6 +232,7 @@ TEST_CASE("multigrid-preconditioned CG: the direct solution, in a number of iter
 }
 
 TEST_CASE("SSOR-preconditioned CG (Eisenstat's trick): the direct solution in fewer iterations, the same bits for any thread count") {
+  const ShareEveryLoop share;  // short loops too run on both threads
   const Domain d = test::packed_cylinder(603);
   const ElectricalNetwork net = build_network(d, terreros);
   const auto bc = between_faces(d, Face::zmin, Face::zmax);

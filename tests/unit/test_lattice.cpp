@@ -8,6 +8,7 @@
 #include <numbers>
 #include <set>
 
+#include "core/parallel_for.h"
 #include "core/error.h"
 #include "dem/bond_detection.h"
 #include "geometry/box.h"
@@ -116,6 +117,7 @@ TEST_CASE("cell-list bonds equal the brute-force pairs, with no duplicates and s
 }
 
 TEST_CASE("bond detection gives the same graph for 1 and 2 threads") {
+  const ShareEveryLoop share;  // short loops too run on both threads
   LatticeParameters p = box_lattice(12, 12, 12, Arrangement::fcc);
   p.bond_tolerance = 0.45;
   Domain d = make_lattice(p);

@@ -8,6 +8,7 @@
 #include <map>
 #include <set>
 
+#include "core/parallel_for.h"
 #include "core/error.h"
 #include "geometry/box.h"
 #include "geometry/csg.h"
@@ -68,6 +69,7 @@ TEST_CASE("bonds are symmetric, unique and within the bond tolerance") {
 }
 
 TEST_CASE("the same seed gives the same domain bit for bit, for 1 and 2 threads") {
+  const ShareEveryLoop share;  // short loops too run on both threads
   PackParameters p = cylinder(400, 5);
   omp_set_num_threads(1);
   const Domain one = pack(p).domain;
