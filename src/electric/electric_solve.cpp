@@ -175,7 +175,8 @@ ElectricSolution solve_electric(const Domain& d, const ElectricalNetwork& net, c
   if (warm_start && warm_start->size() == n)
     for (std::size_t i = 0; i < n; ++i)
       if (free[i] && std::isfinite((*warm_start)[i])) x[i] = (*warm_start)[i];
-  out.report = solve_network(K, rhs, x, settings.solver);
+  NetworkSolver solver(K, settings.solver.name);  // set up once for the refinement rounds too
+  out.report = solver.solve(rhs, x, settings.solver);
   if (!out.report.converged)
     throw InputError("electric: solver '" + out.report.solver + "' failed: " + out.report.failure + " (residual " +
                      std::to_string(out.report.residual) + ", tolerance " + std::to_string(settings.solver.tolerance) +
@@ -270,7 +271,7 @@ ElectricSolution solve_electric(const Domain& d, const ElectricalNetwork& net, c
     tighter.tolerance = std::max(1e-18, 0.1 * tighter.tolerance * target / out.kirchhoff_residual);
     const std::vector<double> before = x;
     const double imbalance = out.kirchhoff_residual;
-    const SolveReport more = solve_network(K, rhs, x, tighter);
+    const SolveReport more = solver.solve(rhs, x, tighter);
     out.report.iterations += more.iterations;
     out.report.seconds += more.seconds;
     ++out.refinements;

@@ -5,6 +5,9 @@
 #include <Eigen/SparseLU>
 #include <chrono>
 #include <cmath>
+#include <memory>
+#include <optional>
+#include <stdexcept>
 
 #include "core/error.h"
 #include "electric/amg_preconditioner.h"
@@ -29,19 +32,48 @@ SolveReport our_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, st
     return conjugate_gradient(K, b, y, M, cg);
   });
 }
+}  // namespace
+
+// What the solvers set up on K, kept between the solves of one NetworkSolver.
+struct NetworkSolver::Prepared {
+  std::optional<JacobiPreconditioner> jacobi;
+  std::unique_ptr<AmgPreconditioner> amg;
+  std::unique_ptr<SsorSystem> ssor;
+  double relaxation = 0.0;  // ssor's omega
+};
+
+namespace {
+using Prepared = NetworkSolver::Prepared;
 
 SolveReport matrix_free_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
-                           const SolverSettings& s) {
-  return our_cg(K, rhs, x, jacobi(K), s);
+                           const SolverSettings& s, Prepared& p) {
+  if (!p.jacobi) p.jacobi.emplace(jacobi(K));
+  return our_cg(K, rhs, x, *p.jacobi, s);
 }
 
 SolveReport multigrid_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
-                         const SolverSettings& s) {
-  const AmgPreconditioner amg(K);
-  SolveReport report = our_cg(K, rhs, x, amg, s);
+                         const SolverSettings& s, Prepared& p) {
+  const bool first = !p.amg;
+  if (first) p.amg = std::make_unique<AmgPreconditioner>(K);
+  SolveReport report = our_cg(K, rhs, x, *p.amg, s);
   report.solver = "amg-cg";
-  report.setup_seconds = amg.setup_seconds();
-  report.seconds += amg.setup_seconds();
+  report.setup_seconds = first ? p.amg->setup_seconds() : 0.0;
+  report.seconds += report.setup_seconds;
+  return report;
+}
+
+SolveReport ssor_preconditioned_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
+                                   const SolverSettings& s, Prepared& p) {
+  const auto start = Clock::now();
+  const double omega = relaxation_for(K, s);
+  if (!p.ssor || p.relaxation != omega) {
+    p.ssor = std::make_unique<SsorSystem>(K, omega);
+    p.relaxation = omega;
+  }
+  const double setup = std::chrono::duration<double>(Clock::now() - start).count();
+  SolveReport report = ssor_cg(*p.ssor, K, rhs, x, s);
+  report.setup_seconds += setup;
+  report.seconds += setup;
   return report;
 }
 
@@ -78,25 +110,25 @@ SolveReport with_eigen(const char* name, const NetworkLaplacian& K, const std::v
 }
 
 SolveReport cholesky(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
-                     const SolverSettings&) {
+                     const SolverSettings&, Prepared&) {
   Eigen::SimplicialLLT<Eigen::SparseMatrix<double>> solver;
   return with_eigen("cholesky", K, rhs, x, solver);
 }
 
 SolveReport ldlt(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
-                 const SolverSettings&) {
+                 const SolverSettings&, Prepared&) {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
   return with_eigen("ldlt", K, rhs, x, solver);
 }
 
 SolveReport lu(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
-               const SolverSettings&) {
+               const SolverSettings&, Prepared&) {
   Eigen::SparseLU<Eigen::SparseMatrix<double>> solver;
   return with_eigen("lu", K, rhs, x, solver);
 }
 
 SolveReport eigen_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
-                     const SolverSettings& s) {
+                     const SolverSettings& s, Prepared&) {
   Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> solver;
   solver.setTolerance(s.tolerance);
   if (s.max_iterations > 0) solver.setMaxIterations(s.max_iterations);
@@ -107,7 +139,7 @@ SolveReport eigen_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, 
 }
 
 using SolveFunction = SolveReport (*)(const NetworkLaplacian&, const std::vector<double>&, std::vector<double>&,
-                                      const SolverSettings&);
+                                      const SolverSettings&, Prepared&);
 struct SolverEntry {
   const char* name;
   SolveFunction solve;
@@ -115,7 +147,7 @@ struct SolverEntry {
   bool distributed;  // runs on several ranks
 };
 const SolverEntry registry[] = {
-    {"cg", matrix_free_cg, true, true},   {"amg-cg", multigrid_cg, true, true}, {"ssor-cg", ssor_cg, true, true},
+    {"cg", matrix_free_cg, true, true},   {"amg-cg", multigrid_cg, true, true}, {"ssor-cg", ssor_preconditioned_cg, true, true},
     {"cholesky", cholesky, false, false},
     {"ldlt", ldlt, false, false},         {"lu", lu, false, false},             {"eigen-cg", eigen_cg, true, false},
 };
@@ -160,13 +192,25 @@ void check_solver_name(const std::string& name) {
   throw InputError("unknown solver '" + name + "' (solvers: " + known + ")");
 }
 
+NetworkSolver::NetworkSolver(const NetworkLaplacian& K, std::string name)
+    : K_(K), name_(std::move(name)), prepared_(std::make_unique<Prepared>()) {
+  check_solver_name(name_);
+  check_runs_on(name_, K.communicator());
+}
+
+NetworkSolver::~NetworkSolver() = default;
+
+SolveReport NetworkSolver::solve(const std::vector<double>& rhs, std::vector<double>& x, const SolverSettings& settings) {
+  if (settings.name != name_)
+    throw std::logic_error("NetworkSolver '" + name_ + "' asked to solve as '" + settings.name + "'");
+  x.resize(K_.free().size(), 0.0);
+  return find_solver(name_)->solve(K_, rhs, x, settings, *prepared_);
+}
+
 SolveReport solve_network(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                           const SolverSettings& settings) {
-  check_runs_on(settings.name, K.communicator());
-  x.resize(K.free().size(), 0.0);
-  if (const SolverEntry* e = find_solver(settings.name)) return e->solve(K, rhs, x, settings);
-  check_solver_name(settings.name);  // throws, naming the known solvers
-  return {};
+  NetworkSolver solver(K, settings.name);
+  return solver.solve(rhs, x, settings);
 }
 
 }  // namespace ohm

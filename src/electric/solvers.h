@@ -16,6 +16,7 @@
 // The last four assemble K from the same graph, for checking and for the
 // timing comparison of the paper's Table 1.
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,27 @@ struct SolverSettings {
 // unknown solver name (listing the known ones).
 SolveReport solve_network(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                           const SolverSettings& settings);
+
+// What a solver sets up on K before its iterations (Jacobi's inverse
+// diagonal, the multigrid hierarchy, the SSOR split), built by the first
+// solve on K and kept for the next ones on the same K: solve_electric's
+// Kirchhoff refinement rounds re-solve at a tighter tolerance, in the
+// coupled loop about once per solve, and pay for the set-up only once.
+class NetworkSolver {
+ public:
+  NetworkSolver(const NetworkLaplacian& K, std::string name);  // throws for an unknown name
+  ~NetworkSolver();
+  NetworkSolver(const NetworkSolver&) = delete;
+  NetworkSolver& operator=(const NetworkSolver&) = delete;
+  // As solve_network; settings.name must be this solver's.
+  SolveReport solve(const std::vector<double>& rhs, std::vector<double>& x, const SolverSettings& settings);
+  struct Prepared;  // solvers.cpp
+
+ private:
+  const NetworkLaplacian& K_;
+  std::string name_;
+  std::unique_ptr<Prepared> prepared_;
+};
 
 // An iterative solve on this rank's rows: with one rank on rhs and x
 // themselves, on several on this rank's slices of them, with the CG

@@ -243,9 +243,23 @@ SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, s
                     const SolverSettings& settings, std::size_t block_rows) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
-  double omega = settings.relaxation;
-  if (omega == 0.0) omega = automatic_relaxation(static_cast<std::size_t>(std::count(K.free().begin(), K.free().end(), 1)));
-  const SsorSystem A(K, omega, block_rows);
+  const SsorSystem A(K, relaxation_for(K, settings), block_rows);
+  const double setup = std::chrono::duration<double>(Clock::now() - start).count();
+  SolveReport report = ssor_cg(A, K, rhs, x, settings);
+  report.setup_seconds += setup;
+  report.seconds += setup;
+  return report;
+}
+
+double relaxation_for(const NetworkLaplacian& K, const SolverSettings& settings) {
+  if (settings.relaxation != 0.0) return settings.relaxation;
+  return automatic_relaxation(static_cast<std::size_t>(std::count(K.free().begin(), K.free().end(), 1)));
+}
+
+SolveReport ssor_cg(const SsorSystem& A, const NetworkLaplacian& K, const std::vector<double>& rhs,
+                    std::vector<double>& x, const SolverSettings& settings) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
   // One block: the sweeps run on one thread, and the CG's vector passes on
   // more would only move the vectors between cores (5000 elements: 2.5 ms
   // on one thread, 3.4 ms on two), so the whole solve takes one thread.

@@ -58,6 +58,8 @@ class SsorSystem final : public LinearOperator {
   // omega in (0, 2): the relaxation factor (1: symmetric Gauss-Seidel);
   // block_rows: rows per block (smaller only to test or measure blocking).
   SsorSystem(const NetworkLaplacian& K, double omega, std::size_t block_rows = default_block_rows);
+  SsorSystem(const SsorSystem&) = delete;  // original_residual_ refers to this object
+  SsorSystem& operator=(const SsorSystem&) = delete;
   std::size_t size() const override { return n_; }
   // y = A^ v.
   void apply(const std::vector<double>& v, std::vector<double>& y) const override;
@@ -126,5 +128,10 @@ SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, s
 // The same with blocks of block_rows rows.
 SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                     const SolverSettings& settings, std::size_t block_rows);
+// The omega ssor_cg uses: settings.relaxation, or the automatic one for K's free elements.
+double relaxation_for(const NetworkLaplacian& K, const SolverSettings& settings);
+// The same solve on a system built before (for several solves on one K).
+SolveReport ssor_cg(const SsorSystem& A, const NetworkLaplacian& K, const std::vector<double>& rhs,
+                    std::vector<double>& x, const SolverSettings& settings);
 
 }  // namespace ohm

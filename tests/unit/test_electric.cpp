@@ -301,6 +301,48 @@ TEST_CASE("SSOR-preconditioned CG (Eisenstat's trick): the direct solution in fe
   CHECK_THROWS_WITH(ssor_cg(K, rhs, x1, settings), Catch::Contains("relaxation = 2.0") && Catch::Contains("(0, 2)"));
 }
 
+TEST_CASE("a solver set up once solves again as a fresh one would, bit for bit") {
+  // solve_electric's Kirchhoff refinement rounds re-solve on the same K at a
+  // tighter tolerance, reusing what the solver set up (Jacobi's diagonal,
+  // the SSOR split, the multigrid hierarchy): the second solve must be the
+  // one a solver set up afresh gives from the same start.
+  const Domain d = test::packed_cylinder(603);
+  const ElectricalNetwork net = build_network(d, terreros);
+  const auto bc = between_faces(d, Face::zmin, Face::zmax);
+  const auto lu = solve_electric(d, net, bc, with_solver("lu"));
+  std::vector<char> free(d.count(), 1);
+  for (index_t i : bc.potentials[0].elements) free[i] = 0;
+  for (std::size_t i = 0; i < d.count(); ++i)
+    if (std::isnan(lu.potential[i]) || d.bonds.degree(static_cast<index_t>(i)) == 0) free[i] = 0;
+  const NetworkLaplacian K(d.bonds, net.conductance, free);
+  std::vector<double> rhs(d.count(), 0.0);
+  for (std::size_t i = 0; i < d.count(); ++i) rhs[i] = free[i] ? std::cos(0.23 * static_cast<double>(i)) : 0.0;
+  for (const char* name : {"cg", "ssor-cg", "amg-cg"}) {
+    INFO(name);
+    SolverSettings loose, tight;
+    loose.name = tight.name = name;
+    loose.tolerance = 1e-4;
+    tight.tolerance = 1e-12;
+    NetworkSolver kept(K, name);
+    std::vector<double> x(d.count(), 0.0);
+    const SolveReport first = kept.solve(rhs, x, loose);
+    REQUIRE(first.converged);
+    std::vector<double> fresh_x = x;
+    const SolveReport again = kept.solve(rhs, x, tight);
+    const SolveReport fresh = solve_network(K, rhs, fresh_x, tight);
+    CHECK(again.converged);
+    CHECK(again.residual <= 1e-12);
+    CHECK(again.iterations == fresh.iterations);
+    CHECK(std::memcmp(x.data(), fresh_x.data(), x.size() * sizeof(double)) == 0);
+  }
+  NetworkSolver cg(K, "cg");
+  SolverSettings other;
+  other.name = "ssor-cg";
+  std::vector<double> x(d.count(), 0.0);
+  CHECK_THROWS(cg.solve(rhs, x, other));
+  CHECK_THROWS_WITH(NetworkSolver(K, "jacobi"), Catch::Contains("unknown solver 'jacobi'"));
+}
+
 TEST_CASE("floating components are detected, dropped by default or refused") {
   // Two blocks side by side with a gap: only the first touches the electrodes.
   LatticeParameters p;
