@@ -9,6 +9,11 @@
 //            rise against (V/l)^2 l^2 / (8 rho_e lambda);
 //         with the wall time of the run and of the steady solve.
 //         CSV: benchmarks/results/thermal.csv.
+//         ./build/benchmarks/bench_thermal implicit (1 thread): 20 implicit
+//         steps at 50 times the explicit limit on a 20 000-element lattice
+//         cylinder, for cg, ssor-cg and amg-cg, with the step's operator and
+//         solver set-up kept (as a run does) against both made afresh at
+//         every step (a new HeatConduction each step), interleaved, best of 3.
 #include <omp.h>
 
 #include <chrono>
@@ -17,9 +22,11 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <string>
 
 #include "geometry/cylinder.h"
 #include "packing/compaction.h"
+#include "packing/lattice.h"
 #include "scene/time_loop.h"
 
 namespace {
@@ -37,9 +44,50 @@ ohm::Scene scene(std::shared_ptr<ohm::Domain> d, double volts) {
   s.thermal->surfaces = s.electric->surfaces;
   return s;
 }
+// What keeping the implicit step's set-up between steps saves.
+void implicit_set_up() {
+  using Clock = std::chrono::steady_clock;
+  omp_set_num_threads(1);
+  ohm::LatticeParameters p;
+  p.shape = std::make_shared<ohm::Cylinder>(ohm::Vec3::Zero(), 2, radius, length);
+  p.spacing = length / 50;
+  p.material.resistivity = rho_e;
+  p.material.density = density;
+  p.material.specific_heat = heat;
+  p.material.conductivity = lambda;
+  ohm::Scene s = scene(std::make_shared<ohm::Domain>(ohm::make_lattice(p)), 1.0);
+  s.solve_electric();
+  std::printf("%zu elements, 20 implicit steps at 50 x the explicit limit, tolerance 1e-10, 1 thread\n",
+              s.domain->count());
+  for (const char* solver : {"cg", "ssor-cg", "amg-cg"}) {
+    ohm::SolverSettings settings;
+    settings.name = solver;
+    settings.tolerance = 1e-10;
+    double best[2] = {1e300, 1e300};  // [0] kept, [1] afresh at every step
+    for (int round = 0; round < 3; ++round)
+      for (int k = 0; k < 2; ++k) {
+        const ohm::HeatConduction kept = s.heat_conduction();
+        const std::vector<double> Q = kept.sources(s.joule_power());
+        const double dt = 50 * kept.explicit_step_limit();
+        std::vector<double> T = s.temperature();
+        const auto t0 = Clock::now();
+        for (int step = 0; step < 20; ++step) {
+          if (k == 0) kept.step_implicit(T, Q, dt, settings);
+          else s.heat_conduction().step_implicit(T, Q, dt, settings);
+        }
+        best[k] = std::min(best[k], std::chrono::duration<double>(Clock::now() - t0).count());
+      }
+    std::printf("%8s: kept %.1f ms, afresh at every step %.1f ms, ratio %.2f\n", solver, 1e3 * best[0], 1e3 * best[1],
+                best[0] / best[1]);
+  }
+}
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "implicit") {
+    implicit_set_up();
+    return 0;
+  }
   const double max_elements = argc > 1 ? std::atof(argv[1]) : 10000;
   std::filesystem::create_directories("benchmarks/results");
   std::ofstream csv("benchmarks/results/thermal.csv");

@@ -134,8 +134,8 @@ namespace {
 // A x = rhs_free + (fixed neighbours' share) on the free elements, A being
 // K or C/dt + K restricted to them; x starts from T.
 SolveReport solve_free(const Domain& d, const ThermalNetwork& net, const std::vector<char>& free,
-                       const std::vector<double>& imposed, const NetworkLaplacian& A,
-                       const std::vector<double>& rhs_free, std::vector<double>& T, const SolverSettings& solver) {
+                       const std::vector<double>& imposed, NetworkSolver& A, const std::vector<double>& rhs_free,
+                       std::vector<double>& T, const SolverSettings& solver) {
   const BondGraph& g = d.bonds;
   const std::size_t n = d.count();
   std::vector<double> rhs(n, 0.0);
@@ -149,7 +149,7 @@ SolveReport solve_free(const Domain& d, const ThermalNetwork& net, const std::ve
   std::vector<double> x(n, 0.0);
   for (std::size_t i = 0; i < n; ++i)
     if (free[i]) x[i] = T[i];  // warm start from the current temperatures
-  const SolveReport report = solve_network(A, rhs, x, solver);
+  const SolveReport report = A.solve(rhs, x, solver);
   if (!report.converged)
     throw InputError("thermal: solver '" + report.solver + "' failed: " + report.failure);
   for (std::size_t i = 0; i < n; ++i) T[i] = free[i] ? x[i] : imposed[i];
@@ -161,14 +161,19 @@ SolveReport HeatConduction::step_implicit(std::vector<double>& T, const std::vec
                                           const SolverSettings& solver) const {
   const std::size_t n = d_.count();
   if (!implicit_ || implicit_dt_ != dt || &implicit_->communicator() != &solver.ranks()) {
+    implicit_solver_.reset();  // it refers to the operator replaced here
     std::vector<double> shift(n);
     for (std::size_t i = 0; i < n; ++i) shift[i] = net_.capacity[i] / dt;
     implicit_ = std::make_unique<NetworkLaplacian>(d_.bonds, net_.conductance, free_, shift, solver.ranks());
     implicit_dt_ = dt;
   }
+  if (!implicit_solver_ || implicit_solver_name_ != solver.name) {
+    implicit_solver_ = std::make_unique<NetworkSolver>(*implicit_, solver.name);
+    implicit_solver_name_ = solver.name;
+  }
   std::vector<double> rhs(n);
   for (std::size_t i = 0; i < n; ++i) rhs[i] = net_.capacity[i] / dt * T[i] + Q[i];
-  return solve_free(d_, net_, free_, imposed_, *implicit_, rhs, T, solver);
+  return solve_free(d_, net_, free_, imposed_, *implicit_solver_, rhs, T, solver);
 }
 
 SolveReport HeatConduction::steady(std::vector<double>& T, const std::vector<double>& Q, const SolverSettings& solver) const {
@@ -196,8 +201,9 @@ SolveReport HeatConduction::steady(std::vector<double>& T, const std::vector<dou
     throw InputError("thermal steady state: " + std::to_string(heated) +
                      " heated element(s) lie in components with no fixed temperature, where an adiabatic steady "
                      "state does not exist (fix a temperature with sim:temperature{...}, or run in time)");
-  return solve_free(d_, net_, free, imposed, NetworkLaplacian(d_.bonds, net_.conductance, free, {}, solver.ranks()), Q,
-                    T, solver);
+  const NetworkLaplacian K(d_.bonds, net_.conductance, free, {}, solver.ranks());
+  NetworkSolver once(K, solver.name);
+  return solve_free(d_, net_, free, imposed, once, Q, T, solver);
 }
 
 double HeatConduction::stored_heat(const std::vector<double>& T) const {

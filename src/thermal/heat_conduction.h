@@ -94,9 +94,12 @@ class HeatConduction {
   std::vector<double> imposed_;
   // Kept between steps: the explicit step's new temperatures, and the
   // implicit operator C/dt + K with the dt it was built for (a run keeps dt,
-  // so it is laid out once, not at every step).
+  // so it is laid out once, not at every step), with its solver's set-up
+  // (the SSOR split, the multigrid hierarchy) for the solver named.
   mutable std::vector<double> next_;
   mutable std::unique_ptr<NetworkLaplacian> implicit_;
+  mutable std::unique_ptr<NetworkSolver> implicit_solver_;  // on *implicit_
+  mutable std::string implicit_solver_name_;
   // The ghosts of this rank's elements, made on the first halo-only step.
   mutable std::unique_ptr<Halo> halo_;
   mutable std::vector<double> local_;  // owned then ghost values, for the exchange

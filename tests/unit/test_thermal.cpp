@@ -3,6 +3,7 @@
 // C = rho_c c s^3): the split of the Joule power, energy conservation, the
 // adiabatic heating rate, the steady parabola, explicit against implicit,
 // the explicit step limit, fixed temperatures, and what the time loop runs.
+#include <cstring>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <filesystem>
@@ -107,6 +108,29 @@ TEST_CASE("adiabatic heating: stored heat rises by exactly the heat put in, expl
     CHECK_THAT(added, WithinRel(V * I * s.time, 1e-9));
     CHECK_THAT(s.thermal->heat_in, WithinRel(V * I * s.time, 1e-12));
     CHECK(r.thermal_steps == (stepping == Stepping::explicit_euler ? 40u : 10u));
+  }
+}
+
+TEST_CASE("implicit steps keep their solver's set-up: the same bits as a solver set up afresh at each step") {
+  // step_implicit keeps C/dt + K and its solver (the SSOR split, the
+  // multigrid hierarchy) between steps of one dt; a HeatConduction made
+  // anew for every step sets everything up again. Both must agree.
+  for (const char* solver : {"cg", "ssor-cg", "amg-cg"}) {
+    INFO(solver);
+    Scene s = heated(steel_block(3, 3, 8), 1e-3, Stepping::implicit_euler);
+    SolverSettings settings;
+    settings.name = solver;
+    settings.tolerance = 1e-12;
+    const HeatConduction kept = s.heat_conduction();
+    const std::vector<double> Q = kept.sources(s.joule_power());
+    const double dt = 4 * kept.explicit_step_limit();
+    std::vector<double> T_kept = s.temperature(), T_fresh = s.temperature();
+    for (int step = 0; step < 3; ++step) {
+      kept.step_implicit(T_kept, Q, dt, settings);
+      s.heat_conduction().step_implicit(T_fresh, Q, dt, settings);
+    }
+    CHECK(std::memcmp(T_kept.data(), T_fresh.data(), T_kept.size() * sizeof(double)) == 0);
+    CHECK(T_kept != s.temperature());  // it heated
   }
 }
 
