@@ -29,6 +29,7 @@
 //         threads), and whole solves of cg and ssor-cg on the Table 1
 //         domains with loops below core/parallel_for.h's threshold run on
 //         one thread (the default) against every loop shared (as before it),
+//         on 2 threads (on one, every loop runs on it either way),
 //         interleaved, best of 5; CSV electric_regions.csv.
 #include <omp.h>
 
@@ -434,7 +435,7 @@ void regions(double max_elements) {
     ohm::ElectricSettings s;
     s.solver.tolerance = 1e-10;
     for (const char* solver : {"cg", "ssor-cg"})
-      for (int threads : {1, 2}) {
+      for (int threads : {2}) {  // on one thread every loop runs on it whatever the threshold
         s.solver.name = solver;
         omp_set_num_threads(threads);
         double best[2] = {1e300, 1e300};  // [0]: default threshold, [1]: every loop shared

@@ -37,7 +37,7 @@ inline bool share_among_threads(std::size_t rows) {
 // rows) and share_among_threads(rows).
 template <class Body>
 void parallel_for(std::size_t count, std::size_t rows, Body&& body) {
-  if (!share_among_threads(rows)) {
+  if (count < 2 || !share_among_threads(rows)) {  // one iteration (one SSOR block) is one thread's anyway
     for (std::size_t k = 0; k < count; ++k) body(k);
     return;
   }

@@ -1,13 +1,12 @@
 #include "dem/bonded_mechanics.h"
 
-#include "core/parallel_for.h"
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "core/error.h"
+#include "core/parallel_for.h"
 
 namespace ohm {
 

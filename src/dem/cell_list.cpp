@@ -1,11 +1,10 @@
 #include "dem/cell_list.h"
 
-#include "core/parallel_for.h"
-
 #include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
+#include "core/parallel_for.h"
 
 namespace ohm {
 

@@ -1,10 +1,9 @@
 #include "dem/dem_system.h"
 
-#include "core/parallel_for.h"
-
 #include <algorithm>
 #include <cmath>
 
+#include "core/parallel_for.h"
 
 namespace ohm {
 

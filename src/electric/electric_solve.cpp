@@ -1,11 +1,10 @@
 #include "electric/electric_solve.h"
 
-#include "core/parallel_for.h"
-
 #include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
+#include "core/parallel_for.h"
 #include "electric/components.h"
 
 namespace ohm {

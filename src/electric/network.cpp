@@ -1,9 +1,9 @@
 #include "electric/network.h"
 
-#include "core/parallel_for.h"
-
 #include <algorithm>
 #include <cmath>
+
+#include "core/parallel_for.h"
 
 namespace ohm {
 

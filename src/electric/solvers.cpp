@@ -15,8 +15,17 @@
 
 namespace ohm {
 
+// What the solvers set up on K, kept between the solves of one NetworkSolver.
+struct NetworkSolver::Prepared {
+  std::optional<JacobiPreconditioner> jacobi;
+  std::unique_ptr<AmgPreconditioner> amg;
+  std::unique_ptr<SsorSystem> ssor;
+  double relaxation = 0.0;  // ssor's omega
+};
+
 namespace {
 using Clock = std::chrono::steady_clock;
+using Prepared = NetworkSolver::Prepared;
 
 JacobiPreconditioner jacobi(const NetworkLaplacian& K) {
   std::vector<double> inverse_diagonal(K.size(), 0.0);
@@ -32,18 +41,6 @@ SolveReport our_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, st
     return conjugate_gradient(K, b, y, M, cg);
   });
 }
-}  // namespace
-
-// What the solvers set up on K, kept between the solves of one NetworkSolver.
-struct NetworkSolver::Prepared {
-  std::optional<JacobiPreconditioner> jacobi;
-  std::unique_ptr<AmgPreconditioner> amg;
-  std::unique_ptr<SsorSystem> ssor;
-  double relaxation = 0.0;  // ssor's omega
-};
-
-namespace {
-using Prepared = NetworkSolver::Prepared;
 
 SolveReport matrix_free_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                            const SolverSettings& s, Prepared& p) {

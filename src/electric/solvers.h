@@ -57,6 +57,7 @@ class NetworkSolver {
   NetworkSolver& operator=(const NetworkSolver&) = delete;
   // As solve_network; settings.name must be this solver's.
   SolveReport solve(const std::vector<double>& rhs, std::vector<double>& x, const SolverSettings& settings);
+  const std::string& name() const { return name_; }
   struct Prepared;  // solvers.cpp
 
  private:

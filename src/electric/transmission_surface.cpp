@@ -1,11 +1,10 @@
 #include "electric/transmission_surface.h"
 
-#include "core/parallel_for.h"
-
 #include <cmath>
 #include <numbers>
 
 #include "core/error.h"
+#include "core/parallel_for.h"
 
 namespace ohm {
 

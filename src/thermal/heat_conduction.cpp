@@ -1,12 +1,11 @@
 #include "thermal/heat_conduction.h"
 
-#include "core/parallel_for.h"
-
 #include <cmath>
 #include <limits>
 
 #include "core/block_sums.h"
 #include "core/error.h"
+#include "core/parallel_for.h"
 #include "electric/components.h"
 #include "electric/network_laplacian.h"
 
@@ -167,10 +166,8 @@ SolveReport HeatConduction::step_implicit(std::vector<double>& T, const std::vec
     implicit_ = std::make_unique<NetworkLaplacian>(d_.bonds, net_.conductance, free_, shift, solver.ranks());
     implicit_dt_ = dt;
   }
-  if (!implicit_solver_ || implicit_solver_name_ != solver.name) {
+  if (!implicit_solver_ || implicit_solver_->name() != solver.name)
     implicit_solver_ = std::make_unique<NetworkSolver>(*implicit_, solver.name);
-    implicit_solver_name_ = solver.name;
-  }
   std::vector<double> rhs(n);
   for (std::size_t i = 0; i < n; ++i) rhs[i] = net_.capacity[i] / dt * T[i] + Q[i];
   return solve_free(d_, net_, free_, imposed_, *implicit_solver_, rhs, T, solver);

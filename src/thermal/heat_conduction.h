@@ -99,7 +99,6 @@ class HeatConduction {
   mutable std::vector<double> next_;
   mutable std::unique_ptr<NetworkLaplacian> implicit_;
   mutable std::unique_ptr<NetworkSolver> implicit_solver_;  // on *implicit_
-  mutable std::string implicit_solver_name_;
   // The ghosts of this rank's elements, made on the first halo-only step.
   mutable std::unique_ptr<Halo> halo_;
   mutable std::vector<double> local_;  // owned then ghost values, for the exchange

@@ -1,9 +1,9 @@
 #include "thermal/thermal_network.h"
 
-#include "core/parallel_for.h"
-
 #include <cmath>
 #include <numbers>
+
+#include "core/parallel_for.h"
 
 namespace ohm {
 

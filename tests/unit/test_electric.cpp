@@ -49,6 +49,17 @@ void check_against_lu(const Domain& d, const ElectricSolution& s, const Electric
     if (std::isfinite(lu.potential[i])) CHECK(std::abs(s.potential[i] - lu.potential[i]) < 1e-9);
 }
 
+// The elements a system K u = rhs is solved for: off the first electrode
+// and bonded to it (not a rattler, whose potential lu leaves NaN, nor an
+// unbonded element of the other face).
+std::vector<char> free_elements(const Domain& d, const ElectricalConditions& bc, const ElectricSolution& lu) {
+  std::vector<char> free(d.count(), 1);
+  for (index_t i : bc.potentials[0].elements) free[i] = 0;
+  for (std::size_t i = 0; i < d.count(); ++i)
+    if (std::isnan(lu.potential[i]) || d.bonds.degree(static_cast<index_t>(i)) == 0) free[i] = 0;
+  return free;
+}
+
 ElectricSettings with_solver(const char* name, double tolerance = 1e-12) {
   ElectricSettings s;
   s.solver.name = name;
@@ -252,12 +263,7 @@ TEST_CASE("SSOR-preconditioned CG (Eisenstat's trick): the direct solution in fe
   // The transformed operator against its definition, with blocks of 64 rows
   // (10 blocks, so the couplings between blocks are exercised):
   // A^ v = (D~ + L)^-1 K (D~ + U)^-1 v, and the two products undo the sweeps.
-  // Free: off the zmin electrode and bonded to it (not a rattler: NaN
-  // potential, or an unbonded element of the zmax face).
-  std::vector<char> free(d.count(), 1);
-  for (index_t i : bc.potentials[0].elements) free[i] = 0;
-  for (std::size_t i = 0; i < d.count(); ++i)
-    if (std::isnan(lu.potential[i]) || d.bonds.degree(static_cast<index_t>(i)) == 0) free[i] = 0;
+  const std::vector<char> free = free_elements(d, bc, lu);
   const NetworkLaplacian K(d.bonds, net.conductance, free);
   const SsorSystem A(K, 1.3, 64);
   std::vector<double> v(d.count()), y, t, kt, reference, back;
@@ -310,10 +316,7 @@ TEST_CASE("a solver set up once solves again as a fresh one would, bit for bit")
   const ElectricalNetwork net = build_network(d, terreros);
   const auto bc = between_faces(d, Face::zmin, Face::zmax);
   const auto lu = solve_electric(d, net, bc, with_solver("lu"));
-  std::vector<char> free(d.count(), 1);
-  for (index_t i : bc.potentials[0].elements) free[i] = 0;
-  for (std::size_t i = 0; i < d.count(); ++i)
-    if (std::isnan(lu.potential[i]) || d.bonds.degree(static_cast<index_t>(i)) == 0) free[i] = 0;
+  const std::vector<char> free = free_elements(d, bc, lu);
   const NetworkLaplacian K(d.bonds, net.conductance, free);
   std::vector<double> rhs(d.count(), 0.0);
   for (std::size_t i = 0; i < d.count(); ++i) rhs[i] = free[i] ? std::cos(0.23 * static_cast<double>(i)) : 0.0;
