@@ -11,6 +11,7 @@
 // three rounds and each keeps its best time.
 //
 // Run:    mpirun -np 2 ./build/benchmarks/bench_mpi [max_elements]      (default 1.1e6)
+//         mpirun -np 2 ./build/benchmarks/bench_mpi shares [max_elements]
 //         (as root add --allow-run-as-root)
 // Prints: per size and way: CG time, iterations, whole solve, time per
 //         explicit heat step (gathered after each step, and exchanging only the
@@ -18,7 +19,13 @@
 //         CG iteration per rank (halo values sent, reduction partials
 //         received) and per heat step; and what the measured costs predict
 //         for 64 ranks and 10^8 elements.
-// CSV:    benchmarks/results/mpi_scaling.csv
+//         shares: what each rank holds when it keeps only its share of the
+//         domain (parallel/subdomain.h) against the whole domain held by
+//         every rank today: bytes of the domain and its electrical network,
+//         the Jacobi CG on the shares against the CG on the whole domain's
+//         rows (same bits, time side by side), and the ghosts of 8 and 64
+//         shares of the same domain against the 6 m^(2/3) of a cube.
+// CSV:    benchmarks/results/mpi_scaling.csv, benchmarks/results/mpi_shares.csv
 #include <mpi.h>
 #include <omp.h>
 #include <unistd.h>
@@ -26,17 +33,20 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <memory>
 #include <numbers>
+#include <string>
 
 #include "electric/electric_solve.h"
 #include "electric/network_laplacian.h"
 #include "geometry/cylinder.h"
 #include "packing/lattice.h"
 #include "parallel/communicator.h"
+#include "parallel/subdomain.h"
 #include "thermal/heat_conduction.h"
 
 namespace {
@@ -93,6 +103,125 @@ Timing measure(const ohm::Domain& d, const ohm::ElectricalNetwork& net, const oh
   heat.gather_temperatures(T, ranks);
   return t;
 }
+template <class T>
+double bytes(const std::vector<T>& v) {
+  return static_cast<double>(v.capacity() * sizeof(T));
+}
+double bytes(const ohm::Domain& d) {
+  const ohm::BondGraph& g = d.bonds;
+  return bytes(d.x) + bytes(d.y) + bytes(d.z) + bytes(d.radius) + bytes(d.material) + bytes(d.whole_degree) +
+         bytes(g.first) + bytes(g.second) + bytes(g.length) + bytes(g.offset) + bytes(g.neighbor) + bytes(g.bond);
+}
+double bytes(const ohm::ElectricalNetwork& n) {
+  return bytes(n.surface) + bytes(n.volume_fraction) + bytes(n.bond_surface) + bytes(n.conductance) +
+         bytes(n.first_share) + bytes(n.resistivity);
+}
+
+ohm::Domain cylinder_lattice(double spacing) {
+  ohm::LatticeParameters p;
+  p.shape = std::make_shared<ohm::Cylinder>(ohm::Vec3::Zero(), 2, 1e-3, 5e-3);
+  p.spacing = spacing;
+  p.material.resistivity = 0.73e-6;
+  p.material.density = 7900;
+  p.material.specific_heat = 500;
+  p.material.conductivity = 15;
+  return ohm::make_lattice(p);
+}
+
+// Each rank's share against the whole domain (see the header).
+void shares(double max_elements) {
+  const ohm::Communicator& world = ohm::Communicator::world();
+  const int rank = world.rank();
+  const ohm::TableSurfaces surfaces(ohm::terreros_table());
+  std::ofstream csv;
+  if (rank == 0) {
+    std::filesystem::create_directories("benchmarks/results");
+    csv.open("benchmarks/results/mpi_shares.csv");
+    csv << "elements,ranks,owned_max,ghosts_max,whole_mb,share_mb_max,extract_seconds,cg_whole_seconds,"
+           "cg_share_seconds,iterations,same_bits,shares_64_ghosts_mean,shares_64_ghosts_max,cube_ghosts_64\n";
+    std::printf("Shares of the domain on %d ranks of one thread: memory and the CG, side by side\n", world.size());
+  }
+  omp_set_num_threads(1);
+  for (double spacing : {5e-3 / 93, 5e-3 / 200}) {
+    const double estimate = std::numbers::pi * 1e-6 * 5e-3 / std::pow(spacing, 3);
+    if (estimate > max_elements * 1.2) break;
+    const ohm::Domain d = cylinder_lattice(spacing);
+    const std::size_t n = d.count();
+    const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
+    std::vector<char> free(n, 1);
+    std::vector<double> rhs(n, 0.0), imposed(n, 0.0);
+    for (ohm::index_t i : ohm::face_elements(d, ohm::Face::zmin).elements) free[i] = 0, imposed[i] = 1.0;
+    for (ohm::index_t i : ohm::face_elements(d, ohm::Face::zmax).elements) free[i] = 0;
+    for (std::size_t i = 0; i < n; ++i)  // 1 V across: the fixed neighbours' share
+      for (std::int64_t k = d.bonds.offset[i]; free[i] && k < d.bonds.offset[i + 1]; ++k)
+        rhs[i] += net.conductance[d.bonds.bond[k]] * imposed[d.bonds.neighbor[k]];
+    const auto t0 = Clock::now();
+    const ohm::Subdomain share = ohm::extract_subdomain(d, world.partition(n), rank);
+    const ohm::ElectricalNetwork local = ohm::build_network(share.domain, surfaces);
+    const double extract = since(t0);
+    std::vector<char> free_here(share.element.size());
+    std::vector<double> rhs_here(share.element.size());
+    for (std::size_t l = 0; l < share.element.size(); ++l) {
+      free_here[l] = free[share.element[l]];
+      rhs_here[l] = rhs[share.element[l]];
+    }
+    const ohm::NetworkLaplacian K_whole(d.bonds, net.conductance, free, {}, world);
+    const ohm::NetworkLaplacian K_share(share, local.conductance, free_here, {}, world);
+    ohm::SolverSettings cg;
+    cg.tolerance = 1e-10;
+    std::vector<double> x, u;
+    double whole_s = 1e300, share_s = 1e300;
+    int iterations = 0;
+    for (int round = 0; round < 3; ++round) {  // taking turns, each keeps its best
+      x.assign(n, 0.0);
+      MPI_Barrier(world.handle());
+      whole_s = std::min(whole_s, ohm::solve_network(K_whole, rhs, x, cg).seconds);
+      u.assign(share.element.size(), 0.0);
+      MPI_Barrier(world.handle());
+      const ohm::SolveReport r = ohm::solve_network(K_share, rhs_here, u, cg);
+      share_s = std::min(share_s, r.seconds);
+      iterations = r.iterations;
+    }
+    int same = 1, same_all = 0;
+    for (std::size_t l = 0; l < share.element.size(); ++l)
+      same = same && std::memcmp(&u[l], &x[share.element[l]], sizeof(double)) == 0;
+    MPI_Allreduce(&same, &same_all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+    double mine[3] = {static_cast<double>(share.owned()), static_cast<double>(share.ghosts()), bytes(share.domain) + bytes(local)};
+    double most[3];
+    MPI_Reduce(mine, most, 3, MPI_DOUBLE, MPI_MAX, 0, MPI_COMM_WORLD);
+    if (rank != 0) continue;
+    const double whole_mb = 1e-6 * (bytes(d) + bytes(net));
+    std::printf("\ncubic lattice: %zu elements, %zu bonds; extraction and its network %.3f s on rank 0\n", n,
+                d.bond_count(), extract);
+    std::printf("  held per rank: whole domain + network %.1f MB (every rank today); largest share %.0f owned + %.0f "
+                "ghosts, %.1f MB (%.2f of the whole)\n",
+                whole_mb, most[0], most[1], 1e-6 * most[2], 1e-6 * most[2] / whole_mb);
+    std::printf("  cg to 1e-10, %d iterations: on the whole domain's rows %.1f ms, on the shares %.1f ms (ratio %.3f); "
+                "same bits: %s\n",
+                iterations, 1e3 * whole_s, 1e3 * share_s, share_s / whole_s, same_all ? "yes" : "NO");
+    // Ghosts of 8 and 64 shares of this domain (serial extraction), against
+    // a cube of the same element count (6 m^(2/3)).
+    double mean64 = 0, max64 = 0, cube64 = 0;
+    for (int P : {8, 64}) {
+      const ohm::Partition part = ohm::make_partition(n, P);
+      double total = 0, largest = 0;
+      for (int r = 0; r < P; ++r) {
+        const double g = static_cast<double>(ohm::extract_subdomain(d, part, r).ghosts());
+        total += g;
+        largest = std::max(largest, g);
+      }
+      const double cube = 6 * std::pow(static_cast<double>(n) / P, 2.0 / 3);
+      std::printf("  %2d shares of %.0f elements: ghosts mean %.0f, largest %.0f; a cube's faces 6 m^(2/3) = %.0f "
+                  "(mean / cube %.2f)\n",
+                  P, static_cast<double>(n) / P, total / P, largest, cube, total / P / cube);
+      if (P == 64) mean64 = total / P, max64 = largest, cube64 = cube;
+    }
+    csv << n << "," << world.size() << "," << most[0] << "," << most[1] << "," << whole_mb << "," << 1e-6 * most[2]
+        << "," << extract << "," << whole_s << "," << share_s << "," << iterations << "," << same_all << "," << mean64
+        << "," << max64 << "," << cube64 << "\n";
+    std::fflush(stdout);
+  }
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -104,6 +233,11 @@ int main(int argc, char** argv) {
     if (rank == 0) std::fprintf(stderr, "bench_mpi: run it with mpirun -np 2 (got %d ranks)\n", size);
     MPI_Finalize();
     return 2;
+  }
+  if (argc > 1 && std::string(argv[1]) == "shares") {
+    shares(argc > 2 ? std::atof(argv[2]) : 1.1e6);
+    MPI_Finalize();
+    return 0;
   }
   const double max_elements = argc > 1 ? std::atof(argv[1]) : 1.1e6;
   const ohm::Communicator& world = ohm::Communicator::world();
@@ -119,14 +253,7 @@ int main(int argc, char** argv) {
   for (double spacing : {5e-3 / 93, 5e-3 / 200}) {
     const double estimate = std::numbers::pi * 1e-6 * 5e-3 / std::pow(spacing, 3);
     if (estimate > max_elements * 1.2) break;
-    ohm::LatticeParameters p;
-    p.shape = std::make_shared<ohm::Cylinder>(ohm::Vec3::Zero(), 2, 1e-3, 5e-3);
-    p.spacing = spacing;
-    p.material.resistivity = 0.73e-6;
-    p.material.density = 7900;
-    p.material.specific_heat = 500;
-    p.material.conductivity = 15;
-    const ohm::Domain d = ohm::make_lattice(p);
+    const ohm::Domain d = cylinder_lattice(spacing);
     const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
     ohm::ElectricalConditions bc;
     bc.potentials.push_back({"top", ohm::face_elements(d, ohm::Face::zmin).elements, 1.0});

@@ -48,6 +48,9 @@ void Domain::check_consistent() const {
   const std::size_t n = count();
   if (y.size() != n || z.size() != n || radius.size() != n || material.size() != n)
     throw InputError("domain: element arrays differ in size");
+  if (!whole_degree.empty() && whole_degree.size() != n)
+    throw InputError("domain: " + std::to_string(whole_degree.size()) + " whole-domain bond counts for " +
+                     std::to_string(n) + " elements");
   if (n > static_cast<std::size_t>(std::numeric_limits<index_t>::max()))
     throw InputError("domain: more than 2^31 elements on one rank");
   for (std::size_t i = 0; i < n; ++i) {
@@ -108,6 +111,7 @@ void permute_elements(Domain& d, const std::vector<std::int64_t>& order) {
   apply_order(d.z, order);
   apply_order(d.radius, order);
   apply_order(d.material, order);
+  if (!d.whole_degree.empty()) apply_order(d.whole_degree, order);
 
   BondGraph& g = d.bonds;
   const std::size_t m = g.bond_count();

@@ -20,6 +20,11 @@ struct Domain {
   std::vector<Material> materials;
 
   BondGraph bonds;
+  // On a rank's share of a domain (parallel/subdomain.h): each element's
+  // number of bonds in the whole domain, of which a ghost holds here only
+  // those to the rank's own elements. Empty: every element has all its
+  // bonds here.
+  std::vector<index_t> whole_degree;
   // Bonds link elements with |x_i - x_j| <= (r_i + r_j)(1 + bond_tolerance).
   double bond_tolerance = 1e-3;
 
@@ -41,6 +46,9 @@ struct Domain {
   std::size_t count() const { return x.size(); }
   std::size_t bond_count() const { return bonds.bond_count(); }
   Vec3 position(std::size_t i) const { return {x[i], y[i], z[i]}; }
+  // Element i's number of bonds in the whole domain (the n of its
+  // transmission surface and volume fraction).
+  index_t degree(index_t i) const { return whole_degree.empty() ? bonds.degree(i) : whole_degree[i]; }
 
   double element_volume(std::size_t i) const;
   // Sum of element volumes over the container volume.

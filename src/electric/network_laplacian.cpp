@@ -31,16 +31,46 @@ NetworkLaplacian::NetworkLaplacian(const BondGraph& g, const std::vector<double>
     : graph_(g), conductance_(conductance), free_(std::move(free)), communicator_(communicator) {
   const std::size_t n = free_.size();
   partition_ = communicator.partition(n);
-  first_row_ = partition_.begin(communicator.rank());
+  first_row_ = graph_first_ = partition_.begin(communicator.rank());
   rows_ = partition_.count(communicator.rank());
   if (communicator.distributed()) {
     communicator.check_same(fingerprint(g, conductance, free_), "the network (element count, bonds, conductances)");
     halo_ = std::make_unique<Halo>(g, partition_, communicator);
     extended_.assign(halo_->owned() + halo_->ghosts(), 0.0);
   }
+  build_diagonal(shift);
+}
+
+NetworkLaplacian::NetworkLaplacian(const Subdomain& share, const std::vector<double>& conductance,
+                                   std::vector<char> free, const std::vector<double>& shift,
+                                   const Communicator& communicator)
+    : graph_(share.domain.bonds), conductance_(conductance), free_(std::move(free)), communicator_(communicator),
+      share_(&share) {
+  const std::size_t n = share.element.size();
+  if (free_.size() != n || conductance.size() != graph_.bond_count() || (!shift.empty() && shift.size() != n))
+    throw InputError("network on a share: " + std::to_string(free_.size()) + " free flags and " +
+                     std::to_string(conductance.size()) + " conductances for " + std::to_string(n) +
+                     " elements and " + std::to_string(graph_.bond_count()) + " bonds");
+  if (share.rank != communicator.rank() || share.partition.ranks() != communicator.size())
+    throw InputError("network on a share: the share of rank " + std::to_string(share.rank) + " of " +
+                     std::to_string(share.partition.ranks()) + " is not this rank's (" +
+                     std::to_string(communicator.rank()) + " of " + std::to_string(communicator.size()) + ")");
+  partition_ = share.partition;
+  communicator.check_same(partition_.start.back(), "the domain's element count");
+  first_row_ = partition_.begin(share.rank);
+  rows_ = share.owned();
+  graph_first_ = row_slot_ = share.owned_begin;
+  if (communicator.distributed()) {
+    halo_ = std::make_unique<Halo>(share, communicator);
+    extended_.assign(n, 0.0);
+  }
+  build_diagonal(shift);
+}
+
+void NetworkLaplacian::build_diagonal(const std::vector<double>& shift) {
   diagonal_.assign(rows_, 0.0);
   parallel_for(rows_, [&](std::size_t r) {
-    const std::size_t i = first_row_ + r;
+    const std::size_t i = graph_first_ + r;
     if (!free_[i]) return;
     double d = shift.empty() ? 0.0 : shift[i];
     for (std::int64_t k = graph_.offset[i]; k < graph_.offset[i + 1]; ++k) d += conductance_[graph_.bond[k]];
@@ -52,9 +82,10 @@ NetworkLaplacian::NetworkLaplacian(const BondGraph& g, const std::vector<double>
 
 // Lays out the couplings in sliced ELLPACK (once, on the first product).
 void NetworkLaplacian::build_layout() const {
-  // Local slot of element j (serial: j itself).
+  // Slot of graph element j in the vector the product reads (serial and
+  // on a share: j itself).
   auto slot = [&](index_t j) -> index_t {
-    return halo_ ? static_cast<index_t>(halo_->local(j)) : j;
+    return halo_ && !share_ ? static_cast<index_t>(halo_->local(j)) : j;
   };
   const std::size_t chunks = (rows_ + C - 1) / C;
   // Chunk widths (its longest row), then their running sum.
@@ -62,7 +93,7 @@ void NetworkLaplacian::build_layout() const {
   for (std::size_t c = 0; c < chunks; ++c) {
     std::int64_t width = 0;
     for (std::size_t r = c * C; r < std::min(rows_, c * C + C); ++r)
-      width = std::max(width, graph_.offset[first_row_ + r + 1] - graph_.offset[first_row_ + r]);
+      width = std::max(width, graph_.offset[graph_first_ + r + 1] - graph_.offset[graph_first_ + r]);
     chunk_start_[c + 1] = chunk_start_[c] + width * static_cast<std::int64_t>(C);
   }
   column_.resize(static_cast<std::size_t>(chunk_start_[chunks]));
@@ -71,7 +102,7 @@ void NetworkLaplacian::build_layout() const {
   parallel_for(chunks, rows_, [&](std::size_t c) {
     const std::int64_t width = (chunk_start_[c + 1] - chunk_start_[c]) / static_cast<std::int64_t>(C);
     for (std::size_t r = 0; r < C; ++r) {
-      const std::size_t local_row = c * C + r, i = first_row_ + local_row;
+      const std::size_t local_row = c * C + r, i = graph_first_ + local_row;
       for (std::int64_t s = 0; s < width; ++s) {
         const std::size_t e = static_cast<std::size_t>(chunk_start_[c] + s * static_cast<std::int64_t>(C)) + r;
         const std::int64_t k = local_row < rows_ ? graph_.offset[i] + s : 0;
@@ -79,9 +110,10 @@ void NetworkLaplacian::build_layout() const {
           const index_t j = graph_.neighbor[k];
           column_[e] = slot(j);
           value_[e] = free_[i] && free_[j] ? conductance_[graph_.bond[k]] : 0.0;
-          if (static_cast<std::size_t>(column_[e]) >= rows_) touches_ghost[c] = 1;
+          const auto column = static_cast<std::size_t>(column_[e]);
+          if (column < row_slot_ || column >= row_slot_ + rows_) touches_ghost[c] = 1;
         } else {
-          column_[e] = static_cast<index_t>(local_row < rows_ ? local_row : c * C);
+          column_[e] = static_cast<index_t>(row_slot_ + (local_row < rows_ ? local_row : c * C));
           value_[e] = 0.0;
         }
       }
@@ -101,13 +133,14 @@ void NetworkLaplacian::apply_chunks(const double* in, double* out, const std::ve
   const double* diagonal = diagonal_.data();
   const long* list = chunks ? chunks->data() : nullptr;
   const std::size_t n = rows_;
+  const double* own = in + row_slot_;  // row r's own value
   parallel_for(static_cast<std::size_t>(count), static_cast<std::size_t>(count) * C, [&](std::size_t k) {
     const long c = list ? list[k] : static_cast<long>(k);
     // Rows of elements that are not free have a zero diagonal and zero
     // couplings, so y is zero there whatever x holds.
     const std::size_t row0 = static_cast<std::size_t>(c) * C, rows = std::min(C, n - row0);
     double s[C];
-    for (std::size_t r = 0; r < C; ++r) s[r] = r < rows ? diagonal[row0 + r] * in[row0 + r] : 0.0;
+    for (std::size_t r = 0; r < C; ++r) s[r] = r < rows ? diagonal[row0 + r] * own[row0 + r] : 0.0;
     for (std::int64_t e = start[c]; e < start[c + 1]; e += static_cast<std::int64_t>(C))
       for (std::size_t r = 0; r < C; ++r) s[r] -= value[e + r] * in[column[e + r]];
     for (std::size_t r = 0; r < rows; ++r) out[row0 + r] = s[r];
@@ -121,7 +154,8 @@ void NetworkLaplacian::apply(const std::vector<double>& x, std::vector<double>& 
     apply_chunks(x.data(), y.data(), nullptr);
     return;
   }
-  std::copy(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(rows_), extended_.begin());
+  std::copy(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(rows_),
+            extended_.begin() + static_cast<std::ptrdiff_t>(row_slot_));
   halo_->begin_exchange(extended_);
   apply_chunks(extended_.data(), y.data(), &inner_chunks_);
   halo_->finish_exchange(extended_);
@@ -129,6 +163,8 @@ void NetworkLaplacian::apply(const std::vector<double>& x, std::vector<double>& 
 }
 
 NetworkLaplacian::CompactRows NetworkLaplacian::compact_rows() const {
+  if (share_)
+    throw InputError("amg-cg on a rank's share of the domain is not available yet; use \"cg\"");
   CompactRows out;
   const std::size_t n = free_.size();
   out.compact.assign(n, -1);

@@ -21,6 +21,13 @@
 // slice, size() rows long; apply() exchanges the halo, computing the chunks
 // that touch no ghost while the messages travel. Every row is summed in the
 // same order as on one rank, so the product is the same bit for bit.
+//
+// On a rank's share of the domain (parallel/subdomain.h) the graph, the
+// conductances and the free mask are the share's, in its numbering; the rows
+// are its owned elements and vectors are again their slice. Its owned rows
+// hold every bond in the whole domain's order, so the product is the same
+// bits as the whole domain's. (The multigrid's compact rows need a scan over
+// the ranks and are not built on a share yet.)
 #include <Eigen/SparseCore>
 #include <cstdint>
 #include <memory>
@@ -31,6 +38,7 @@
 #include "electric/linear_operator.h"
 #include "parallel/communicator.h"
 #include "parallel/halo.h"
+#include "parallel/subdomain.h"
 
 namespace ohm {
 
@@ -41,6 +49,10 @@ class NetworkLaplacian final : public LinearOperator {
   // communicator: the ranks sharing the rows (one rank by default).
   NetworkLaplacian(const BondGraph& g, const std::vector<double>& conductance, std::vector<char> free,
                    const std::vector<double>& shift = {}, const Communicator& communicator = Communicator::self());
+  // On this rank's share: conductance and free (and shift, if any) per bond
+  // and element of the share.
+  NetworkLaplacian(const Subdomain& share, const std::vector<double>& conductance, std::vector<char> free,
+                   const std::vector<double>& shift, const Communicator& communicator);
   std::size_t size() const override { return rows_; }
   void apply(const std::vector<double>& x, std::vector<double>& y) const override;
 
@@ -48,10 +60,13 @@ class NetworkLaplacian final : public LinearOperator {
   // same couplings: ssor_cg.h).
   const BondGraph& graph() const { return graph_; }
   const std::vector<double>& conductance() const { return conductance_; }
-  // Free mask of all elements (global numbering).
+  // Free mask of the graph's elements (all of them; on a share, the share's).
   const std::vector<char>& free() const { return free_; }
-  // Local row r is element first_row() + r.
+  // Local row r is global element first_row() + r, and element
+  // row_element(r) of graph() (the same, except on a share).
   std::size_t first_row() const { return first_row_; }
+  std::size_t row_element(std::size_t r) const { return graph_first_ + r; }
+  bool on_share() const { return share_ != nullptr; }
   // Row sums of all conductances at each free element of this rank's rows,
   // plus the shift (K's diagonal).
   const std::vector<double>& diagonal() const { return diagonal_; }
@@ -79,6 +94,7 @@ class NetworkLaplacian final : public LinearOperator {
  private:
   void apply_chunks(const double* in, double* out, const std::vector<long>* chunks) const;
   void build_layout() const;
+  void build_diagonal(const std::vector<double>& shift);
 
   const BondGraph& graph_;
   const std::vector<double>& conductance_;
@@ -86,11 +102,16 @@ class NetworkLaplacian final : public LinearOperator {
   const Communicator& communicator_;
   Partition partition_;
   std::size_t first_row_ = 0, rows_ = 0;
+  const Subdomain* share_ = nullptr;
+  // Graph element of row 0, and its slot in the vector the product reads
+  // (extended_ on several ranks): first_row_ and 0 for the whole domain,
+  // the share's first owned element for both on a share.
+  std::size_t graph_first_ = 0, row_slot_ = 0;
   std::unique_ptr<Halo> halo_;
   // The layout below is built on the first apply() (build_layout).
   mutable std::once_flag layout_built_;
   mutable std::vector<long> inner_chunks_, halo_chunks_;  // distributed: chunks without / with ghost columns
-  mutable std::vector<double> extended_;           // distributed: owned values, then ghosts
+  mutable std::vector<double> extended_;           // distributed: owned values, then ghosts (a share: in its numbering)
   std::vector<double> diagonal_;
   // SELL-C layout. Chunk c holds rows [C c, C c + C); its entries start at
   // chunk_start_[c], entry (slot s, row r) at chunk_start_[c] + C s + r.

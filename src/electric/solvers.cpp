@@ -30,7 +30,7 @@ using Prepared = NetworkSolver::Prepared;
 JacobiPreconditioner jacobi(const NetworkLaplacian& K) {
   std::vector<double> inverse_diagonal(K.size(), 0.0);
   for (std::size_t r = 0; r < K.size(); ++r)
-    if (K.free()[K.first_row() + r] && K.diagonal()[r] > 0) inverse_diagonal[r] = 1.0 / K.diagonal()[r];
+    if (K.free()[K.row_element(r)] && K.diagonal()[r] > 0) inverse_diagonal[r] = 1.0 / K.diagonal()[r];
   return JacobiPreconditioner(std::move(inverse_diagonal));
 }
 
@@ -162,11 +162,17 @@ SolveReport solve_on_this_rank(const NetworkLaplacian& K, const std::vector<doub
   if (!K.distributed()) return solve(rhs, x, cg);
   cg.communicator = &K.communicator();
   cg.partition = &K.partition();
-  const auto first = static_cast<std::ptrdiff_t>(K.first_row()), count = static_cast<std::ptrdiff_t>(K.size());
+  const auto first = static_cast<std::ptrdiff_t>(K.row_element(0)), count = static_cast<std::ptrdiff_t>(K.size());
   const std::vector<double> rhs_here(rhs.begin() + first, rhs.begin() + first + count);
   std::vector<double> x_here(x.begin() + first, x.begin() + first + count);
   const SolveReport report = solve(rhs_here, x_here, cg);
-  K.communicator().allgather(x_here.data(), K.partition(), x.data());
+  if (K.on_share()) {  // the rows back in place, the ghosts from their owners
+    std::copy(x_here.begin(), x_here.end(), x.begin() + first);
+    K.halo()->begin_exchange(x);
+    K.halo()->finish_exchange(x);
+  } else {
+    K.communicator().allgather(x_here.data(), K.partition(), x.data());
+  }
   return report;
 }
 

@@ -68,7 +68,9 @@ class NetworkSolver {
 
 // An iterative solve on this rank's rows: with one rank on rhs and x
 // themselves, on several on this rank's slices of them, with the CG
-// settings bound to K's ranks, and x's slices gathered to every rank after.
+// settings bound to K's ranks, and x's slices gathered to every rank after
+// (on a rank's share of the domain: rhs and x one entry per element of the
+// share, and after the solve the ghosts of x from their owners).
 // `solve` gets (rhs, x, CG settings) and returns its report.
 using RowSolve = std::function<SolveReport(const std::vector<double>&, std::vector<double>&, const CgSettings&)>;
 SolveReport solve_on_this_rank(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,

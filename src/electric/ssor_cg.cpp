@@ -16,6 +16,7 @@ namespace ohm {
 SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t block_rows)
     : n_(K.size()), halo_(K.halo()) {
   block_rows = std::max<std::size_t>(1, block_rows);
+  if (K.on_share()) throw InputError("ssor-cg on a rank's share of the domain is not available yet; use \"cg\"");
   if (!(omega > 0.0 && omega < 2.0))
     throw InputError("ssor-cg: relaxation = " + std::to_string(omega) + " is outside (0, 2), where SSOR converges");
   const BondGraph& g = K.graph();

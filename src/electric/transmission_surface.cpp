@@ -42,7 +42,7 @@ SurfaceFields TableSurfaces::compute(const Domain& d) const {
   f.element.resize(n);
   f.volume_fraction.resize(n);
   parallel_for(n, [&](std::size_t i) {
-    const SurfaceRow row = at(d.bonds.degree(static_cast<index_t>(i)));
+    const SurfaceRow row = at(d.degree(static_cast<index_t>(i)));
     f.element[i] = row.alpha * d.radius[i] * d.radius[i];
     f.volume_fraction[i] = row.fv;
   });
@@ -58,7 +58,7 @@ SurfaceFields TableSurfaces::compute(const Domain& d) const {
 }
 
 double TableSurfaces::face_section(const Domain& d, index_t i, Face) const {
-  return at(d.bonds.degree(i)).alpha * d.radius[i] * d.radius[i];
+  return at(d.degree(i)).alpha * d.radius[i] * d.radius[i];
 }
 
 std::string TableSurfaces::describe() const {

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <map>
+#include <string>
+
+#include "core/error.h"
 
 namespace ohm {
 
@@ -26,11 +29,46 @@ Halo::Halo(const BondGraph& g, const Partition& p, const Communicator& comm) : c
   }
   std::sort(ghost_.begin(), ghost_.end());
   ghost_.erase(std::unique(ghost_.begin(), ghost_.end()), ghost_.end());
+  add_peers(p, sends, [&](std::size_t ghost) { return owned_ + ghost; });
+}
+
+Halo::Halo(const Subdomain& s, const Communicator& comm) : comm_(comm), share_(&s) {
+  const Partition& p = s.partition;
+  if (s.rank != comm.rank() || p.ranks() != comm.size())
+    throw InputError("halo: the share of rank " + std::to_string(s.rank) + " of " + std::to_string(p.ranks()) +
+                     " is not this rank's (" + std::to_string(comm.rank()) + " of " + std::to_string(comm.size()) + ")");
+  first_ = p.begin(s.rank);
+  owned_ = s.owned();
+  const BondGraph& g = s.domain.bonds;
+  auto is_owned = [&](index_t l) {
+    return static_cast<std::size_t>(l) >= s.owned_begin && static_cast<std::size_t>(l) < s.owned_end;
+  };
+  std::map<int, std::vector<std::int64_t>> sends;
+  for (std::size_t l = s.owned_begin; l < s.owned_end; ++l) {
+    int previous = -1;
+    for (std::int64_t k = g.offset[l]; k < g.offset[l + 1]; ++k) {
+      const index_t m = g.neighbor[k];
+      if (is_owned(m)) continue;
+      const int q = p.owner(static_cast<std::size_t>(s.element[m]));
+      if (q != previous) sends[q].push_back(static_cast<std::int64_t>(l));
+      previous = q;
+    }
+  }
+  ghost_.reserve(s.ghosts());
+  for (std::size_t l = 0; l < s.element.size(); ++l)
+    if (!is_owned(static_cast<index_t>(l))) ghost_.push_back(s.element[l]);
+  // Ghosts below the owned range are the first slots, those above follow it.
+  add_peers(p, sends, [&](std::size_t ghost) { return ghost < s.owned_begin ? ghost : ghost + owned_; });
+}
+
+template <class Slot>
+void Halo::add_peers(const Partition& p, std::map<int, std::vector<std::int64_t>>& sends, const Slot& slot) {
   for (auto& [q, list] : sends) {
-    Peer peer{q, 0, 0, std::move(list)};
+    Peer peer{q, 0, 0, std::move(list), 0};
     const index_t lo = static_cast<index_t>(p.begin(q)), hi = static_cast<index_t>(p.end(q));
     peer.ghost_begin = static_cast<std::size_t>(std::lower_bound(ghost_.begin(), ghost_.end(), lo) - ghost_.begin());
     peer.ghost_end = static_cast<std::size_t>(std::lower_bound(ghost_.begin(), ghost_.end(), hi) - ghost_.begin());
+    peer.receive_at = slot(peer.ghost_begin);
     peer_.push_back(std::move(peer));
   }
   send_buffer_.resize(peer_.size());
@@ -38,6 +76,7 @@ Halo::Halo(const BondGraph& g, const Partition& p, const Communicator& comm) : c
 }
 
 std::int64_t Halo::local(index_t j) const {
+  if (share_) return share_->local(j);
   const std::size_t u = static_cast<std::size_t>(j);
   if (u >= first_ && u < first_ + owned_) return static_cast<std::int64_t>(u - first_);
   const auto it = std::lower_bound(ghost_.begin(), ghost_.end(), j);
@@ -56,7 +95,7 @@ void Halo::begin_exchange(std::vector<double>& x) const {
   const int tag = 7301;
   for (std::size_t k = 0; k < peer_.size(); ++k) {
     const Peer& peer = peer_[k];
-    MPI_Irecv(x.data() + owned_ + peer.ghost_begin, static_cast<int>(peer.ghost_end - peer.ghost_begin), MPI_DOUBLE,
+    MPI_Irecv(x.data() + peer.receive_at, static_cast<int>(peer.ghost_end - peer.ghost_begin), MPI_DOUBLE,
               peer.rank, tag, comm_.handle(), &requests_[k]);
   }
   for (std::size_t k = 0; k < peer_.size(); ++k) {

@@ -9,7 +9,12 @@
 //   - implicit heat steps and the steady state: the same bits;
 //   - explicit heat steps exchanging only the halo, then gathered: the same bits;
 //   - inconsistent inputs (one rank's conductances differ) are refused on
-//     every rank with a message, not left to hang.
+//     every rank with a message, not left to hang;
+//   - each rank's share of the domain (parallel/subdomain.h): its halo
+//     brings every ghost its owner's value, and has the ghosts and
+//     messages of the halo built from the whole domain; a CG on the shares
+//     (each rank's network built on its share alone) gives the one-rank
+//     potentials, ghosts included, bit for bit.
 // Exit 0 when every rank passed; rank 0 prints the summary.
 #include <mpi.h>
 
@@ -22,13 +27,14 @@
 
 #include "core/error.h"
 #include "electric/electric_solve.h"
-#include "geometry/csg.h"
 #include "geometry/cylinder.h"
-#include "geometry/torus.h"
 #include "packing/compaction.h"
 #include "packing/lattice.h"
 #include "parallel/communicator.h"
+#include "parallel/halo.h"
+#include "parallel/subdomain.h"
 #include "thermal/heat_conduction.h"
+#include "../unit/test_domains.h"
 
 using namespace ohm;
 
@@ -66,29 +72,6 @@ void compare(const std::vector<double>& distributed, const std::vector<double>& 
   check(same_bits(distributed, alone), what + ": the same bits as the one-rank result");
 }
 
-// The notched cylinder of DESIGN 2.2 filled with an FCC lattice (degrees
-// up to 12, an irregular boundary), its half x > 0 ten times more resistive.
-Domain notched_lattice() {
-  LatticeParameters p;
-  auto cylinder = std::make_shared<Cylinder>(Vec3::Zero(), 2, 1e-3, 5e-3);
-  auto torus = std::make_shared<Torus>(Vec3(0, 0, 2.5e-3), 2, 1e-3, 0.5e-3);
-  p.shape = std::make_shared<Difference>(cylinder, torus);
-  p.spacing = 1.3e-4;
-  p.arrangement = Arrangement::fcc;
-  p.material.resistivity = 0.73e-6;
-  p.material.density = 7900;
-  p.material.specific_heat = 500;
-  p.material.conductivity = 15;
-  Domain d = make_lattice(p);
-  Material harder = d.materials[0];
-  harder.name = "harder";
-  harder.resistivity *= 10;
-  harder.conductivity /= 10;
-  d.materials.push_back(harder);
-  for (std::size_t i = 0; i < d.count(); ++i) d.material[i] = d.x[i] > 0 ? 1 : 0;
-  return d;
-}
-
 Domain small_packing() {
   PackParameters p;
   p.shape = std::make_shared<Cylinder>(Vec3::Zero(), 2, 1e-3, 5e-3);
@@ -102,7 +85,86 @@ Domain small_packing() {
   return pack(p).domain;
 }
 
+// A halo exchange on this rank's share: each rank sets its owned elements to
+// a value of their global index, and after the exchange every ghost must
+// hold its owner's value; the ghosts and message sizes must be those of the
+// halo built on the whole domain's graph.
+void check_share_halo(const Domain& d, const std::string& name) {
+  const Communicator& all = Communicator::world();
+  const Partition p = all.partition(d.count());
+  const Subdomain s = extract_subdomain(d, p, all.rank());
+  const Halo share(s, all), whole(d.bonds, p, all);
+  auto value = [](index_t i) { return std::sin(0.37 * i) + 1e-3 * i; };
+  std::vector<double> x(s.element.size(), NAN);
+  for (std::size_t l = s.owned_begin; l < s.owned_end; ++l) x[l] = value(s.element[l]);
+  share.begin_exchange(x);
+  share.finish_exchange(x);
+  bool all_ghosts = true;
+  for (std::size_t l = 0; l < x.size(); ++l) all_ghosts = all_ghosts && x[l] == value(s.element[l]);
+  check(all_ghosts, name + ": the share's halo brings every ghost its owner's value");
+  check(share.ghosts() == whole.ghosts() && share.values_sent() == whole.values_sent() &&
+            share.partners() == whole.partners(),
+        name + ": the share's halo has the whole domain's ghosts and messages");
+  bool same_slots = share.ghosts() == s.ghosts();
+  for (std::size_t l = 0; l < s.element.size(); ++l) same_slots = same_slots && share.local(s.element[l]) == static_cast<std::int64_t>(l);
+  check(same_slots, name + ": the share's halo numbers elements as the share does");
+}
+
+// The free-element system of 1 V across the end faces (no floating part).
+struct EndFaces {
+  std::vector<char> free;
+  std::vector<double> rhs;
+  EndFaces(const Domain& d, const ElectricalNetwork& net) : free(d.count(), 1), rhs(d.count(), 0.0) {
+    std::vector<double> imposed(d.count(), 0.0);
+    for (index_t i : face_elements(d, Face::zmin, 3.0).elements) free[i] = 0, imposed[i] = 1.0;
+    for (index_t i : face_elements(d, Face::zmax, 3.0).elements) free[i] = 0;
+    const BondGraph& g = d.bonds;
+    for (std::size_t i = 0; i < d.count(); ++i)
+      for (std::int64_t k = g.offset[i]; free[i] && k < g.offset[i + 1]; ++k)
+        if (!free[g.neighbor[k]]) rhs[i] += net.conductance[g.bond[k]] * imposed[g.neighbor[k]];
+  }
+};
+
+void check_share_cg(const Domain& d, const std::string& name) {
+  const Communicator& all = Communicator::world();
+  const TableSurfaces surfaces(terreros_table());
+  const ElectricalNetwork net = build_network(d, surfaces);
+  const EndFaces system(d, net);
+  SolverSettings cg;
+  cg.tolerance = 1e-10;
+  const NetworkLaplacian alone(d.bonds, net.conductance, system.free);
+  std::vector<double> x(d.count(), 0.0);
+  const SolveReport a = solve_network(alone, system.rhs, x, cg);
+  // Each rank: its share, its network built there, its rows solved together.
+  const Subdomain s = extract_subdomain(d, all.partition(d.count()), all.rank());
+  const ElectricalNetwork local = build_network(s.domain, surfaces);
+  std::vector<char> free(s.element.size());
+  std::vector<double> rhs(s.element.size()), u(s.element.size(), 0.0);
+  for (std::size_t l = 0; l < s.element.size(); ++l) {
+    free[l] = system.free[s.element[l]];
+    rhs[l] = system.rhs[s.element[l]];
+  }
+  const NetworkLaplacian shared(s, local.conductance, free, {}, all);
+  const SolveReport t = solve_network(shared, rhs, u, cg);
+  bool same = t.converged;
+  for (std::size_t l = 0; l < s.element.size(); ++l) same = same && std::bit_cast<std::uint64_t>(u[l]) == std::bit_cast<std::uint64_t>(x[s.element[l]]);
+  check(same, name + ": cg on the shares gives the one-rank potentials, ghosts included, bit for bit");
+  check(t.iterations == a.iterations, name + ": cg on the shares takes the one-rank iterations");
+  SolverSettings ssor = cg;
+  ssor.name = "ssor-cg";
+  bool refused = false;
+  try {
+    std::vector<double> v(s.element.size(), 0.0);
+    solve_network(shared, rhs, v, ssor);
+  } catch (const InputError& e) {
+    refused = std::string(e.what()).find("not available yet") != std::string::npos;
+  }
+  check(refused, name + ": ssor-cg on a share is refused with a message");
+}
+
 void check_domain(const Domain& d, const std::string& name) {
+  check_share_halo(d, name);
+  check_share_cg(d, name);
   const Communicator& all = Communicator::world();
   const TableSurfaces surfaces(terreros_table());
   const ElectricalNetwork net = build_network(d, surfaces);
@@ -202,7 +264,7 @@ int main(int argc, char** argv) {
   int size = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   try {
-    check_domain(notched_lattice(), "notched FCC lattice, two materials");
+    check_domain(test::notched_two_materials(1.3e-4), "notched FCC lattice, two materials");
     check_domain(small_packing(), "packed cylinder");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rank %d: error: %s\n", rank, e.what());

@@ -1,0 +1,92 @@
+#include "parallel/subdomain.h"
+
+#include <algorithm>
+#include <string>
+
+#include "core/error.h"
+
+namespace ohm {
+
+std::int64_t Subdomain::local(index_t j) const {
+  const auto it = std::lower_bound(element.begin(), element.end(), j);
+  if (it == element.end() || *it != j) return -1;
+  return it - element.begin();
+}
+
+Subdomain extract_subdomain(const Domain& whole, const Partition& p, int rank) {
+  const BondGraph& g = whole.bonds;
+  const std::size_t n = whole.count();
+  if (p.ranks() < 1 || p.start.back() != n)
+    throw InputError("subdomain: the partition covers " + std::to_string(p.ranks() < 1 ? 0 : p.start.back()) +
+                     " elements, the domain has " + std::to_string(n));
+  if (rank < 0 || rank >= p.ranks())
+    throw InputError("subdomain: rank " + std::to_string(rank) + " is not one of the partition's " +
+                     std::to_string(p.ranks()));
+  const std::size_t lo = p.begin(rank), hi = p.end(rank);
+
+  // Ghosts and bonds, from the owned rows of the adjacency.
+  Subdomain s;
+  s.partition = p;
+  s.rank = rank;
+  std::vector<index_t> ghosts;
+  for (std::size_t i = lo; i < hi; ++i)
+    for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {
+      const auto j = static_cast<std::size_t>(g.neighbor[k]);
+      if (j < lo || j >= hi) ghosts.push_back(g.neighbor[k]);
+      s.bond.push_back(g.bond[k]);
+    }
+  std::sort(ghosts.begin(), ghosts.end());
+  ghosts.erase(std::unique(ghosts.begin(), ghosts.end()), ghosts.end());
+  std::sort(s.bond.begin(), s.bond.end());
+  s.bond.erase(std::unique(s.bond.begin(), s.bond.end()), s.bond.end());
+
+  // Local numbering in global order: ghosts below, owned, ghosts above.
+  const auto below = static_cast<std::size_t>(std::lower_bound(ghosts.begin(), ghosts.end(), static_cast<index_t>(lo)) -
+                                              ghosts.begin());
+  s.element.reserve(ghosts.size() + (hi - lo));
+  s.element.insert(s.element.end(), ghosts.begin(), ghosts.begin() + static_cast<std::ptrdiff_t>(below));
+  for (std::size_t i = lo; i < hi; ++i) s.element.push_back(static_cast<index_t>(i));
+  s.element.insert(s.element.end(), ghosts.begin() + static_cast<std::ptrdiff_t>(below), ghosts.end());
+  s.owned_begin = below;
+  s.owned_end = below + (hi - lo);
+
+  Domain& d = s.domain;
+  const std::size_t m = s.element.size();
+  d.x.resize(m);
+  d.y.resize(m);
+  d.z.resize(m);
+  d.radius.resize(m);
+  d.material.resize(m);
+  d.whole_degree.resize(m);
+  for (std::size_t l = 0; l < m; ++l) {
+    const index_t i = s.element[l];
+    d.x[l] = whole.x[i];
+    d.y[l] = whole.y[i];
+    d.z[l] = whole.z[i];
+    d.radius[l] = whole.radius[i];
+    d.material[l] = whole.material[i];
+    d.whole_degree[l] = whole.degree(i);
+  }
+  d.materials = whole.materials;
+  d.bond_tolerance = whole.bond_tolerance;
+  d.container_bounds = whole.container_bounds;
+  d.container_volume = whole.container_volume;
+  d.container = whole.container;
+  d.figures = whole.figures;
+
+  // The map is increasing, so the local bonds stay sorted with first < second.
+  BondGraph& b = d.bonds;
+  b.first.resize(s.bond.size());
+  b.second.resize(s.bond.size());
+  b.length.resize(s.bond.size());
+  for (std::size_t k = 0; k < s.bond.size(); ++k) {
+    const index_t global = s.bond[k];
+    b.first[k] = static_cast<index_t>(s.local(g.first[global]));
+    b.second[k] = static_cast<index_t>(s.local(g.second[global]));
+    b.length[k] = g.length[global];
+  }
+  b.build_adjacency(m);
+  return s;
+}
+
+}  // namespace ohm

@@ -1,0 +1,47 @@
+#pragma once
+// A rank's share of a domain (DESIGN 3): the elements it owns (its range of
+// the partition, a compact slab along the Morton curve) and a ghost copy of
+// every element of another rank that one of its elements is bonded to.
+//
+// The share is an ordinary Domain in its own numbering, which keeps the
+// global order: ghosts below the owned range, the owned elements, ghosts
+// above it. Numbering in the same order keeps what the physics relies on:
+// each bond's first element stays below its second, bonds stay sorted, and
+// every owned element's neighbours come in the same order as in the whole
+// domain, so a row summed here gives the same bits as in the whole domain.
+// Its bonds are those with at least one owned end, in global order (a ghost
+// keeps only its bonds to owned elements; bonds between two ghosts are
+// another rank's business). What the models need of a ghost's missing bonds
+// is their number (its transmission surface S_j = alpha(n_j) r_j^2), kept
+// in Domain::whole_degree.
+//
+// Packing and lattice generation run whole on every rank for now, and each
+// rank extracts its share from the whole domain (O(its elements + ghosts +
+// bonds), no message).
+#include <cstdint>
+#include <vector>
+
+#include "core/domain.h"
+#include "parallel/partition.h"
+
+namespace ohm {
+
+struct Subdomain {
+  Domain domain;                         // this rank's elements and ghosts, in global order
+  std::size_t owned_begin = 0, owned_end = 0;  // local range of the owned elements
+  std::vector<index_t> element;          // global index of each local element, increasing
+  std::vector<index_t> bond;             // global index of each local bond, increasing
+  Partition partition;                   // of the whole domain over the ranks
+  int rank = 0;                          // whose share this is
+
+  std::size_t owned() const { return owned_end - owned_begin; }
+  std::size_t ghosts() const { return element.size() - owned(); }
+  // Local index of global element j, or -1 if this rank holds no copy of it.
+  std::int64_t local(index_t j) const;
+};
+
+// Rank `rank`'s share of `whole` under partition p (p over whole.count()).
+// Throws InputError if p does not partition the whole domain or rank is not one of its ranks.
+Subdomain extract_subdomain(const Domain& whole, const Partition& p, int rank);
+
+}  // namespace ohm
