@@ -102,6 +102,13 @@ void Communicator::on_first_rank(const std::function<void()>& work) const {
   throw FileError(message + " (on rank 0, which writes for all ranks)");
 }
 
+bool Communicator::any(bool mine) const {
+  if (!distributed()) return mine;
+  int flag = mine ? 1 : 0;
+  MPI_Allreduce(MPI_IN_PLACE, &flag, 1, MPI_INT, MPI_LOR, comm_);
+  return flag != 0;
+}
+
 void Communicator::check_same(std::uint64_t value, const char* what) const {
   if (!distributed()) return;
   std::uint64_t low = value, high = value;

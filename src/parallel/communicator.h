@@ -50,6 +50,9 @@ class Communicator {
   // (rank 0 its own exception), so no rank goes on as if the file existed.
   void on_first_rank(const std::function<void()>& work) const;
 
+  // True on every rank if `mine` is true on any.
+  bool any(bool mine) const;
+
   // Throws InputError naming `what` unless every rank passed the same value.
   void check_same(std::uint64_t value, const char* what) const;
 

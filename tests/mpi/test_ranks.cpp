@@ -14,7 +14,9 @@
 //     brings every ghost its owner's value, and has the ghosts and
 //     messages of the halo built from the whole domain; a CG on the shares
 //     (each rank's network built on its share alone) gives the one-rank
-//     potentials, ghosts included, bit for bit.
+//     potentials, ghosts included, bit for bit; the connected components
+//     found on the shares are the one-rank ones, with bonds cut so that
+//     components cross ranks and single elements float.
 // Exit 0 when every rank passed; rank 0 prints the summary.
 #include <mpi.h>
 
@@ -26,6 +28,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "electric/components.h"
 #include "electric/electric_solve.h"
 #include "geometry/cylinder.h"
 #include "packing/compaction.h"
@@ -162,8 +165,37 @@ void check_share_cg(const Domain& d, const std::string& name) {
   check(refused, name + ": ssor-cg on a share is refused with a message");
 }
 
+void check_share_components(const Domain& d, const std::string& name) {
+  const Communicator& all = Communicator::world();
+  const BondGraph& g = d.bonds;
+  // Bonds cut across the planes z = 1.2 and 3.4 mm and around every 97th
+  // element: slabs, each crossing several ranks, and floating singles.
+  std::vector<double> conducts(g.bond_count(), 1.0);
+  auto crosses = [&](index_t i, index_t j, double z) { return (d.z[i] < z) != (d.z[j] < z); };
+  for (std::size_t b = 0; b < g.bond_count(); ++b) {
+    const index_t i = g.first[b], j = g.second[b];
+    if (crosses(i, j, 1.2e-3) || crosses(i, j, 3.4e-3) || i % 97 == 0 || j % 97 == 0) conducts[b] = 0.0;
+  }
+  const Components alone = connected_components(g, d.count(), &conducts);
+  std::vector<std::int64_t> smallest(alone.count, -1);
+  for (std::size_t i = 0; i < d.count(); ++i)
+    if (smallest[alone.id[i]] < 0) smallest[alone.id[i]] = static_cast<std::int64_t>(i);
+  const Subdomain s = extract_subdomain(d, all.partition(d.count()), all.rank());
+  std::vector<double> conducts_here(s.bond.size());
+  for (std::size_t b = 0; b < s.bond.size(); ++b) conducts_here[b] = conducts[s.bond[b]];
+  const Halo halo(s, all);
+  const ShareComponents shared = share_components(s, &halo, all, &conducts_here);
+  bool same = shared.label.size() == s.element.size();
+  for (std::size_t l = 0; same && l < s.element.size(); ++l) same = shared.label[l] == smallest[alone.id[s.element[l]]];
+  check(same, name + ": the components found on the shares are the one-rank ones (" + std::to_string(alone.count) +
+                  " components, " + std::to_string(shared.rounds) + " label rounds)");
+  check(alone.count > 3, name + ": the cut domain has slabs and floating elements");
+  check(!all.distributed() || shared.rounds >= 2, name + ": the labels took more than one round to settle");
+}
+
 void check_domain(const Domain& d, const std::string& name) {
   check_share_halo(d, name);
+  check_share_components(d, name);
   check_share_cg(d, name);
   const Communicator& all = Communicator::world();
   const TableSurfaces surfaces(terreros_table());
