@@ -23,7 +23,8 @@
 //         domain (parallel/subdomain.h) against the whole domain held by
 //         every rank today: bytes of the domain and its electrical network,
 //         the Jacobi CG on the shares against the CG on the whole domain's
-//         rows (same bits, time side by side), and the ghosts of 8 and 64
+//         rows and the whole electrical solve both ways (same bits, times
+//         side by side), and the ghosts of 8 and 64
 //         shares of the same domain against the 6 m^(2/3) of a cube.
 // CSV:    benchmarks/results/mpi_scaling.csv, benchmarks/results/mpi_shares.csv
 #include <mpi.h>
@@ -138,7 +139,7 @@ void shares(double max_elements) {
     std::filesystem::create_directories("benchmarks/results");
     csv.open("benchmarks/results/mpi_shares.csv");
     csv << "elements,ranks,owned_max,ghosts_max,whole_mb,share_mb_max,extract_seconds,cg_whole_seconds,"
-           "cg_share_seconds,iterations,same_bits,shares_64_ghosts_mean,shares_64_ghosts_max,cube_ghosts_64\n";
+           "cg_share_seconds,iterations,solve_whole_seconds,solve_share_seconds,same_bits,shares_64_ghosts_mean,shares_64_ghosts_max,cube_ghosts_64\n";
     std::printf("Shares of the domain on %d ranks of one thread: memory and the CG, side by side\n", world.size());
   }
   omp_set_num_threads(1);
@@ -182,7 +183,27 @@ void shares(double max_elements) {
       share_s = std::min(share_s, r.seconds);
       iterations = r.iterations;
     }
-    int same = 1, same_all = 0;
+    // The whole electrical solve (classification, components, right-hand
+    // side, CG, currents, electrode currents, R): on the whole domain with
+    // the CG across the ranks, and on the shares.
+    ohm::ElectricalConditions bc;
+    bc.potentials.push_back({"top", ohm::face_elements(d, ohm::Face::zmin).elements, 1.0});
+    bc.potentials.push_back({"bottom", ohm::face_elements(d, ohm::Face::zmax).elements, 0.0});
+    ohm::ElectricSettings electric;
+    electric.solver.tolerance = 1e-10;
+    electric.solver.communicator = &world;
+    double solve_whole = 1e300, solve_share = 1e300, r_whole = 0, r_share = 0;
+    for (int round = 0; round < 3; ++round) {
+      MPI_Barrier(world.handle());
+      auto t1 = Clock::now();
+      r_whole = ohm::solve_electric(d, net, bc, electric).resistance;
+      solve_whole = std::min(solve_whole, since(t1));
+      MPI_Barrier(world.handle());
+      t1 = Clock::now();
+      r_share = ohm::solve_electric(share, local, bc, electric, world).resistance;
+      solve_share = std::min(solve_share, since(t1));
+    }
+    int same = std::memcmp(&r_whole, &r_share, sizeof(double)) == 0, same_all = 0;
     for (std::size_t l = 0; l < share.element.size(); ++l)
       same = same && std::memcmp(&u[l], &x[share.element[l]], sizeof(double)) == 0;
     MPI_Allreduce(&same, &same_all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
@@ -197,8 +218,10 @@ void shares(double max_elements) {
                 "ghosts, %.1f MB (%.2f of the whole)\n",
                 whole_mb, most[0], most[1], 1e-6 * most[2], 1e-6 * most[2] / whole_mb);
     std::printf("  cg to 1e-10, %d iterations: on the whole domain's rows %.1f ms, on the shares %.1f ms (ratio %.3f); "
-                "same bits: %s\n",
+                "potentials and R the same bits both ways: %s\n",
                 iterations, 1e3 * whole_s, 1e3 * share_s, share_s / whole_s, same_all ? "yes" : "NO");
+    std::printf("  solve_electric (R = %.9e ohm): on the whole domain %.1f ms, on the shares %.1f ms (ratio %.3f)\n",
+                r_share, 1e3 * solve_whole, 1e3 * solve_share, solve_share / solve_whole);
     // Ghosts of 8 and 64 shares of this domain (serial extraction), against
     // a cube of the same element count (6 m^(2/3)).
     double mean64 = 0, max64 = 0, cube64 = 0;
@@ -217,7 +240,8 @@ void shares(double max_elements) {
       if (P == 64) mean64 = total / P, max64 = largest, cube64 = cube;
     }
     csv << n << "," << world.size() << "," << most[0] << "," << most[1] << "," << whole_mb << "," << 1e-6 * most[2]
-        << "," << extract << "," << whole_s << "," << share_s << "," << iterations << "," << same_all << "," << mean64
+        << "," << extract << "," << whole_s << "," << share_s << "," << iterations << "," << solve_whole << ","
+        << solve_share << "," << same_all << "," << mean64
         << "," << max64 << "," << cube64 << "\n";
     std::fflush(stdout);
   }

@@ -13,6 +13,7 @@
 #include "electric/boundary_conditions.h"
 #include "electric/network.h"
 #include "electric/solvers.h"
+#include "parallel/subdomain.h"
 
 namespace ohm {
 
@@ -57,5 +58,19 @@ struct ElectricSolution {
 // the "error" policy, and a solver that did not converge.
 ElectricSolution solve_electric(const Domain& d, const ElectricalNetwork& net, const ElectricalConditions& bc,
                                 const ElectricSettings& settings, const std::vector<double>* warm_start = nullptr);
+
+// The same problem solved on the ranks' shares of the domain
+// (parallel/subdomain.h): each rank passes its share, the network built on
+// it, and the conditions of the whole domain (global indices; each rank
+// keeps the elements and bonds it holds). Potentials, currents and voltage
+// drops are per element and bond of the share (ghosts included), as are
+// contact_power; electrode currents, R, injected potentials, the Kirchhoff
+// residual and the floating counts and ids are the whole domain's. All are
+// the same bits as solve_electric on the whole domain: each rank evaluates
+// its own elements and sums over a set are taken in the set's order. Solver
+// "cg" only, for now. warm_start: per element of the share.
+ElectricSolution solve_electric(const Subdomain& share, const ElectricalNetwork& net, const ElectricalConditions& bc,
+                                const ElectricSettings& settings, const Communicator& ranks,
+                                const std::vector<double>* warm_start = nullptr);
 
 }  // namespace ohm

@@ -102,6 +102,39 @@ void Communicator::on_first_rank(const std::function<void()>& work) const {
   throw FileError(message + " (on rank 0, which writes for all ranks)");
 }
 
+namespace {
+template <class T>
+std::vector<T> concatenated(const std::vector<T>& mine, MPI_Datatype type, MPI_Comm comm, int size) {
+  int count = static_cast<int>(mine.size());
+  std::vector<int> counts(size), offsets(size + 1, 0);
+  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+  for (int r = 0; r < size; ++r) offsets[r + 1] = offsets[r] + counts[r];
+  std::vector<T> all(static_cast<std::size_t>(offsets[size]));
+  MPI_Allgatherv(mine.data(), count, type, all.data(), counts.data(), offsets.data(), type, comm);
+  return all;
+}
+}  // namespace
+
+std::vector<double> Communicator::concatenate(const std::vector<double>& mine) const {
+  if (!distributed()) return mine;
+  return concatenated(mine, MPI_DOUBLE, comm_, size_);
+}
+
+std::vector<std::int64_t> Communicator::concatenate(const std::vector<std::int64_t>& mine) const {
+  if (!distributed()) return mine;
+  return concatenated(mine, MPI_INT64_T, comm_, size_);
+}
+
+std::uint64_t Communicator::total(std::uint64_t mine) const {
+  if (distributed()) MPI_Allreduce(MPI_IN_PLACE, &mine, 1, MPI_UINT64_T, MPI_SUM, comm_);
+  return mine;
+}
+
+double Communicator::largest(double mine) const {
+  if (distributed()) MPI_Allreduce(MPI_IN_PLACE, &mine, 1, MPI_DOUBLE, MPI_MAX, comm_);
+  return mine;
+}
+
 bool Communicator::any(bool mine) const {
   if (!distributed()) return mine;
   int flag = mine ? 1 : 0;

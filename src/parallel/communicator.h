@@ -50,6 +50,15 @@ class Communicator {
   // (rank 0 its own exception), so no rank goes on as if the file existed.
   void on_first_rank(const std::function<void()>& work) const;
 
+  // Every rank's values, one rank's after another in rank order (on one
+  // rank: `mine`).
+  std::vector<double> concatenate(const std::vector<double>& mine) const;
+  std::vector<std::int64_t> concatenate(const std::vector<std::int64_t>& mine) const;
+  // The sum over the ranks (exact: integers).
+  std::uint64_t total(std::uint64_t mine) const;
+  // The largest value over the ranks (exact).
+  double largest(double mine) const;
+
   // True on every rank if `mine` is true on any.
   bool any(bool mine) const;
 

@@ -16,7 +16,11 @@
 //     (each rank's network built on its share alone) gives the one-rank
 //     potentials, ghosts included, bit for bit; the connected components
 //     found on the shares are the one-rank ones, with bonds cut so that
-//     components cross ranks and single elements float.
+//     components cross ranks and single elements float; the whole
+//     electrical solve on the shares (held and face electrodes, an
+//     imposed current, EMFs, floating elements dropped) gives the one-rank
+//     potentials, currents, electrode currents, R and Kirchhoff residual,
+//     bit for bit.
 // Exit 0 when every rank passed; rank 0 prints the summary.
 #include <mpi.h>
 
@@ -30,6 +34,7 @@
 #include "core/error.h"
 #include "electric/components.h"
 #include "electric/electric_solve.h"
+#include "electric/face_electrode.h"
 #include "geometry/cylinder.h"
 #include "packing/compaction.h"
 #include "packing/lattice.h"
@@ -193,8 +198,74 @@ void check_share_components(const Domain& d, const std::string& name) {
   check(!all.distributed() || shared.rounds >= 2, name + ": the labels took more than one round to settle");
 }
 
+bool same_bits_at(const std::vector<double>& here, const std::vector<double>& whole, const std::vector<index_t>& map) {
+  if (here.size() != map.size()) return false;
+  for (std::size_t l = 0; l < map.size(); ++l)
+    if (std::bit_cast<std::uint64_t>(here[l]) != std::bit_cast<std::uint64_t>(whole[map[l]])) return false;
+  return true;
+}
+
+// Bonds of every 97th element broken (conductance 0): floating singles.
+void cut_loose(ElectricalNetwork& net, const BondGraph& g, const std::vector<index_t>* global_element) {
+  for (std::size_t b = 0; b < g.bond_count(); ++b) {
+    const index_t i = global_element ? (*global_element)[g.first[b]] : g.first[b];
+    const index_t j = global_element ? (*global_element)[g.second[b]] : g.second[b];
+    if (i % 97 == 0 || j % 97 == 0) net.conductance[b] = 0.0;
+  }
+}
+
+void check_share_electric(const Domain& d, const std::string& name, bool face) {
+  const Communicator& all = Communicator::world();
+  const TableSurfaces surfaces(terreros_table());
+  const std::string what = name + (face ? ", face electrodes" : ", held electrodes");
+  ElectricalNetwork net = build_network(d, surfaces);
+  cut_loose(net, d.bonds, nullptr);
+  ElectricalConditions bc;
+  const std::vector<index_t> top = face_elements(d, Face::zmin, 3.0).elements;
+  const std::vector<index_t> bottom = face_elements(d, Face::zmax, 3.0).elements;
+  if (face) {
+    bc.potentials.push_back(face_electrode(d, surfaces, top, Face::zmin, 1.0, "top"));
+    bc.potentials.push_back(face_electrode(d, surfaces, bottom, Face::zmax, 0.0, "bottom"));
+  } else {
+    bc.potentials.push_back({"top", top, 1.0});
+    bc.potentials.push_back({"bottom", bottom, 0.0});
+  }
+  CurrentCondition injected{"core", {}, 2e-3};
+  for (std::size_t i = 0; i < d.count(); ++i)
+    if (std::abs(d.z[i] - 1.5e-3) < 0.4e-3 && d.x[i] * d.x[i] + d.y[i] * d.y[i] < 0.25e-6 && i % 97 != 0)
+      injected.elements.push_back(static_cast<index_t>(i));
+  bc.currents.push_back(injected);
+  EmfCondition emf{{}, 1e-2};
+  for (std::size_t b = 0; b < d.bond_count(); b += 50) emf.bonds.push_back(static_cast<index_t>(b));
+  bc.emfs.push_back(emf);
+  ElectricSettings cg;
+  cg.solver.tolerance = 1e-10;
+  const ElectricSolution a = solve_electric(d, net, bc, cg);
+  // Each rank: its share and the network built on it alone.
+  const Subdomain s = extract_subdomain(d, all.partition(d.count()), all.rank());
+  ElectricalNetwork local = build_network(s.domain, surfaces);
+  cut_loose(local, s.domain.bonds, &s.element);
+  const ElectricSolution t = solve_electric(s, local, bc, cg, all);
+  check(same_bits_at(t.potential, a.potential, s.element), what + ": potentials on the shares, ghosts included");
+  check(same_bits_at(t.current, a.current, s.bond) && same_bits_at(t.voltage_drop, a.voltage_drop, s.bond),
+        what + ": bond currents and voltage drops on the shares");
+  check(same_bits(t.electrode_current, a.electrode_current) && same_bits({t.resistance}, {a.resistance}),
+        what + ": electrode currents and R on the shares (R = " + std::to_string(t.resistance) + ")");
+  check(same_bits(t.injected_potential, a.injected_potential) &&
+            same_bits({t.kirchhoff_residual}, {a.kirchhoff_residual}),
+        what + ": injected potential and Kirchhoff residual on the shares");
+  check(t.floating_components == a.floating_components && t.floating_elements == a.floating_elements &&
+            t.floating_ids == a.floating_ids && a.floating_components > 5,
+        what + ": floating components on the shares (" + std::to_string(a.floating_components) + ")");
+  check(t.report.iterations == a.report.iterations && t.refinements == a.refinements,
+        what + ": the same iterations and refinement rounds on the shares");
+  if (face) check(same_bits_at(t.contact_power, a.contact_power, s.element), what + ": contact power on the shares");
+}
+
 void check_domain(const Domain& d, const std::string& name) {
   check_share_halo(d, name);
+  check_share_electric(d, name, false);
+  check_share_electric(d, name, true);
   check_share_components(d, name);
   check_share_cg(d, name);
   const Communicator& all = Communicator::world();
