@@ -1,5 +1,6 @@
 #include "thermal/heat_conduction.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -27,26 +28,66 @@ void check_set(const std::vector<index_t>& elements, std::size_t n, const std::s
       throw InputError(what + ": element " + std::to_string(i) + " does not exist (the domain has " + std::to_string(n) +
                        ")");
 }
+
+// The conditions in a share's numbering: each set keeps the elements the
+// share holds. Checked against the whole domain first.
+ThermalConditions translate(const Subdomain& share, const ThermalConditions& bc) {
+  const std::size_t whole = share.partition.start.back();
+  auto held = [&](const std::vector<index_t>& elements) {
+    std::vector<index_t> here;
+    for (index_t i : elements)
+      if (const std::int64_t l = share.local(i); l >= 0) here.push_back(static_cast<index_t>(l));
+    return here;
+  };
+  ThermalConditions local;
+  for (const TemperatureCondition& t : bc.fixed) {
+    check_set(t.elements, whole, "temperature '" + t.name + "'");
+    local.fixed.push_back({t.name, held(t.elements), t.value});
+  }
+  for (const HeatFluxCondition& q : bc.fluxes) {
+    check_set(q.elements, whole, "heat flux '" + q.name + "'");
+    local.fluxes.push_back({q.name, held(q.elements), q.value});
+  }
+  return local;
+}
 }  // namespace
+
+HeatConduction::HeatConduction(const Subdomain& share, ThermalNetwork network, const ThermalConditions& bc,
+                               const Communicator& ranks)
+    : d_(share.domain), net_(std::move(network)), share_(&share), share_ranks_(&ranks),
+      translated_(translate(share, bc)), bc_(translated_), free_(share.element.size(), 1),
+      imposed_(share.element.size(), 0.0) {
+  for (const HeatFluxCondition& q : bc.fluxes) flux_size_.push_back(static_cast<double>(q.elements.size()));
+  first_ = share.owned_begin;
+  last_ = share.owned_end;
+  impose_conditions();
+}
 
 HeatConduction::HeatConduction(const Domain& d, ThermalNetwork network, const ThermalConditions& bc)
     : d_(d), net_(std::move(network)), bc_(bc), free_(d.count(), 1), imposed_(d.count(), 0.0) {
-  const std::size_t n = d.count();
+  for (const HeatFluxCondition& q : bc.fluxes) flux_size_.push_back(static_cast<double>(q.elements.size()));
+  last_ = d.count();
+  impose_conditions();
+}
+
+void HeatConduction::impose_conditions() {
+  const std::size_t n = d_.count();
+  const ThermalConditions& bc = bc_;
   for (const TemperatureCondition& t : bc.fixed) {
     const std::string what = "temperature '" + t.name + "'";
-    check_set(t.elements, n, what);
+    if (!share_) check_set(t.elements, n, what);
     if (!std::isfinite(t.value) || t.value <= 0)
       throw InputError(what + ": must be a positive absolute temperature in K, got " + std::to_string(t.value));
     for (index_t i : t.elements) {
       if (!free_[i] && imposed_[i] != t.value)
-        throw InputError("element " + std::to_string(i) + " has two imposed temperatures (" +
+        throw InputError("element " + std::to_string(share_ ? share_->element[i] : i) + " has two imposed temperatures (" +
                          std::to_string(imposed_[i]) + " and " + std::to_string(t.value) + " K, set '" + t.name + "')");
       free_[i] = 0;
       imposed_[i] = t.value;
     }
   }
   for (const HeatFluxCondition& q : bc.fluxes) {
-    check_set(q.elements, n, "heat flux '" + q.name + "'");
+    if (!share_) check_set(q.elements, n, "heat flux '" + q.name + "'");
     if (!std::isfinite(q.value)) throw InputError("heat flux '" + q.name + "': value must be finite");
   }
 }
@@ -60,21 +101,21 @@ void HeatConduction::impose(std::vector<double>& T) const {
 
 std::vector<double> HeatConduction::sources(const std::vector<double>& power) const {
   std::vector<double> Q = power.empty() ? std::vector<double>(d_.count(), 0.0) : power;
-  for (const HeatFluxCondition& q : bc_.fluxes)
-    for (index_t i : q.elements) Q[i] += q.value / static_cast<double>(q.elements.size());
+  for (std::size_t k = 0; k < bc_.fluxes.size(); ++k)
+    for (index_t i : bc_.fluxes[k].elements) Q[i] += bc_.fluxes[k].value / flux_size_[k];
   return Q;
 }
 
 double HeatConduction::explicit_step_limit() const {
   const BondGraph& g = d_.bonds;
   double limit = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < d_.count(); ++i) {
+  for (std::size_t i = first_; i < last_; ++i) {
     if (!free_[i]) continue;
     double sum = 0.0;
     for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) sum += net_.conductance[g.bond[k]];
     if (sum > 0) limit = std::min(limit, net_.capacity[i] / sum);
   }
-  return limit;
+  return share_ ? -share_ranks_->largest(-limit) : limit;
 }
 
 void HeatConduction::step_explicit(std::vector<double>& T, const std::vector<double>& Q, double dt,
@@ -84,9 +125,10 @@ void HeatConduction::step_explicit(std::vector<double>& T, const std::vector<dou
   std::vector<double>& next = next_;
   next.resize(n);
   // Each rank updates the elements it owns, then all hold all of them (the
-  // range is computed, not a partition built: this runs every step).
-  const std::size_t first = partition_start(n, ranks.size(), ranks.rank());
-  const std::size_t last = partition_start(n, ranks.size(), ranks.rank() + 1);
+  // range is computed, not a partition built: this runs every step); on a
+  // share, its own elements, then its ghosts from their owners.
+  const std::size_t first = share_ ? first_ : partition_start(n, ranks.size(), ranks.rank());
+  const std::size_t last = share_ ? last_ : partition_start(n, ranks.size(), ranks.rank() + 1);
   parallel_for(last - first, [&](std::size_t r) {
     const std::size_t i = first + r;  // row r of this rank
     if (!free_[i]) {
@@ -98,7 +140,15 @@ void HeatConduction::step_explicit(std::vector<double>& T, const std::vector<dou
       flow += net_.conductance[g.bond[k]] * (T[g.neighbor[k]] - T[i]);
     next[i] = T[i] + dt * flow / net_.capacity[i];
   });
-  if (!ranks.distributed()) {
+  if (share_ && share_ranks_->distributed()) {
+    std::copy(next.begin() + static_cast<std::ptrdiff_t>(first), next.begin() + static_cast<std::ptrdiff_t>(last),
+              T.begin() + static_cast<std::ptrdiff_t>(first));
+    if (!halo_) halo_ = std::make_unique<Halo>(*share_, *share_ranks_);
+    halo_->begin_exchange(T);
+    halo_->finish_exchange(T);
+    return;
+  }
+  if (share_ || !ranks.distributed()) {
     T.swap(next);
     return;
   }
@@ -121,7 +171,7 @@ void HeatConduction::step_explicit(std::vector<double>& T, const std::vector<dou
 }
 
 void HeatConduction::gather_temperatures(std::vector<double>& T, const Communicator& ranks) const {
-  if (!ranks.distributed()) return;
+  if (share_ || !ranks.distributed()) return;  // a share holds no more than its own and its ghosts
   const std::size_t n = d_.count();
   const std::size_t first = partition_start(n, ranks.size(), ranks.rank());
   ranks.allgather(T.data() + first, ranks.partition(n), T.data());  // in place
@@ -159,11 +209,12 @@ SolveReport solve_free(const Domain& d, const ThermalNetwork& net, const std::ve
 SolveReport HeatConduction::step_implicit(std::vector<double>& T, const std::vector<double>& Q, double dt,
                                           const SolverSettings& solver) const {
   const std::size_t n = d_.count();
-  if (!implicit_ || implicit_dt_ != dt || &implicit_->communicator() != &solver.ranks()) {
+  const Communicator& ranks = share_ ? *share_ranks_ : solver.ranks();
+  if (!implicit_ || implicit_dt_ != dt || &implicit_->communicator() != &ranks) {
     implicit_solver_.reset();  // it refers to the operator replaced here
     std::vector<double> shift(n);
     for (std::size_t i = 0; i < n; ++i) shift[i] = net_.capacity[i] / dt;
-    implicit_ = std::make_unique<NetworkLaplacian>(d_.bonds, net_.conductance, free_, shift, solver.ranks());
+    implicit_ = operator_on(free_, shift, ranks);
     implicit_dt_ = dt;
   }
   if (!implicit_solver_ || implicit_solver_->name() != solver.name)
@@ -178,36 +229,74 @@ SolveReport HeatConduction::steady(std::vector<double>& T, const std::vector<dou
   // enters it; if none does (a rattler, an unheated island) it keeps its
   // temperature.
   const std::size_t n = d_.count();
-  const Components comp = connected_components(d_.bonds, n, &net_.conductance);
-  std::vector<char> anchored(comp.count, 0);
-  std::vector<double> heat_in(comp.count, 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!free_[i]) anchored[comp.id[i]] = 1;
-    heat_in[comp.id[i]] += std::abs(Q[i]);
+  // Components by label: their number on the whole domain, their smallest
+  // global index on a share (electric/components.h).
+  std::vector<std::int64_t> label(n);
+  if (share_) {
+    if (!halo_) halo_ = std::make_unique<Halo>(*share_, *share_ranks_);
+    label = share_components(*share_, halo_.get(), *share_ranks_, &net_.conductance).label;
+  } else {
+    const Components comp = connected_components(d_.bonds, n, &net_.conductance);
+    for (std::size_t i = 0; i < n; ++i) label[i] = comp.id[i];
   }
+  auto every_rank = [&](std::vector<std::int64_t> labels) {  // sorted, each once
+    if (share_) labels = share_ranks_->concatenate(labels);
+    std::sort(labels.begin(), labels.end());
+    labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
+    return labels;
+  };
+  std::vector<std::int64_t> anchors, heated_labels;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!free_[i]) anchors.push_back(label[i]);
+  for (std::size_t i = first_; i < last_; ++i)
+    if (std::abs(Q[i]) > 0) heated_labels.push_back(label[i]);
+  anchors = every_rank(std::move(anchors));
+  heated_labels = every_rank(std::move(heated_labels));
+  auto in = [&](const std::vector<std::int64_t>& labels, std::size_t i) {
+    return std::binary_search(labels.begin(), labels.end(), label[i]);
+  };
   std::vector<char> free = free_;
   std::vector<double> imposed = imposed_;
-  std::size_t heated = 0;
+  std::uint64_t heated = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (anchored[comp.id[i]]) continue;
-    if (heat_in[comp.id[i]] > 0) ++heated;
+    if (in(anchors, i)) continue;
+    if (in(heated_labels, i) && i >= first_ && i < last_) ++heated;
     free[i] = 0;
     imposed[i] = T[i];
   }
+  if (share_) heated = share_ranks_->total(heated);
   if (heated > 0)
     throw InputError("thermal steady state: " + std::to_string(heated) +
                      " heated element(s) lie in components with no fixed temperature, where an adiabatic steady "
                      "state does not exist (fix a temperature with sim:temperature{...}, or run in time)");
-  const NetworkLaplacian K(d_.bonds, net_.conductance, free, {}, solver.ranks());
-  NetworkSolver once(K, solver.name);
+  const std::unique_ptr<NetworkLaplacian> K = operator_on(free, {}, share_ ? *share_ranks_ : solver.ranks());
+  NetworkSolver once(*K, solver.name);
   return solve_free(d_, net_, free, imposed, once, Q, T, solver);
 }
 
+std::unique_ptr<NetworkLaplacian> HeatConduction::operator_on(const std::vector<char>& free,
+                                                              const std::vector<double>& shift,
+                                                              const Communicator& ranks) const {
+  if (share_) return std::make_unique<NetworkLaplacian>(*share_, net_.conductance, free, shift, ranks);
+  return std::make_unique<NetworkLaplacian>(d_.bonds, net_.conductance, free, shift, ranks);
+}
+
 double HeatConduction::stored_heat(const std::vector<double>& T) const {
-  BlockSums sums(T.size());
   const double* c = net_.capacity.data();
   const double* t = T.data();
-  return sums.sum([=](std::size_t i) { return c[i] * t[i]; });
+  if (!share_) {
+    BlockSums sums(T.size());
+    return sums.sum([=](std::size_t i) { return c[i] * t[i]; });
+  }
+  // The share's own elements in the whole range's blocks (ranks own whole
+  // blocks), every block's partial gathered and added in order.
+  const Partition& p = share_->partition;
+  BlockSums sums(last_ - first_, p.block);
+  const std::size_t first = first_;
+  sums.sum([=](std::size_t r) { return c[first + r] * t[first + r]; });
+  double total = 0.0;
+  share_ranks_->ordered_sums(sums.a.data(), p, 1, &total);
+  return total;
 }
 
 }  // namespace ohm

@@ -23,6 +23,7 @@
 #include "electric/network_laplacian.h"
 #include "electric/solvers.h"
 #include "parallel/halo.h"
+#include "parallel/subdomain.h"
 #include "thermal/thermal_network.h"
 
 namespace ohm {
@@ -53,6 +54,15 @@ class HeatConduction {
   // Throws InputError for empty or out-of-range sets, a non-finite or
   // non-positive temperature, two temperatures on one element.
   HeatConduction(const Domain& d, ThermalNetwork network, const ThermalConditions& bc);
+  // On this rank's share of the domain (parallel/subdomain.h): the network
+  // built on the share, the conditions of the whole domain (global indices;
+  // the share keeps what it holds). Temperatures and sources are then per
+  // element of the share; each rank steps its own elements and exchanges
+  // the ghosts' new temperatures (explicit), or solves across the ranks
+  // (implicit and steady, "cg"). Every figure is the one-rank one, bit for
+  // bit. share and ranks must outlive this object.
+  HeatConduction(const Subdomain& share, ThermalNetwork network, const ThermalConditions& bc,
+                 const Communicator& ranks);
   ~HeatConduction();
   // Not copied or moved: the cached implicit operator refers to network().
   HeatConduction(const HeatConduction&) = delete;
@@ -67,7 +77,8 @@ class HeatConduction {
 
   double explicit_step_limit() const;  // s; infinite if nothing conducts
   // On several ranks each updates the elements it owns (the same bits as
-  // one rank). With gather (the default) the new temperatures are then
+  // one rank); on a share, `ranks` and `gather` are those of the share: it
+  // exchanges its ghosts. With gather (the default) the new temperatures are then
   // gathered to all, O(N) per step; without, only the ghosts its bonds
   // reach are exchanged (parallel/halo.h, O(slab surface)), so that T is
   // right on this rank's elements and their neighbours, enough for the
@@ -89,7 +100,12 @@ class HeatConduction {
  private:
   const Domain& d_;
   ThermalNetwork net_;
+  const Subdomain* share_ = nullptr;
+  const Communicator* share_ranks_ = nullptr;
+  ThermalConditions translated_;  // a share's conditions in its numbering
   const ThermalConditions& bc_;
+  std::vector<double> flux_size_;  // elements of each whole flux set
+  std::size_t first_ = 0, last_ = 0;  // the elements this rank steps (a share's own)
   std::vector<char> free_;
   std::vector<double> imposed_;
   // Kept between steps: the explicit step's new temperatures, and the
@@ -103,6 +119,10 @@ class HeatConduction {
   mutable std::unique_ptr<Halo> halo_;
   mutable std::vector<double> local_;  // owned then ghost values, for the exchange
   mutable double implicit_dt_ = 0.0;
+
+  void impose_conditions();  // free_ and imposed_ from bc_, checked
+  std::unique_ptr<NetworkLaplacian> operator_on(const std::vector<char>& free, const std::vector<double>& shift,
+                                                const Communicator& ranks) const;
 };
 
 }  // namespace ohm

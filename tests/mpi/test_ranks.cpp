@@ -20,7 +20,9 @@
 //     electrical solve on the shares (held and face electrodes, an
 //     imposed current, EMFs, floating elements dropped) gives the one-rank
 //     potentials, currents, electrode currents, R and Kirchhoff residual,
-//     bit for bit.
+//     bit for bit; and heat conduction on the shares (explicit steps
+//     exchanging ghosts, implicit steps, the steady state, the stored heat
+//     and the step limit) gives the one-rank temperatures bit for bit.
 // Exit 0 when every rank passed; rank 0 prints the summary.
 #include <mpi.h>
 
@@ -262,8 +264,62 @@ void check_share_electric(const Domain& d, const std::string& name, bool face) {
   if (face) check(same_bits_at(t.contact_power, a.contact_power, s.element), what + ": contact power on the shares");
 }
 
+void check_share_thermal(const Domain& d, const std::string& name) {
+  const Communicator& all = Communicator::world();
+  const TableSurfaces surfaces(terreros_table());
+  ThermalConditions bc;
+  bc.fixed.push_back({"cold end", face_elements(d, Face::zmin, 3.0).elements, 293.15});
+  HeatFluxCondition flux{"core", {}, 5.0};
+  for (std::size_t i = 0; i < d.count(); ++i)
+    if (std::abs(d.z[i] - 3.5e-3) < 0.4e-3 && d.x[i] * d.x[i] + d.y[i] * d.y[i] < 0.25e-6)
+      flux.elements.push_back(static_cast<index_t>(i));
+  bc.fluxes.push_back(flux);
+  // W, a Joule-like field, on the components a fixed temperature reaches
+  // (a rattler heated would have no steady state).
+  const Components parts = connected_components(d.bonds, d.count());
+  std::vector<char> reached(parts.count, 0);
+  for (index_t i : bc.fixed[0].elements) reached[parts.id[i]] = 1;
+  auto power = [&](index_t i) { return reached[parts.id[i]] ? 1e-3 * (1.5 + std::sin(0.37 * i)) : 0.0; };
+  SolverSettings cg;
+  cg.tolerance = 1e-10;
+  struct Run {
+    std::vector<double> after_explicit, after_implicit, steady;
+    double limit = 0, heat = 0;
+  };
+  auto run = [&](const HeatConduction& h, const std::vector<index_t>* global) {
+    Run r;
+    const std::size_t n = h.free().size();
+    std::vector<double> P(n), T(n, 400.0);
+    for (std::size_t l = 0; l < n; ++l) P[l] = power(global ? (*global)[l] : static_cast<index_t>(l));
+    const std::vector<double> Q = h.sources(P);
+    h.impose(T);
+    r.limit = h.explicit_step_limit();
+    for (int k = 0; k < 10; ++k) h.step_explicit(T, Q, 0.9 * r.limit);
+    r.after_explicit = T;
+    for (int k = 0; k < 3; ++k) h.step_implicit(T, Q, 50 * r.limit, cg);
+    r.after_implicit = T;
+    r.heat = h.stored_heat(T);
+    h.steady(T, Q, cg);
+    r.steady = T;
+    return r;
+  };
+  const HeatConduction whole(d, build_thermal_network(d, surfaces), bc);
+  const Run a = run(whole, nullptr);
+  const Subdomain s = extract_subdomain(d, all.partition(d.count()), all.rank());
+  const HeatConduction shared(s, build_thermal_network(s.domain, surfaces), bc, all);
+  const Run t = run(shared, &s.element);
+  check(same_bits({t.limit}, {a.limit}), name + ": the explicit step limit on the shares");
+  check(same_bits_at(t.after_explicit, a.after_explicit, s.element), name + ": explicit heat steps on the shares, ghosts included");
+  check(same_bits_at(t.after_implicit, a.after_implicit, s.element), name + ": implicit heat steps on the shares");
+  check(same_bits({t.heat}, {a.heat}), name + ": the stored heat on the shares");
+  check(same_bits_at(t.steady, a.steady, s.element), name + ": the steady state on the shares");
+  check(relative_difference(a.after_explicit, std::vector<double>(d.count(), 400.0)) > 1e-3,
+        name + ": the heat steps changed the temperatures");
+}
+
 void check_domain(const Domain& d, const std::string& name) {
   check_share_halo(d, name);
+  check_share_thermal(d, name);
   check_share_electric(d, name, false);
   check_share_electric(d, name, true);
   check_share_components(d, name);
