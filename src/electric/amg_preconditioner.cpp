@@ -48,7 +48,7 @@ AmgPreconditioner::AmgPreconditioner(const NetworkLaplacian& K) : h_(std::make_u
   compact_.assign(K.size(), -1);
   if (A.total == 0) return;  // nothing free: M is empty, apply() leaves z = 0
   for (std::size_t r = 0; r < K.size(); ++r) {
-    const std::int64_t c = A.compact[K.first_row() + r];
+    const std::int64_t c = A.compact[K.row_element(r)];
     if (c >= 0) compact_[r] = c - A.first;
   }
   Hypre& h = *h_;

@@ -67,8 +67,11 @@ ElectricSolution solve_electric(const Domain& d, const ElectricalNetwork& net, c
 // contact_power; electrode currents, R, injected potentials, the Kirchhoff
 // residual and the floating counts and ids are the whole domain's. All are
 // the same bits as solve_electric on the whole domain: each rank evaluates
-// its own elements and sums over a set are taken in the set's order. Solver
-// "cg" only, for now. warm_start: per element of the share.
+// its own elements and sums over a set are taken in the set's order (with
+// "ssor-cg" and "amg-cg", whose blocks and hierarchy follow the ranks: the
+// bits they give on the whole domain's rows on the same ranks). Direct
+// solvers and eigen-cg are refused, as on several ranks. warm_start: per
+// element of the share.
 ElectricSolution solve_electric(const Subdomain& share, const ElectricalNetwork& net, const ElectricalConditions& bc,
                                 const ElectricSettings& settings, const Communicator& ranks,
                                 const std::vector<double>* warm_start = nullptr);

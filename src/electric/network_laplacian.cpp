@@ -163,19 +163,39 @@ void NetworkLaplacian::apply(const std::vector<double>& x, std::vector<double>& 
 }
 
 NetworkLaplacian::CompactRows NetworkLaplacian::compact_rows() const {
-  if (share_)
-    throw InputError("amg-cg on a rank's share of the domain is not available yet; use \"cg\"");
   CompactRows out;
   const std::size_t n = free_.size();
   out.compact.assign(n, -1);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!free_[i]) continue;
-    if (i < first_row_) ++out.first;
-    out.compact[i] = out.total++;
+  if (!share_) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!free_[i]) continue;
+      if (i < first_row_) ++out.first;
+      out.compact[i] = out.total++;
+    }
+  } else {
+    // A share: its own free elements numbered after those of the ranks
+    // before it (each rank's count gathered), the ghosts' numbers from
+    // their owners.
+    std::int64_t own = 0;
+    for (std::size_t r = 0; r < rows_; ++r) own += free_[graph_first_ + r];
+    const std::vector<std::int64_t> counts = communicator_.concatenate(std::vector<std::int64_t>{own});
+    for (int q = 0; q < static_cast<int>(counts.size()); ++q) {
+      if (q < communicator_.rank()) out.first += counts[q];
+      out.total += counts[q];
+    }
+    std::vector<double> number(n, -1.0);  // exact as doubles below 2^53
+    std::int64_t next = out.first;
+    for (std::size_t r = 0; r < rows_; ++r)
+      if (free_[graph_first_ + r]) number[graph_first_ + r] = static_cast<double>(next++);
+    if (halo_) {
+      halo_->begin_exchange(number);
+      halo_->finish_exchange(number);
+    }
+    for (std::size_t i = 0; i < n; ++i) out.compact[i] = free_[i] ? static_cast<std::int64_t>(number[i]) : -1;
   }
   out.offset.push_back(0);
   for (std::size_t r = 0; r < rows_; ++r) {
-    const std::size_t i = first_row_ + r;
+    const std::size_t i = graph_first_ + r;
     if (!free_[i]) continue;
     out.column.push_back(out.compact[i]);
     out.value.push_back(diagonal_[r]);

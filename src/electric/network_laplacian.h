@@ -26,8 +26,8 @@
 // conductances and the free mask are the share's, in its numbering; the rows
 // are its owned elements and vectors are again their slice. Its owned rows
 // hold every bond in the whole domain's order, so the product is the same
-// bits as the whole domain's. (The multigrid's compact rows need a scan over
-// the ranks and are not built on a share yet.)
+// bits as the whole domain's; the multigrid's compact numbering is counted
+// over the ranks and the ghosts' numbers come from their owners.
 #include <Eigen/SparseCore>
 #include <cstdint>
 #include <memory>
@@ -85,7 +85,7 @@ class NetworkLaplacian final : public LinearOperator {
   // multigrid setup needs.
   struct CompactRows {
     std::int64_t first = 0, total = 0;         // first row here, rows on all ranks
-    std::vector<std::int64_t> compact;          // compact row of each element, -1 if not free
+    std::vector<std::int64_t> compact;          // compact row of each element of graph(), -1 if not free
     std::vector<std::int64_t> offset, column;   // CSR of the rows here
     std::vector<double> value;
   };

@@ -16,13 +16,14 @@ namespace ohm {
 SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t block_rows)
     : n_(K.size()), halo_(K.halo()) {
   block_rows = std::max<std::size_t>(1, block_rows);
-  if (K.on_share()) throw InputError("ssor-cg on a rank's share of the domain is not available yet; use \"cg\"");
   if (!(omega > 0.0 && omega < 2.0))
     throw InputError("ssor-cg: relaxation = " + std::to_string(omega) + " is outside (0, 2), where SSOR converges");
   const BondGraph& g = K.graph();
   const std::vector<double>& c = K.conductance();
   const std::vector<char>& free = K.free();
   const std::size_t first = K.first_row();  // global index of local row 0
+  const std::size_t g0 = K.row_element(0);  // its element in K's graph (first, except on a share)
+  on_share_ = K.on_share();
   // This rank's rows cut at the global multiples of block_rows.
   block_first_.push_back(0);
   for (std::size_t i = (first / block_rows + 1) * block_rows; i < first + n_; i += block_rows)
@@ -46,12 +47,12 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
   };
   counts_.assign(n_, RowCounts{});
   for (std::size_t block = 0; block < blocks(); ++block) {
-    const std::size_t begin = first + block_first_[block], end = first + block_first_[block + 1];
+    const std::size_t begin = g0 + block_first_[block], end = g0 + block_first_[block + 1];
     parallel_for(end - begin, [&](std::size_t r) {
       const std::size_t i = begin + r;
       std::uint64_t packed = 0;  // four 16-bit counters, one per kind
       for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) packed += std::uint64_t{1} << (16 * kind(i, k, begin, end));
-      counts_[i - first] = {static_cast<std::uint16_t>(packed), static_cast<std::uint16_t>(packed >> 16),
+      counts_[i - g0] = {static_cast<std::uint16_t>(packed), static_cast<std::uint16_t>(packed >> 16),
                             static_cast<std::uint16_t>(packed >> 32)};
     });
   }
@@ -73,7 +74,8 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
     parts[p]->conductance.resize(static_cast<std::size_t>(total[p]));
   }
   // Columns are local: rows of this rank for the sweeps' own couplings, and
-  // for those between blocks the slot in t_ (this rank's rows, then ghosts).
+  // for those between blocks the slot in t_ (this rank's rows, then ghosts;
+  // on a share, its element in the share, read from shared_t_).
   auto slot = [&](index_t j) { return static_cast<index_t>(halo_ ? halo_->local(j) : j); };
   scaled_diagonal_.assign(n_, 0.0);
   inverse_scaled_.assign(n_, 0.0);
@@ -88,24 +90,27 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
     double* conductance[4] = {lower_.conductance.data(), upper_.conductance.data(), between_.conductance.data(),
                               &scratch_conductance};
     std::int64_t next[4] = {lower_.block_start[block], upper_.block_start[block], between_.block_start[block], 0};
-    const std::size_t begin = first + block_first_[block], end = first + block_first_[block + 1];
+    const std::size_t begin = g0 + block_first_[block], end = g0 + block_first_[block + 1];
     for (std::size_t i = begin; i < end; ++i) {
       for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {  // CSR order inside each kind
         const int p = kind(i, k, begin, end);
         const index_t j = neighbor[k];
-        column[p][next[p]] = p == 2 && halo_ ? slot(j) : static_cast<index_t>(static_cast<std::size_t>(j) - first);
+        column[p][next[p]] = p == 2 && halo_ ? (on_share_ ? j : slot(j))
+                                             : static_cast<index_t>(static_cast<std::size_t>(j) - g0);
         conductance[p][next[p]] = conductance_of[bond[k]];
         next[p] += p < 3;
       }
-      const double d = diagonal[i - first];
+      const double d = diagonal[i - g0];
       if (free[i] && d > 0.0) {
-        scaled_diagonal_[i - first] = d / omega;
-        inverse_scaled_[i - first] = omega / d;
-        diagonal_shift_[i - first] = d - 2.0 * scaled_diagonal_[i - first];
+        scaled_diagonal_[i - g0] = d / omega;
+        inverse_scaled_[i - g0] = omega / d;
+        diagonal_shift_[i - g0] = d - 2.0 * scaled_diagonal_[i - g0];
       }
     }
   });
-  t_.assign(n_ + (halo_ ? halo_->ghosts() : 0), 0.0);
+  share_slot_ = g0;
+  if (halo_ && on_share_) shared_t_.assign(free.size(), 0.0);
+  t_.assign(n_ + (halo_ && !on_share_ ? halo_->ghosts() : 0), 0.0);
   y_.assign(n_, 0.0);
 }
 
@@ -198,7 +203,14 @@ void SsorSystem::apply(const std::vector<double>& v, std::vector<double>& out) c
   // t = (D~ + U)^-1 v, block by block; on several ranks, the ghosts' t
   // from their owners (E reaches them).
   backward_sweep(v, t_);
-  if (halo_) {
+  const double* t_between = t_.data();  // where E's columns point
+  if (halo_ && on_share_) {
+    std::copy(t_.begin(), t_.begin() + static_cast<std::ptrdiff_t>(n_),
+              shared_t_.begin() + static_cast<std::ptrdiff_t>(share_slot_));
+    halo_->begin_exchange(shared_t_);
+    halo_->finish_exchange(shared_t_);
+    t_between = shared_t_.data();
+  } else if (halo_) {
     halo_->begin_exchange(t_);
     halo_->finish_exchange(t_);
   }
@@ -217,7 +229,7 @@ void SsorSystem::apply(const std::vector<double>& v, std::vector<double>& out) c
       double s = in[i] + k.shift[i] * t[i];
       if constexpr (between)
         for (const std::int64_t end = f + k.counts[i].between; f < end; ++f)
-          s -= k.between.conductance[f] * t[k.between.column[f]];
+          s -= k.between.conductance[f] * t_between[k.between.column[f]];
       for (const std::int64_t end = e + k.counts[i].lower; e < end; ++e) s += k.lower.conductance[e] * y[k.lower.column[e]];
       const double yi = s * k.inverse[i];
       y[i] = yi;
@@ -254,7 +266,11 @@ SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, s
 
 double relaxation_for(const NetworkLaplacian& K, const SolverSettings& settings) {
   if (settings.relaxation != 0.0) return settings.relaxation;
-  return automatic_relaxation(static_cast<std::size_t>(std::count(K.free().begin(), K.free().end(), 1)));
+  if (!K.on_share())
+    return automatic_relaxation(static_cast<std::size_t>(std::count(K.free().begin(), K.free().end(), 1)));
+  std::uint64_t unknowns = 0;  // a share's own free elements, summed over the ranks
+  for (std::size_t r = 0; r < K.size(); ++r) unknowns += K.free()[K.row_element(r)] == 1;
+  return automatic_relaxation(static_cast<std::size_t>(K.communicator().total(unknowns)));
 }
 
 SolveReport ssor_cg(const SsorSystem& A, const NetworkLaplacian& K, const std::vector<double>& rhs,

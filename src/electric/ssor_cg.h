@@ -41,7 +41,9 @@
 // at the rank boundaries, and t's ghosts are exchanged (K's halo) before
 // the couplings between blocks are applied. The blocks then follow the
 // ranks, so the answer agrees with one rank's to the tolerance, not to the
-// bit (as for amg-cg).
+// bit (as for amg-cg). On the ranks' shares of the domain
+// (parallel/subdomain.h) the blocks and sums are the same, and so are the
+// bits of a solve on the whole domain's rows on the same ranks.
 #include <cstdint>
 #include <vector>
 
@@ -114,6 +116,11 @@ class SsorSystem final : public LinearOperator {
   std::vector<double> inverse_scaled_;    // 1 / D~, 0 outside the system
   std::vector<double> diagonal_shift_;    // D - 2 D~
   mutable std::vector<double> t_, y_;     // sweep buffers of apply()
+  // On a share: t in the share's numbering (this rank's rows from
+  // share_slot_), where the ghosts arrive.
+  bool on_share_ = false;
+  std::size_t share_slot_ = 0;
+  mutable std::vector<double> shared_t_;
   LowerProduct original_residual_{*this};
 };
 

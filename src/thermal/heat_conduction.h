@@ -59,8 +59,9 @@ class HeatConduction {
   // the share keeps what it holds). Temperatures and sources are then per
   // element of the share; each rank steps its own elements and exchanges
   // the ghosts' new temperatures (explicit), or solves across the ranks
-  // (implicit and steady, "cg"). Every figure is the one-rank one, bit for
-  // bit. share and ranks must outlive this object.
+  // (implicit and steady). With "cg" every figure is the one-rank one, bit
+  // for bit (ssor-cg's blocks and amg-cg's hierarchy follow the ranks).
+  // share and ranks must outlive this object.
   HeatConduction(const Subdomain& share, ThermalNetwork network, const ThermalConditions& bc,
                  const Communicator& ranks);
   ~HeatConduction();

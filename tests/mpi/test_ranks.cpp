@@ -14,7 +14,8 @@
 //     brings every ghost its owner's value, and has the ghosts and
 //     messages of the halo built from the whole domain; a CG on the shares
 //     (each rank's network built on its share alone) gives the one-rank
-//     potentials, ghosts included, bit for bit; the connected components
+//     potentials, ghosts included, bit for bit, and ssor-cg and amg-cg the
+//     bits they give on the whole domain's rows on the same ranks; the connected components
 //     found on the shares are the one-rank ones, with bonds cut so that
 //     components cross ranks and single elements float; the whole
 //     electrical solve on the shares (held and face electrodes, an
@@ -120,6 +121,13 @@ void check_share_halo(const Domain& d, const std::string& name) {
   check(same_slots, name + ": the share's halo numbers elements as the share does");
 }
 
+bool same_bits_at(const std::vector<double>& here, const std::vector<double>& whole, const std::vector<index_t>& map) {
+  if (here.size() != map.size()) return false;
+  for (std::size_t l = 0; l < map.size(); ++l)
+    if (std::bit_cast<std::uint64_t>(here[l]) != std::bit_cast<std::uint64_t>(whole[map[l]])) return false;
+  return true;
+}
+
 // The free-element system of 1 V across the end faces (no floating part).
 struct EndFaces {
   std::vector<char> free;
@@ -160,16 +168,26 @@ void check_share_cg(const Domain& d, const std::string& name) {
   for (std::size_t l = 0; l < s.element.size(); ++l) same = same && std::bit_cast<std::uint64_t>(u[l]) == std::bit_cast<std::uint64_t>(x[s.element[l]]);
   check(same, name + ": cg on the shares gives the one-rank potentials, ghosts included, bit for bit");
   check(t.iterations == a.iterations, name + ": cg on the shares takes the one-rank iterations");
+  // ssor-cg: its blocks follow the ranks, so the shares give the bits of
+  // ssor-cg on the whole domain's rows on the same ranks.
   SolverSettings ssor = cg;
   ssor.name = "ssor-cg";
-  bool refused = false;
-  try {
-    std::vector<double> v(s.element.size(), 0.0);
-    solve_network(shared, rhs, v, ssor);
-  } catch (const InputError& e) {
-    refused = std::string(e.what()).find("not available yet") != std::string::npos;
-  }
-  check(refused, name + ": ssor-cg on a share is refused with a message");
+  const NetworkLaplacian together(d.bonds, net.conductance, system.free, {}, all);
+  std::vector<double> xs(d.count(), 0.0), us(s.element.size(), 0.0);
+  const SolveReport ws = solve_network(together, system.rhs, xs, ssor);
+  const SolveReport ts = solve_network(shared, rhs, us, ssor);
+  check(ts.converged && same_bits_at(us, xs, s.element) && ts.iterations == ws.iterations,
+        name + ": ssor-cg on the shares gives the bits of ssor-cg on the whole domain's rows (" +
+            std::to_string(ts.iterations) + " iterations)");
+  // amg-cg: hypre gets the same rows, numbered over the ranks.
+  SolverSettings amg = cg;
+  amg.name = "amg-cg";
+  std::vector<double> xm(d.count(), 0.0), um(s.element.size(), 0.0);
+  const SolveReport wm = solve_network(together, system.rhs, xm, amg);
+  const SolveReport tm = solve_network(shared, rhs, um, amg);
+  check(tm.converged && same_bits_at(um, xm, s.element) && tm.iterations == wm.iterations,
+        name + ": amg-cg on the shares gives the bits of amg-cg on the whole domain's rows (" +
+            std::to_string(tm.iterations) + " iterations)");
 }
 
 void check_share_components(const Domain& d, const std::string& name) {
@@ -198,13 +216,6 @@ void check_share_components(const Domain& d, const std::string& name) {
                   " components, " + std::to_string(shared.rounds) + " label rounds)");
   check(alone.count > 3, name + ": the cut domain has slabs and floating elements");
   check(!all.distributed() || shared.rounds >= 2, name + ": the labels took more than one round to settle");
-}
-
-bool same_bits_at(const std::vector<double>& here, const std::vector<double>& whole, const std::vector<index_t>& map) {
-  if (here.size() != map.size()) return false;
-  for (std::size_t l = 0; l < map.size(); ++l)
-    if (std::bit_cast<std::uint64_t>(here[l]) != std::bit_cast<std::uint64_t>(whole[map[l]])) return false;
-  return true;
 }
 
 // Bonds of every 97th element broken (conductance 0): floating singles.
