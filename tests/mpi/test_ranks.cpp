@@ -164,30 +164,23 @@ void check_share_cg(const Domain& d, const std::string& name) {
   }
   const NetworkLaplacian shared(s, local.conductance, free, {}, all);
   const SolveReport t = solve_network(shared, rhs, u, cg);
-  bool same = t.converged;
-  for (std::size_t l = 0; l < s.element.size(); ++l) same = same && std::bit_cast<std::uint64_t>(u[l]) == std::bit_cast<std::uint64_t>(x[s.element[l]]);
-  check(same, name + ": cg on the shares gives the one-rank potentials, ghosts included, bit for bit");
+  check(t.converged && same_bits_at(u, x, s.element),
+        name + ": cg on the shares gives the one-rank potentials, ghosts included, bit for bit");
   check(t.iterations == a.iterations, name + ": cg on the shares takes the one-rank iterations");
-  // ssor-cg: its blocks follow the ranks, so the shares give the bits of
-  // ssor-cg on the whole domain's rows on the same ranks.
-  SolverSettings ssor = cg;
-  ssor.name = "ssor-cg";
+  // ssor-cg and amg-cg: their blocks and hierarchy follow the ranks, so the
+  // shares give the bits each gives on the whole domain's rows on the same
+  // ranks (hypre gets the same rows, numbered over the ranks).
   const NetworkLaplacian together(d.bonds, net.conductance, system.free, {}, all);
-  std::vector<double> xs(d.count(), 0.0), us(s.element.size(), 0.0);
-  const SolveReport ws = solve_network(together, system.rhs, xs, ssor);
-  const SolveReport ts = solve_network(shared, rhs, us, ssor);
-  check(ts.converged && same_bits_at(us, xs, s.element) && ts.iterations == ws.iterations,
-        name + ": ssor-cg on the shares gives the bits of ssor-cg on the whole domain's rows (" +
-            std::to_string(ts.iterations) + " iterations)");
-  // amg-cg: hypre gets the same rows, numbered over the ranks.
-  SolverSettings amg = cg;
-  amg.name = "amg-cg";
-  std::vector<double> xm(d.count(), 0.0), um(s.element.size(), 0.0);
-  const SolveReport wm = solve_network(together, system.rhs, xm, amg);
-  const SolveReport tm = solve_network(shared, rhs, um, amg);
-  check(tm.converged && same_bits_at(um, xm, s.element) && tm.iterations == wm.iterations,
-        name + ": amg-cg on the shares gives the bits of amg-cg on the whole domain's rows (" +
-            std::to_string(tm.iterations) + " iterations)");
+  for (const char* solver : {"ssor-cg", "amg-cg"}) {
+    SolverSettings settings = cg;
+    settings.name = solver;
+    std::vector<double> on_rows(d.count(), 0.0), on_shares(s.element.size(), 0.0);
+    const SolveReport w = solve_network(together, system.rhs, on_rows, settings);
+    const SolveReport r = solve_network(shared, rhs, on_shares, settings);
+    check(r.converged && same_bits_at(on_shares, on_rows, s.element) && r.iterations == w.iterations,
+          name + ": " + solver + " on the shares gives the bits it gives on the whole domain's rows (" +
+              std::to_string(r.iterations) + " iterations)");
+  }
 }
 
 void check_share_components(const Domain& d, const std::string& name) {
