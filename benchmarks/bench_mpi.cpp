@@ -22,9 +22,9 @@
 //         shares: what each rank holds when it keeps only its share of the
 //         domain (parallel/subdomain.h) against the whole domain held by
 //         every rank today: bytes of the domain and its electrical network,
-//         the Jacobi CG on the shares against the CG on the whole domain's
-//         rows and the whole electrical solve both ways (same bits, times
-//         side by side), and the ghosts of 8 and 64
+//         cg, ssor-cg and amg-cg on the shares against the same solver on
+//         the whole domain's rows, and the whole electrical solve both ways
+//         (same bits, times side by side), and the ghosts of 8 and 64
 //         shares of the same domain against the 6 m^(2/3) of a cube.
 // CSV:    benchmarks/results/mpi_scaling.csv, benchmarks/results/mpi_shares.csv
 #include <mpi.h>
@@ -139,7 +139,8 @@ void shares(double max_elements) {
     std::filesystem::create_directories("benchmarks/results");
     csv.open("benchmarks/results/mpi_shares.csv");
     csv << "elements,ranks,owned_max,ghosts_max,whole_mb,share_mb_max,extract_seconds,cg_whole_seconds,"
-           "cg_share_seconds,iterations,solve_whole_seconds,solve_share_seconds,same_bits,shares_64_ghosts_mean,shares_64_ghosts_max,cube_ghosts_64\n";
+           "cg_share_seconds,iterations,ssor_whole_seconds,ssor_share_seconds,amg_whole_seconds,"
+           "amg_share_seconds,solve_whole_seconds,solve_share_seconds,same_bits,shares_64_ghosts_mean,shares_64_ghosts_max,cube_ghosts_64\n";
     std::printf("Shares of the domain on %d ranks of one thread: memory and the CG, side by side\n", world.size());
   }
   omp_set_num_threads(1);
@@ -168,21 +169,38 @@ void shares(double max_elements) {
     }
     const ohm::NetworkLaplacian K_whole(d.bonds, net.conductance, free, {}, world);
     const ohm::NetworkLaplacian K_share(share, local.conductance, free_here, {}, world);
-    ohm::SolverSettings cg;
-    cg.tolerance = 1e-10;
-    std::vector<double> x, u;
-    double whole_s = 1e300, share_s = 1e300;
-    int iterations = 0;
-    for (int round = 0; round < 3; ++round) {  // taking turns, each keeps its best
-      x.assign(n, 0.0);
-      MPI_Barrier(world.handle());
-      whole_s = std::min(whole_s, ohm::solve_network(K_whole, rhs, x, cg).seconds);
-      u.assign(share.element.size(), 0.0);
-      MPI_Barrier(world.handle());
-      const ohm::SolveReport r = ohm::solve_network(K_share, rhs_here, u, cg);
-      share_s = std::min(share_s, r.seconds);
-      iterations = r.iterations;
-    }
+    // One solver on the whole domain's rows and on the shares, taking turns
+    // over 3 rounds, each keeping its best; whether every potential a share
+    // holds came out the same bits both ways (on every rank).
+    struct SideBySide {
+      double whole = 1e300, shares = 1e300;
+      int iterations = 0, same = 0;
+    };
+    auto side_by_side = [&](const char* solver) {
+      ohm::SolverSettings settings;
+      settings.name = solver;
+      settings.tolerance = 1e-10;
+      SideBySide t;
+      std::vector<double> x, u;
+      for (int round = 0; round < 3; ++round) {
+        x.assign(n, 0.0);
+        MPI_Barrier(world.handle());
+        t.whole = std::min(t.whole, ohm::solve_network(K_whole, rhs, x, settings).seconds);
+        u.assign(share.element.size(), 0.0);
+        MPI_Barrier(world.handle());
+        const ohm::SolveReport r = ohm::solve_network(K_share, rhs_here, u, settings);
+        t.shares = std::min(t.shares, r.seconds);
+        t.iterations = r.iterations;
+      }
+      int same = 1;
+      for (std::size_t l = 0; l < share.element.size(); ++l)
+        same = same && std::memcmp(&u[l], &x[share.element[l]], sizeof(double)) == 0;
+      MPI_Allreduce(&same, &t.same, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+      return t;
+    };
+    const SideBySide cg = side_by_side("cg"), ssor = side_by_side("ssor-cg"), amg = side_by_side("amg-cg");
+    const double whole_s = cg.whole, share_s = cg.shares;
+    const int iterations = cg.iterations;
     // The whole electrical solve (classification, components, right-hand
     // side, CG, currents, electrode currents, R): on the whole domain with
     // the CG across the ranks, and on the shares.
@@ -203,9 +221,7 @@ void shares(double max_elements) {
       r_share = ohm::solve_electric(share, local, bc, electric, world).resistance;
       solve_share = std::min(solve_share, since(t1));
     }
-    int same = std::memcmp(&r_whole, &r_share, sizeof(double)) == 0, same_all = 0;
-    for (std::size_t l = 0; l < share.element.size(); ++l)
-      same = same && std::memcmp(&u[l], &x[share.element[l]], sizeof(double)) == 0;
+    int same = cg.same && std::memcmp(&r_whole, &r_share, sizeof(double)) == 0, same_all = 0;
     MPI_Allreduce(&same, &same_all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
     double mine[3] = {static_cast<double>(share.owned()), static_cast<double>(share.ghosts()), bytes(share.domain) + bytes(local)};
     double most[3];
@@ -220,6 +236,10 @@ void shares(double max_elements) {
     std::printf("  cg to 1e-10, %d iterations: on the whole domain's rows %.1f ms, on the shares %.1f ms (ratio %.3f); "
                 "potentials and R the same bits both ways: %s\n",
                 iterations, 1e3 * whole_s, 1e3 * share_s, share_s / whole_s, same_all ? "yes" : "NO");
+    for (const auto& [name, t] : {std::pair{"ssor-cg", ssor}, std::pair{"amg-cg", amg}})
+      std::printf("  %s to 1e-10, %d iterations: on the whole domain's rows %.1f ms, on the shares %.1f ms (ratio "
+                  "%.3f); the same bits both ways: %s\n",
+                  name, t.iterations, 1e3 * t.whole, 1e3 * t.shares, t.shares / t.whole, t.same ? "yes" : "NO");
     std::printf("  solve_electric (R = %.9e ohm): on the whole domain %.1f ms, on the shares %.1f ms (ratio %.3f)\n",
                 r_share, 1e3 * solve_whole, 1e3 * solve_share, solve_share / solve_whole);
     // Ghosts of 8 and 64 shares of this domain (serial extraction), against
@@ -240,7 +260,8 @@ void shares(double max_elements) {
       if (P == 64) mean64 = total / P, max64 = largest, cube64 = cube;
     }
     csv << n << "," << world.size() << "," << most[0] << "," << most[1] << "," << whole_mb << "," << 1e-6 * most[2]
-        << "," << extract << "," << whole_s << "," << share_s << "," << iterations << "," << solve_whole << ","
+        << "," << extract << "," << whole_s << "," << share_s << "," << iterations << "," << ssor.whole << ","
+        << ssor.shares << "," << amg.whole << "," << amg.shares << "," << solve_whole << ","
         << solve_share << "," << same_all << "," << mean64
         << "," << max64 << "," << cube64 << "\n";
     std::fflush(stdout);
