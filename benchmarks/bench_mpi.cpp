@@ -129,24 +129,38 @@ ohm::Domain cylinder_lattice(double spacing) {
   return ohm::make_lattice(p);
 }
 
+// The lattice spacings of the ~10^5 and ~10^6 sizes, those up to max_elements.
+std::vector<double> lattice_spacings(double max_elements) {
+  std::vector<double> fitting;
+  for (double spacing : {5e-3 / 93, 5e-3 / 200})
+    if (std::numbers::pi * 1e-6 * 5e-3 / std::pow(spacing, 3) <= max_elements * 1.2) fitting.push_back(spacing);
+  return fitting;
+}
+
+// On rank 0: benchmarks/results/NAME with its header line (other ranks: not open).
+std::ofstream results_csv(int rank, const char* name, const char* header) {
+  std::ofstream csv;
+  if (rank != 0) return csv;
+  std::filesystem::create_directories("benchmarks/results");
+  csv.open(std::string("benchmarks/results/") + name);
+  csv << header << "\n";
+  return csv;
+}
+
 // Each rank's share against the whole domain (see the header).
 void shares(double max_elements) {
   const ohm::Communicator& world = ohm::Communicator::world();
   const int rank = world.rank();
   const ohm::TableSurfaces surfaces(ohm::terreros_table());
-  std::ofstream csv;
-  if (rank == 0) {
-    std::filesystem::create_directories("benchmarks/results");
-    csv.open("benchmarks/results/mpi_shares.csv");
-    csv << "elements,ranks,owned_max,ghosts_max,whole_mb,share_mb_max,extract_seconds,cg_whole_seconds,"
-           "cg_share_seconds,iterations,ssor_whole_seconds,ssor_share_seconds,amg_whole_seconds,"
-           "amg_share_seconds,solve_whole_seconds,solve_share_seconds,same_bits,shares_64_ghosts_mean,shares_64_ghosts_max,cube_ghosts_64\n";
+  std::ofstream csv = results_csv(
+      rank, "mpi_shares.csv",
+      "elements,ranks,owned_max,ghosts_max,whole_mb,share_mb_max,extract_seconds,cg_whole_seconds,cg_share_seconds,"
+      "iterations,ssor_whole_seconds,ssor_share_seconds,amg_whole_seconds,amg_share_seconds,solve_whole_seconds,"
+      "solve_share_seconds,same_bits,shares_64_ghosts_mean,shares_64_ghosts_max,cube_ghosts_64");
+  if (rank == 0)
     std::printf("Shares of the domain on %d ranks of one thread: memory and the CG, side by side\n", world.size());
-  }
   omp_set_num_threads(1);
-  for (double spacing : {5e-3 / 93, 5e-3 / 200}) {
-    const double estimate = std::numbers::pi * 1e-6 * 5e-3 / std::pow(spacing, 3);
-    if (estimate > max_elements * 1.2) break;
+  for (double spacing : lattice_spacings(max_elements)) {
     const ohm::Domain d = cylinder_lattice(spacing);
     const std::size_t n = d.count();
     const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
@@ -287,17 +301,12 @@ int main(int argc, char** argv) {
   const double max_elements = argc > 1 ? std::atof(argv[1]) : 1.1e6;
   const ohm::Communicator& world = ohm::Communicator::world();
   const ohm::TableSurfaces surfaces(ohm::terreros_table());
-  std::ofstream csv;
-  if (rank == 0) {
-    std::filesystem::create_directories("benchmarks/results");
-    csv.open("benchmarks/results/mpi_scaling.csv");
-    csv << "elements,bonds,way,solver,ranks,threads,cg_seconds,iterations,solve_seconds,step_seconds,cg_speedup,step_speedup,"
-           "halo_values_per_rank,reduction_values_per_iteration,halo_step_seconds,halo_step_speedup\n";
-    std::printf("Distributed scaling on this machine (2 cores): CG to 1e-10, explicit heat steps\n");
-  }
-  for (double spacing : {5e-3 / 93, 5e-3 / 200}) {
-    const double estimate = std::numbers::pi * 1e-6 * 5e-3 / std::pow(spacing, 3);
-    if (estimate > max_elements * 1.2) break;
+  std::ofstream csv = results_csv(
+      rank, "mpi_scaling.csv",
+      "elements,bonds,way,solver,ranks,threads,cg_seconds,iterations,solve_seconds,step_seconds,cg_speedup,"
+      "step_speedup,halo_values_per_rank,reduction_values_per_iteration,halo_step_seconds,halo_step_speedup");
+  if (rank == 0) std::printf("Distributed scaling on this machine (2 cores): CG to 1e-10, explicit heat steps\n");
+  for (double spacing : lattice_spacings(max_elements)) {
     const ohm::Domain d = cylinder_lattice(spacing);
     const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
     ohm::ElectricalConditions bc;

@@ -29,7 +29,9 @@ enum Role : char { free_element = 1, fixed_element = 2, floating_element = 0 };
 struct Layout {
   std::size_t begin = 0, end = 0;  // the elements this rank evaluates
   const Subdomain* share = nullptr;
-  const Communicator* ranks = nullptr;  // the share's ranks
+  // The share's ranks; for the whole domain one rank, whatever the solver
+  // runs on (every rank holds every value).
+  const Communicator* ranks = &Communicator::self();
   // On a share, per potential and current condition: the position in the
   // whole set of each of its elements held here; and each current set's size.
   std::vector<std::vector<std::int64_t>> potential_at, current_at;
@@ -65,15 +67,6 @@ struct Layout {
     for (std::size_t k : order) total += part[k];
     return total;
   }
-  // Every rank's values, sorted, each once.
-  std::vector<std::int64_t> union_of(std::vector<std::int64_t> mine) const {
-    if (share) mine = ranks->concatenate(mine);
-    std::sort(mine.begin(), mine.end());
-    mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
-    return mine;
-  }
-  double largest(double mine) const { return share ? ranks->largest(mine) : mine; }
-  std::size_t total(std::size_t mine) const { return share ? ranks->total(mine) : mine; }
 };
 
 void check_elements(const std::vector<index_t>& elements, std::size_t n, const std::string& what) {
@@ -129,7 +122,7 @@ std::vector<char> classify(const Domain& d, const ElectricalNetwork& net, const 
   for (std::size_t e = 0; e < bc.potentials.size(); ++e)
     if (!at.held(e))
       for (index_t i : bc.potentials[e].elements) anchors.push_back(label[i]);
-  anchors = at.union_of(std::move(anchors));
+  anchors = at.ranks->union_of(std::move(anchors));
   auto anchored = [&](std::size_t i) { return std::binary_search(anchors.begin(), anchors.end(), label[i]); };
   std::vector<std::int64_t> floating_labels, floating_ids;
   for (std::size_t i = at.begin; i < at.end; ++i)
@@ -137,8 +130,8 @@ std::vector<char> classify(const Domain& d, const ElectricalNetwork& net, const 
       floating_labels.push_back(label[i]);
       floating_ids.push_back(at.global(static_cast<index_t>(i)));
     }
-  out.floating_elements = at.total(floating_ids.size());
-  out.floating_components = at.union_of(std::move(floating_labels)).size();
+  out.floating_elements = at.ranks->total(floating_ids.size());
+  out.floating_components = at.ranks->union_of(std::move(floating_labels)).size();
   if (out.floating_components > 0) {
     out.floating_message = std::to_string(out.floating_components) + " connected component(s) with " +
                            std::to_string(out.floating_elements) + " element(s) touch no imposed potential";
@@ -147,14 +140,14 @@ std::vector<char> classify(const Domain& d, const ElectricalNetwork& net, const 
                        "leave them out)");
     for (std::size_t i = 0; i < n; ++i)
       if (!anchored(i)) role[i] = floating_element;
-    for (std::int64_t i : at.union_of(std::move(floating_ids))) out.floating_ids.push_back(static_cast<index_t>(i));
+    for (std::int64_t i : at.ranks->union_of(std::move(floating_ids))) out.floating_ids.push_back(static_cast<index_t>(i));
   }
   // Open circuit: two electrodes that no component joins.
   if (bc.potentials.size() == 2) {
     std::vector<std::int64_t> touched[2];
     for (int e = 0; e < 2; ++e) {
       for (index_t i : bc.potentials[e].elements) touched[e].push_back(label[i]);
-      touched[e] = at.union_of(std::move(touched[e]));
+      touched[e] = at.ranks->union_of(std::move(touched[e]));
     }
     std::vector<std::int64_t> both;
     std::set_intersection(touched[0].begin(), touched[0].end(), touched[1].begin(), touched[1].end(),
@@ -246,35 +239,22 @@ ElectricalConditions translate(const Subdomain& share, const ElectricalCondition
     if (!p.held() && p.contact.size() != p.elements.size())
       throw InputError("potential '" + p.name + "': " + std::to_string(p.contact.size()) + " contact sections for " +
                        std::to_string(p.elements.size()) + " elements");
-    PotentialCondition& q = local.potentials.emplace_back(PotentialCondition{p.name, {}, p.value});
     at.face.push_back(!p.held());
     std::vector<std::int64_t>& position = at.potential_at.emplace_back();
-    for (std::size_t k = 0; k < p.elements.size(); ++k) {
-      const std::int64_t l = share.local(p.elements[k]);
-      if (l < 0) continue;
-      q.elements.push_back(static_cast<index_t>(l));
-      if (!p.held()) q.contact.push_back(p.contact[k]);
-      position.push_back(static_cast<std::int64_t>(k));
-    }
+    PotentialCondition& q =
+        local.potentials.emplace_back(PotentialCondition{p.name, share.held(p.elements, &position), p.value});
+    if (!p.held())
+      for (std::int64_t k : position) q.contact.push_back(p.contact[k]);
   }
   for (const CurrentCondition& c : bc.currents) {
     check_elements(c.elements, whole, "current '" + c.name + "'");
-    CurrentCondition& q = local.currents.emplace_back(CurrentCondition{c.name, {}, c.value});
-    std::vector<std::int64_t>& position = at.current_at.emplace_back();
     at.current_size.push_back(static_cast<double>(c.elements.size()));
-    for (std::size_t k = 0; k < c.elements.size(); ++k) {
-      const std::int64_t l = share.local(c.elements[k]);
-      if (l < 0) continue;
-      q.elements.push_back(static_cast<index_t>(l));
-      position.push_back(static_cast<std::int64_t>(k));
-    }
+    local.currents.push_back({c.name, share.held(c.elements, &at.current_at.emplace_back()), c.value});
   }
   for (const EmfCondition& e : bc.emfs) {
     EmfCondition& q = local.emfs.emplace_back(EmfCondition{{}, e.value});
-    for (index_t b : e.bonds) {
-      const auto it = std::lower_bound(share.bond.begin(), share.bond.end(), b);
-      if (it != share.bond.end() && *it == b) q.bonds.push_back(static_cast<index_t>(it - share.bond.begin()));
-    }
+    for (index_t b : e.bonds)
+      if (const std::int64_t l = share.local_bond(b); l >= 0) q.bonds.push_back(static_cast<index_t>(l));
   }
   return local;
 }
@@ -374,7 +354,7 @@ ElectricSolution solve(const Domain& d, const ElectricalNetwork& net, const Elec
     for (std::size_t i = first; i < last; ++i)
       if (role[i] == free_element)
         imbalance = std::max(imbalance, std::abs(leaving_one(static_cast<index_t>(i)) - injected[i]));
-    imbalance = at.largest(imbalance);
+    imbalance = at.ranks->largest(imbalance);
     for (double I : out.electrode_current) scale = std::max(scale, std::abs(I));
     for (const CurrentCondition& c : bc.currents) scale = std::max(scale, std::abs(c.value));
     out.kirchhoff_residual = scale > 0 ? imbalance / scale : imbalance;

@@ -51,10 +51,7 @@ NetworkLaplacian::NetworkLaplacian(const Subdomain& share, const std::vector<dou
     throw InputError("network on a share: " + std::to_string(free_.size()) + " free flags and " +
                      std::to_string(conductance.size()) + " conductances for " + std::to_string(n) +
                      " elements and " + std::to_string(graph_.bond_count()) + " bonds");
-  if (share.rank != communicator.rank() || share.partition.ranks() != communicator.size())
-    throw InputError("network on a share: the share of rank " + std::to_string(share.rank) + " of " +
-                     std::to_string(share.partition.ranks()) + " is not this rank's (" +
-                     std::to_string(communicator.rank()) + " of " + std::to_string(communicator.size()) + ")");
+  share.require_rank(communicator.rank(), communicator.size(), "network on a share");
   partition_ = share.partition;
   communicator.check_same(partition_.start.back(), "the domain's element count");
   first_row_ = partition_.begin(share.rank);

@@ -1,5 +1,6 @@
 #include "parallel/communicator.h"
 
+#include <algorithm>
 #include <exception>
 #include <string>
 
@@ -123,6 +124,13 @@ std::vector<double> Communicator::concatenate(const std::vector<double>& mine) c
 std::vector<std::int64_t> Communicator::concatenate(const std::vector<std::int64_t>& mine) const {
   if (!distributed()) return mine;
   return concatenated(mine, MPI_INT64_T, comm_, size_);
+}
+
+std::vector<std::int64_t> Communicator::union_of(std::vector<std::int64_t> mine) const {
+  if (distributed()) mine = concatenate(mine);
+  std::sort(mine.begin(), mine.end());
+  mine.erase(std::unique(mine.begin(), mine.end()), mine.end());
+  return mine;
 }
 
 std::uint64_t Communicator::total(std::uint64_t mine) const {

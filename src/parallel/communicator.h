@@ -54,6 +54,8 @@ class Communicator {
   // rank: `mine`).
   std::vector<double> concatenate(const std::vector<double>& mine) const;
   std::vector<std::int64_t> concatenate(const std::vector<std::int64_t>& mine) const;
+  // Every rank's values, sorted, each once.
+  std::vector<std::int64_t> union_of(std::vector<std::int64_t> mine) const;
   // The sum over the ranks (exact: integers).
   std::uint64_t total(std::uint64_t mine) const;
   // The largest value over the ranks (exact).

@@ -2,9 +2,6 @@
 
 #include <algorithm>
 #include <map>
-#include <string>
-
-#include "core/error.h"
 
 namespace ohm {
 
@@ -34,9 +31,7 @@ Halo::Halo(const BondGraph& g, const Partition& p, const Communicator& comm) : c
 
 Halo::Halo(const Subdomain& s, const Communicator& comm) : comm_(comm), share_(&s) {
   const Partition& p = s.partition;
-  if (s.rank != comm.rank() || p.ranks() != comm.size())
-    throw InputError("halo: the share of rank " + std::to_string(s.rank) + " of " + std::to_string(p.ranks()) +
-                     " is not this rank's (" + std::to_string(comm.rank()) + " of " + std::to_string(comm.size()) + ")");
+  s.require_rank(comm.rank(), comm.size(), "halo");
   first_ = p.begin(s.rank);
   owned_ = s.owned();
   const BondGraph& g = s.domain.bonds;

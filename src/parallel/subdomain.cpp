@@ -13,6 +13,30 @@ std::int64_t Subdomain::local(index_t j) const {
   return it - element.begin();
 }
 
+std::int64_t Subdomain::local_bond(index_t b) const {
+  const auto it = std::lower_bound(bond.begin(), bond.end(), b);
+  if (it == bond.end() || *it != b) return -1;
+  return it - bond.begin();
+}
+
+std::vector<index_t> Subdomain::held(const std::vector<index_t>& elements, std::vector<std::int64_t>* position) const {
+  std::vector<index_t> here;
+  for (std::size_t k = 0; k < elements.size(); ++k) {
+    const std::int64_t l = local(elements[k]);
+    if (l < 0) continue;
+    here.push_back(static_cast<index_t>(l));
+    if (position) position->push_back(static_cast<std::int64_t>(k));
+  }
+  return here;
+}
+
+void Subdomain::require_rank(int r, int size, const char* who) const {
+  if (rank != r || partition.ranks() != size)
+    throw InputError(std::string(who) + ": the share of rank " + std::to_string(rank) + " of " +
+                     std::to_string(partition.ranks()) + " is not this rank's (" + std::to_string(r) + " of " +
+                     std::to_string(size) + ")");
+}
+
 Subdomain extract_subdomain(const Domain& whole, const Partition& p, int rank) {
   const BondGraph& g = whole.bonds;
   const std::size_t n = whole.count();

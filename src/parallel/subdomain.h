@@ -38,6 +38,13 @@ struct Subdomain {
   std::size_t ghosts() const { return element.size() - owned(); }
   // Local index of global element j, or -1 if this rank holds no copy of it.
   std::int64_t local(index_t j) const;
+  // Local index of global bond b, or -1 if this rank holds no copy of it.
+  std::int64_t local_bond(index_t b) const;
+  // The elements of a whole-domain set that this share holds, as local
+  // indices in the set's order; with `position`, where each stands in the set.
+  std::vector<index_t> held(const std::vector<index_t>& elements, std::vector<std::int64_t>* position = nullptr) const;
+  // Throws InputError naming `who` unless this is the share of rank `rank` of `size`.
+  void require_rank(int rank, int size, const char* who) const;
 };
 
 // Rank `rank`'s share of `whole` under partition p (p over whole.count()).

@@ -33,20 +33,14 @@ void check_set(const std::vector<index_t>& elements, std::size_t n, const std::s
 // share holds. Checked against the whole domain first.
 ThermalConditions translate(const Subdomain& share, const ThermalConditions& bc) {
   const std::size_t whole = share.partition.start.back();
-  auto held = [&](const std::vector<index_t>& elements) {
-    std::vector<index_t> here;
-    for (index_t i : elements)
-      if (const std::int64_t l = share.local(i); l >= 0) here.push_back(static_cast<index_t>(l));
-    return here;
-  };
   ThermalConditions local;
   for (const TemperatureCondition& t : bc.fixed) {
     check_set(t.elements, whole, "temperature '" + t.name + "'");
-    local.fixed.push_back({t.name, held(t.elements), t.value});
+    local.fixed.push_back({t.name, share.held(t.elements), t.value});
   }
   for (const HeatFluxCondition& q : bc.fluxes) {
     check_set(q.elements, whole, "heat flux '" + q.name + "'");
-    local.fluxes.push_back({q.name, held(q.elements), q.value});
+    local.fluxes.push_back({q.name, share.held(q.elements), q.value});
   }
   return local;
 }
@@ -239,19 +233,14 @@ SolveReport HeatConduction::steady(std::vector<double>& T, const std::vector<dou
     const Components comp = connected_components(d_.bonds, n, &net_.conductance);
     for (std::size_t i = 0; i < n; ++i) label[i] = comp.id[i];
   }
-  auto every_rank = [&](std::vector<std::int64_t> labels) {  // sorted, each once
-    if (share_) labels = share_ranks_->concatenate(labels);
-    std::sort(labels.begin(), labels.end());
-    labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
-    return labels;
-  };
+  const Communicator& ranks = share_ ? *share_ranks_ : Communicator::self();  // whole: every rank holds all
   std::vector<std::int64_t> anchors, heated_labels;
   for (std::size_t i = 0; i < n; ++i)
     if (!free_[i]) anchors.push_back(label[i]);
   for (std::size_t i = first_; i < last_; ++i)
     if (std::abs(Q[i]) > 0) heated_labels.push_back(label[i]);
-  anchors = every_rank(std::move(anchors));
-  heated_labels = every_rank(std::move(heated_labels));
+  anchors = ranks.union_of(std::move(anchors));
+  heated_labels = ranks.union_of(std::move(heated_labels));
   auto in = [&](const std::vector<std::int64_t>& labels, std::size_t i) {
     return std::binary_search(labels.begin(), labels.end(), label[i]);
   };
@@ -264,7 +253,7 @@ SolveReport HeatConduction::steady(std::vector<double>& T, const std::vector<dou
     free[i] = 0;
     imposed[i] = T[i];
   }
-  if (share_) heated = share_ranks_->total(heated);
+  heated = ranks.total(heated);
   if (heated > 0)
     throw InputError("thermal steady state: " + std::to_string(heated) +
                      " heated element(s) lie in components with no fixed temperature, where an adiabatic steady "
