@@ -74,8 +74,9 @@ foreach(ranks 1 2 3)
 endforeach()
 
 # The whole program under mpirun: a scene solved, heated (explicit series,
-# implicit steps, steady state) and saved on 2 and 3 ranks writes the same
-# HDF5 files as on one rank (h5diff from Debian's hdf5-tools).
+# a checkpoint resumed, implicit steps, steady state) and saved on 2 and 3
+# ranks, its models on the ranks' shares, writes the same HDF5 files and
+# reads back the same values as on one rank (h5diff from Debian's hdf5-tools).
 find_program(H5DIFF h5diff REQUIRED)
 foreach(ranks 2 3)
   add_test(NAME mpi_files_${ranks}

@@ -77,6 +77,12 @@ void check_elements(const std::vector<index_t>& elements, std::size_t n, const s
                        std::to_string(n) + ")");
 }
 
+void check_bond(index_t b, std::size_t bonds) {
+  if (b < 0 || static_cast<std::size_t>(b) >= bonds)
+    throw InputError("emf: bond " + std::to_string(b) + " does not exist (the domain has " + std::to_string(bonds) +
+                     " bonds)");
+}
+
 // 1. Which elements carry an imposed potential, which are free, which float.
 // A bond of conductance 0 (broken) joins nothing.
 std::vector<char> classify(const Domain& d, const ElectricalNetwork& net, const ElectricalConditions& bc,
@@ -185,9 +191,7 @@ std::vector<double> right_hand_side(const Domain& d, const ElectricalNetwork& ne
   emf.assign(g.bond_count(), 0.0);
   for (const EmfCondition& e : bc.emfs)
     for (index_t b : e.bonds) {
-      if (b < 0 || static_cast<std::size_t>(b) >= g.bond_count())
-        throw InputError("emf: bond " + std::to_string(b) + " does not exist (the domain has " +
-                         std::to_string(g.bond_count()) + " bonds)");
+      check_bond(b, g.bond_count());
       emf[b] += e.value;
     }
   for (std::size_t k = 0; k < bc.currents.size(); ++k) {
@@ -253,8 +257,10 @@ ElectricalConditions translate(const Subdomain& share, const ElectricalCondition
   }
   for (const EmfCondition& e : bc.emfs) {
     EmfCondition& q = local.emfs.emplace_back(EmfCondition{{}, e.value});
-    for (index_t b : e.bonds)
+    for (index_t b : e.bonds) {
+      check_bond(b, share.whole_bonds);
       if (const std::int64_t l = share.local_bond(b); l >= 0) q.bonds.push_back(static_cast<index_t>(l));
+    }
   }
   return local;
 }

@@ -449,7 +449,8 @@ MechanicsModel read_mechanics(const Reader& in, const Domain& d) {
 
 }  // namespace
 
-void save_checkpoint(const Scene& s, const std::string& path) {
+void save_checkpoint(Scene& s, const std::string& path) {
+  const WholeElectricFields whole(s, GatherTo::first_rank);
   Communicator::world().on_first_rank([&] {
     write_scene_file(s, path, [&](h5::File& f) {
       f.create_group("/checkpoint");

@@ -47,7 +47,7 @@ namespace ohm {
 inline constexpr const char* checkpoint_format = "ohmdem-checkpoint";
 inline constexpr double checkpoint_format_version = 1;
 
-void save_checkpoint(const Scene& s, const std::string& path);
+void save_checkpoint(Scene& s, const std::string& path);  // collective, as save_scene
 
 // The scene of a checkpoint: its domain, models, settings, conditions and
 // state. The solver settings are not bound to any ranks (the caller sets

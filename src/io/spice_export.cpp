@@ -57,6 +57,7 @@ void describe(const Scene& s, const SpiceRegion* region, std::size_t floating, N
 SceneNetlist scene_netlist(Scene& s, const SpiceRegion* region) {
   if (!s.electric) throw InputError("export_spice: the scene has no electric model (add electric = {...})");
   if (!s.electric->solution) s.solve_electric();
+  const WholeElectricFields whole(s, GatherTo::every_rank);
   const Domain& d = *s.domain;
   const ElectricModel& e = *s.electric;
   const ElectricSolution& sol = *e.solution;

@@ -126,13 +126,15 @@ void save_state(const Domain& d, const std::string& path, double time, Extra&& e
 }
 }  // namespace
 
-// Every rank holds the whole state, so rank 0 writes it for all: the file is
-// the same whatever the rank count.
+// Every rank holds the whole domain, and a scene's fields solved on the
+// ranks' shares are gathered first, so rank 0 writes for all: the file is the
+// same whatever the rank count.
 void save_domain(const Domain& d, const std::string& path) {
   Communicator::world().on_first_rank([&] { save_state(d, path, 0.0, [](h5::File&, XdmfGrid&) {}); });
 }
 
-void save_scene(const Scene& s, const std::string& path) {
+void save_scene(Scene& s, const std::string& path) {
+  const WholeElectricFields whole(s, GatherTo::first_rank);
   Communicator::world().on_first_rank([&] { write_scene_file(s, path, [](h5::File&) {}); });
 }
 
@@ -201,8 +203,9 @@ TimeSeriesWriter::~TimeSeriesWriter() = default;
 
 std::size_t TimeSeriesWriter::steps() const { return steps_; }
 
-void TimeSeriesWriter::write_step(const Scene& s) {
+void TimeSeriesWriter::write_step(Scene& s) {
   ++steps_;
+  const WholeElectricFields whole(s, GatherTo::first_rank);
   Communicator::world().on_first_rank([&] { write_step_here(s); });
 }
 

@@ -33,7 +33,9 @@ void save_domain(const Domain& d, const std::string& path);
 // attributes potential and current, and the root attribute resistance.
 struct Scene;
 struct RunRecord;
-void save_scene(const Scene& s, const std::string& path);
+// Collective under mpirun (the electric fields are gathered to rank 0 from
+// the ranks' shares: scene/scene.h, WholeElectricFields); rank 0 writes.
+void save_scene(Scene& s, const std::string& path);
 // The same, with `more` adding its own groups before the file is committed
 // (io/checkpoint.h). Called on rank 0 only: the caller chooses the rank.
 namespace h5 { class File; }
@@ -59,7 +61,7 @@ class TimeSeriesWriter {
   ~TimeSeriesWriter();
   TimeSeriesWriter(const TimeSeriesWriter&) = delete;
   TimeSeriesWriter& operator=(const TimeSeriesWriter&) = delete;
-  void write_step(const Scene& s);
+  void write_step(Scene& s);  // collective, as save_scene
   std::size_t steps() const;
   // `record` (scene/run_record.h; may have no rows) goes under /series:
   //   /series/time [K], /series/broken_bonds [K], /series/resistance [K],

@@ -9,6 +9,7 @@
 #include "lua/api.h"
 #include "parallel/communicator.h"
 #include "scene/scene.h"
+#include "scene/scene_heat.h"
 #include "scene/time_loop.h"
 
 namespace ohm::lua {
@@ -483,10 +484,8 @@ int scene_run(lua_State* L) {
 // sim:steady() -> {iterations =, residual =, seconds =}: the thermal steady state.
 int scene_steady(lua_State* L) {
   Scene& s = *check_scene(L, 1, "sim:steady");
-  ThermalModel& m = thermal_of(s, "sim:steady");
-  const HeatConduction heat = s.heat_conduction();
-  std::vector<double>& T = s.temperature();
-  const SolveReport r = heat.steady(T, heat.sources(s.joule_power()), m.settings.solver);
+  thermal_of(s, "sim:steady");
+  const SolveReport r = SceneHeat(s).steady();
   lua_createtable(L, 0, 3);
   set_integer(L, "iterations", r.iterations);
   set_number(L, "residual", r.residual);
@@ -508,15 +507,11 @@ int scene_temperature_at(lua_State* L) {
 int scene_thermal_state(lua_State* L) {
   Scene& s = *check_scene(L, 1, "sim:thermal_state");
   const ThermalModel& m = thermal_of(s, "sim:thermal_state");
-  const HeatConduction heat = s.heat_conduction();
+  const SceneHeat heat(s);
   const std::vector<double>& T = s.temperature();
-  double capacity = 0, lo = T.empty() ? 0 : T[0], hi = lo;
-  for (std::size_t i = 0; i < T.size(); ++i) {
-    capacity += heat.network().capacity[i];
-    lo = std::min(lo, T[i]);
-    hi = std::max(hi, T[i]);
-  }
-  const double stored = heat.stored_heat(T);
+  const auto [lo, hi] = T.empty() ? std::pair{0.0, 0.0} : std::pair{*std::min_element(T.begin(), T.end()),
+                                                                     *std::max_element(T.begin(), T.end())};
+  const double stored = heat.stored_heat(), capacity = heat.capacity();
   lua_createtable(L, 0, 7);
   set_number(L, "mean", stored / capacity);
   set_number(L, "min", lo);
@@ -563,22 +558,18 @@ const ElectricSolution& solution_of(Scene& s, const char* what) {
   return *e.solution;
 }
 
-// values[index] of the last solution, the index checked against its size.
-int push_solution_value(lua_State* L, const char* what, const std::vector<double> ElectricSolution::*values,
-                        const char* index_name) {
-  Scene& s = *check_scene(L, 1, what);
-  const std::vector<double>& v = solution_of(s, what).*values;
-  const auto k = check_integer(L, 2, std::string(what) + ": " + index_name, 0, static_cast<long long>(v.size()) - 1);
-  lua_pushnumber(L, v[k]);
+int scene_potential_at(lua_State* L) {
+  const Scene& s = *check_scene(L, 1, "sim:potential_at");
+  lua_pushnumber(L, s.potential_at(static_cast<index_t>(
+                        check_integer(L, 2, "sim:potential_at: element index", 0, static_cast<long long>(s.domain->count()) - 1))));
   return 1;
 }
 
-int scene_potential_at(lua_State* L) {
-  return push_solution_value(L, "sim:potential_at", &ElectricSolution::potential, "element index");
-}
-
 int scene_bond_current(lua_State* L) {
-  return push_solution_value(L, "sim:bond_current", &ElectricSolution::current, "bond index");
+  const Scene& s = *check_scene(L, 1, "sim:bond_current");
+  lua_pushnumber(L, s.bond_current(static_cast<index_t>(check_integer(
+                        L, 2, "sim:bond_current: bond index", 0, static_cast<long long>(s.domain->bond_count()) - 1))));
+  return 1;
 }
 
 int push_electrode(lua_State* L, double potential, double current, std::size_t count) {
@@ -607,7 +598,7 @@ int scene_electrode(lua_State* L) {
 
 // sim:checkpoint(path): everything a run needs to continue (io/checkpoint.h).
 int scene_checkpoint(lua_State* L) {
-  const Scene& s = *check_scene(L, 1, "sim:checkpoint");
+  Scene& s = *check_scene(L, 1, "sim:checkpoint");
   save_checkpoint(s, check_string(L, 2, "sim:checkpoint: path"));
   return 0;
 }

@@ -114,7 +114,22 @@ std::vector<T> concatenated(const std::vector<T>& mine, MPI_Datatype type, MPI_C
   MPI_Allgatherv(mine.data(), count, type, all.data(), counts.data(), offsets.data(), type, comm);
   return all;
 }
+
+std::vector<double> gathered_on_first(const std::vector<double>& mine, MPI_Comm comm, int rank, int size) {
+  int count = static_cast<int>(mine.size());
+  std::vector<int> counts(rank == 0 ? size : 0), offsets(rank == 0 ? size + 1 : 0, 0);
+  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
+  for (int r = 0; r < static_cast<int>(counts.size()); ++r) offsets[r + 1] = offsets[r] + counts[r];
+  std::vector<double> all(rank == 0 ? static_cast<std::size_t>(offsets[size]) : 0);
+  MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0, comm);
+  return all;
+}
 }  // namespace
+
+std::vector<double> Communicator::concatenate_on_first(const std::vector<double>& mine) const {
+  if (!distributed()) return mine;
+  return gathered_on_first(mine, comm_, rank_, size_);
+}
 
 std::vector<double> Communicator::concatenate(const std::vector<double>& mine) const {
   if (!distributed()) return mine;
@@ -140,6 +155,11 @@ std::uint64_t Communicator::total(std::uint64_t mine) const {
 
 double Communicator::largest(double mine) const {
   if (distributed()) MPI_Allreduce(MPI_IN_PLACE, &mine, 1, MPI_DOUBLE, MPI_MAX, comm_);
+  return mine;
+}
+
+double Communicator::sent_by(int root, double mine) const {
+  if (distributed()) MPI_Bcast(&mine, 1, MPI_DOUBLE, root, comm_);
   return mine;
 }
 

@@ -54,6 +54,8 @@ class Communicator {
   // rank: `mine`).
   std::vector<double> concatenate(const std::vector<double>& mine) const;
   std::vector<std::int64_t> concatenate(const std::vector<std::int64_t>& mine) const;
+  // The same on rank 0 only (the others get nothing): what one writer needs.
+  std::vector<double> concatenate_on_first(const std::vector<double>& mine) const;
   // Every rank's values, sorted, each once.
   std::vector<std::int64_t> union_of(std::vector<std::int64_t> mine) const;
   // The sum over the ranks (exact: integers).
@@ -61,6 +63,8 @@ class Communicator {
   // The largest value over the ranks (exact).
   double largest(double mine) const;
 
+  // Rank `root`'s value on every rank (the others' `mine` is not read).
+  double sent_by(int root, double mine) const;
   // True on every rank if `mine` is true on any.
   bool any(bool mine) const;
 

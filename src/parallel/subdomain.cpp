@@ -37,6 +37,59 @@ void Subdomain::require_rank(int r, int size, const char* who) const {
                      std::to_string(size) + ")");
 }
 
+namespace {
+// The local bonds whose first element this rank owns: a tail of the local
+// bonds (a bond's first element is below its second, so none starts at a
+// ghost above the owned range).
+std::size_t first_owned_bond(const Subdomain& share) {
+  const BondGraph& g = share.domain.bonds;
+  std::size_t b = 0;
+  while (b < g.bond_count() && static_cast<std::size_t>(g.first[b]) < share.owned_begin) ++b;
+  return b;
+}
+
+void require_size(std::size_t have, std::size_t want, const char* what) {
+  if (have != want)
+    throw InputError(std::string("share field: ") + std::to_string(have) + " values for " + std::to_string(want) +
+                     " " + what);
+}
+
+std::vector<double> concatenated(const std::vector<double>& mine, const Communicator& ranks, GatherTo to) {
+  return to == GatherTo::every_rank ? ranks.concatenate(mine) : ranks.concatenate_on_first(mine);
+}
+}  // namespace
+
+std::vector<double> whole_element_field(const Subdomain& share, const std::vector<double>& local,
+                                        const Communicator& ranks, GatherTo to) {
+  share.require_rank(ranks.rank(), ranks.size(), "whole_element_field");
+  require_size(local.size(), share.element.size(), "elements of the share");
+  const auto begin = local.begin() + static_cast<std::ptrdiff_t>(share.owned_begin);
+  return concatenated(std::vector<double>(begin, begin + static_cast<std::ptrdiff_t>(share.owned())), ranks, to);
+}
+
+std::vector<double> whole_bond_field(const Subdomain& share, const std::vector<double>& local,
+                                     const Communicator& ranks, GatherTo to) {
+  share.require_rank(ranks.rank(), ranks.size(), "whole_bond_field");
+  require_size(local.size(), share.bond.size(), "bonds of the share");
+  return concatenated(
+      std::vector<double>(local.begin() + static_cast<std::ptrdiff_t>(first_owned_bond(share)), local.end()), ranks,
+      to);
+}
+
+std::vector<double> share_element_field(const Subdomain& share, const std::vector<double>& whole) {
+  require_size(whole.size(), share.partition.start.back(), "elements of the whole domain");
+  std::vector<double> v(share.element.size());
+  for (std::size_t l = 0; l < v.size(); ++l) v[l] = whole[share.element[l]];
+  return v;
+}
+
+std::vector<double> share_bond_field(const Subdomain& share, const std::vector<double>& whole) {
+  require_size(whole.size(), share.whole_bonds, "bonds of the whole domain");
+  std::vector<double> v(share.bond.size());
+  for (std::size_t l = 0; l < v.size(); ++l) v[l] = whole[share.bond[l]];
+  return v;
+}
+
 Subdomain extract_subdomain(const Domain& whole, const Partition& p, int rank) {
   const BondGraph& g = whole.bonds;
   const std::size_t n = whole.count();
@@ -52,6 +105,7 @@ Subdomain extract_subdomain(const Domain& whole, const Partition& p, int rank) {
   Subdomain s;
   s.partition = p;
   s.rank = rank;
+  s.whole_bonds = whole.bond_count();
   std::vector<index_t> ghosts;
   for (std::size_t i = lo; i < hi; ++i)
     for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {

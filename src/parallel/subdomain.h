@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "core/domain.h"
+#include "parallel/communicator.h"
 #include "parallel/partition.h"
 
 namespace ohm {
@@ -31,6 +32,7 @@ struct Subdomain {
   std::size_t owned_begin = 0, owned_end = 0;  // local range of the owned elements
   std::vector<index_t> element;          // global index of each local element, increasing
   std::vector<index_t> bond;             // global index of each local bond, increasing
+  std::size_t whole_bonds = 0;           // bonds of the whole domain (to check a bond index given globally)
   Partition partition;                   // of the whole domain over the ranks
   int rank = 0;                          // whose share this is
 
@@ -46,6 +48,23 @@ struct Subdomain {
   // Throws InputError naming `who` unless this is the share of rank `rank` of `size`.
   void require_rank(int rank, int size, const char* who) const;
 };
+
+// A field over a share made whole on every rank (collective: every rank of
+// the partition calls it). Per element: each rank's owned values; per bond:
+// each rank's bonds whose first element it owns (each bond exactly once).
+// Both come in rank order, which is the global order: the owned ranges
+// increase with the rank and the bonds are sorted by their first element.
+// O(N) or O(M) values received per rank; `local` is per element (or bond)
+// of the share. With GatherTo::first_rank only rank 0 receives them (the
+// others get an empty vector): what one writer needs.
+enum class GatherTo { every_rank, first_rank };
+std::vector<double> whole_element_field(const Subdomain& share, const std::vector<double>& local,
+                                        const Communicator& ranks, GatherTo to = GatherTo::every_rank);
+std::vector<double> whole_bond_field(const Subdomain& share, const std::vector<double>& local,
+                                     const Communicator& ranks, GatherTo to = GatherTo::every_rank);
+// The share's values of a whole-domain field (per element or per bond).
+std::vector<double> share_element_field(const Subdomain& share, const std::vector<double>& whole);
+std::vector<double> share_bond_field(const Subdomain& share, const std::vector<double>& whole);
 
 // Rank `rank`'s share of `whole` under partition p (p over whole.count()).
 // Throws InputError if p does not partition the whole domain or rank is not one of its ranks.

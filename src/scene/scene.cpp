@@ -1,10 +1,77 @@
 #include "scene/scene.h"
 
+#include <bit>
+#include <utility>
+
 #include "core/error.h"
 #include "electric/contact_resistance.h"
 #include "electric/joule_heating.h"
 
 namespace ohm {
+
+namespace {
+// What must be the same on every rank before the ranks solve on their
+// shares: the whole domain each cut its share from (element count,
+// positions, radii, materials, bonds) and the conditions' element sets. A
+// rank that differs (other arguments, another script) would cut a share
+// that fits no other, or hold other sets to sum over; every rank is refused
+// instead.
+std::uint64_t fingerprint(const Scene& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](std::uint64_t v) {
+    h ^= v;
+    h *= 1099511628211ull;
+  };
+  auto set = [&](const std::vector<index_t>& elements) {
+    mix(elements.size());
+    for (index_t i : elements) mix(static_cast<std::uint64_t>(i));
+  };
+  const Domain& d = *s.domain;
+  mix(d.count());
+  mix(d.bond_count());
+  for (const std::vector<double>* v : {&d.x, &d.y, &d.z, &d.radius})
+    for (double a : *v) mix(std::bit_cast<std::uint64_t>(a));
+  for (std::int32_t m : d.material) mix(static_cast<std::uint64_t>(m));
+  for (const Material& m : d.materials)
+    for (double a : {m.resistivity, m.resistivity_coefficient}) mix(std::bit_cast<std::uint64_t>(a));
+  for (std::size_t b = 0; b < d.bond_count(); ++b)
+    mix(static_cast<std::uint64_t>(d.bonds.first[b]) << 32 | static_cast<std::uint32_t>(d.bonds.second[b]));
+  if (s.electric) {
+    const ElectricalConditions& bc = s.electric->conditions;
+    for (const std::size_t k : {bc.potentials.size(), bc.currents.size(), bc.emfs.size()}) mix(k);
+    for (const PotentialCondition& p : bc.potentials) set(p.elements);
+    for (const CurrentCondition& c : bc.currents) set(c.elements);
+  }
+  if (s.thermal) {
+    const ThermalConditions& bc = s.thermal->conditions;
+    for (const std::size_t k : {bc.fixed.size(), bc.fluxes.size()}) mix(k);
+    for (const TemperatureCondition& c : bc.fixed) set(c.elements);
+    for (const HeatFluxCondition& c : bc.fluxes) set(c.elements);
+  }
+  return h;
+}
+
+// Under mpirun: each rank builds the network on its share of the domain and
+// the ranks solve it together (parallel/subdomain.h; with cg the one-rank
+// bits); network and solution stay the share's.
+void solve_on_shares(std::shared_ptr<Subdomain> on, ElectricModel& e, const std::vector<double>* temperature) {
+  const Communicator& ranks = e.settings.solver.ranks();
+  const Subdomain& share = *on;
+  // Warm start: the last potentials, this share's, or the whole domain's (a
+  // checkpoint's); none if they were another share's.
+  std::vector<double> start, T;
+  const std::vector<double>* warm = nullptr;
+  if (e.solution && !e.share) warm = &(start = share_element_field(share, e.solution->potential));
+  else if (e.solution && e.share == on) warm = &e.solution->potential;
+  if (temperature) T = share_element_field(share, *temperature);
+  // Kept only once solved, so that a failed solve leaves the model as it was.
+  ElectricalNetwork net = build_network(share.domain, *e.surfaces, temperature ? &T : nullptr);
+  ElectricSolution solution = ohm::solve_electric(share, net, e.conditions, e.settings, ranks, warm);
+  e.network = std::move(net);
+  e.solution = std::move(solution);
+  e.share = std::move(on);
+}
+}  // namespace
 
 const ElectricSolution& Scene::solve_electric() {
   if (!electric) throw InputError("the scene has no electric model (add electric = {...} to ohm.scene)");
@@ -14,6 +81,11 @@ const ElectricSolution& Scene::solve_electric() {
   if (thermal) e.solved_temperature = temperature();
   const std::vector<double>* temperature = thermal ? &e.solved_temperature : nullptr;
   const std::vector<double>* start = e.solution ? &e.solution->potential : nullptr;  // read before reassigned
+  if (std::shared_ptr<Subdomain> on = rank_share()) {
+    solve_on_shares(std::move(on), e, temperature);
+    return *e.solution;
+  }
+  e.share = nullptr;
   if (!mechanics) {
     e.network = build_network(*domain, *e.surfaces, temperature);
     e.solution = ohm::solve_electric(*domain, *e.network, e.conditions, e.settings, start);
@@ -46,10 +118,118 @@ bool Scene::electric_stale(bool geometry_checked) {
   return resistivity_change(*domain, electric->solved_temperature, temperature()) > electric->resolve_tolerance;
 }
 
-std::vector<double> Scene::joule_power() {
+std::vector<double> Scene::joule_power(const Subdomain* on) {
   if (!electric) return {};
   if (!electric->solution) solve_electric();
-  return ohm::joule_power(*domain, *electric->network, *electric->solution, thermal ? thermal->settings.eta : 1.0);
+  const ElectricModel& e = *electric;
+  const double eta = thermal ? thermal->settings.eta : 1.0;
+  if (!e.share) {  // solved on the whole domain (or read from a checkpoint)
+    std::vector<double> power = ohm::joule_power(*domain, *e.network, *e.solution, eta);
+    return on ? share_element_field(*on, power) : power;
+  }
+  // Each rank's own elements have all their bonds in its share: right there
+  // (a ghost's is not: it lacks the bonds its owner holds).
+  std::vector<double> power = ohm::joule_power(e.share->domain, *e.network, *e.solution, eta);
+  if (on == e.share.get()) return power;
+  power = whole_element_field(*e.share, power, e.settings.solver.ranks());
+  return on ? share_element_field(*on, power) : power;
+}
+
+const Communicator& Scene::ranks() const {
+  if (electric) return electric->settings.solver.ranks();
+  if (thermal) return thermal->settings.solver.ranks();
+  return Communicator::self();
+}
+
+std::shared_ptr<Subdomain> Scene::rank_share() {
+  const Communicator& on = ranks();
+  if (mechanics || !on.distributed()) return nullptr;
+  on.check_same(fingerprint(*this), "the network: its domain (element count, positions, radii, materials, bonds) "
+                                    "or its conditions' element sets");
+  const Domain& whole = *domain;
+  if (!share || share->partition.start.back() != whole.count() || share->whole_bonds != whole.bond_count() ||
+      share->partition.ranks() != on.size())
+    share = std::make_shared<Subdomain>(extract_subdomain(whole, on.partition(whole.count()), on.rank()));
+  Domain& d = share->domain;
+  for (std::size_t l = 0; l < share->element.size(); ++l) d.material[l] = whole.material[share->element[l]];
+  d.materials = whole.materials;
+  return share;
+}
+
+namespace {
+// The value of a whole-domain element or bond on every rank: from the model's
+// whole fields, or sent by the rank that owns it (the owner of its element,
+// of a bond's first element).
+double value_at(const ElectricModel& e, const std::vector<double>& values, std::size_t global, std::size_t owned_by,
+                const std::int64_t local) {
+  if (!e.share) return values[global];
+  const Communicator& ranks = e.settings.solver.ranks();
+  const int owner = e.share->partition.owner(owned_by);
+  return ranks.sent_by(owner, ranks.rank() == owner ? values[static_cast<std::size_t>(local)] : 0.0);
+}
+
+const ElectricModel& solved(const std::optional<ElectricModel>& e, const char* what) {
+  if (!e) throw InputError(std::string(what) + ": the scene has no electric model (add electric = {...})");
+  if (!e->solution) throw InputError(std::string(what) + ": nothing solved yet (call sim:solve() first)");
+  return *e;
+}
+
+void check_index(std::int64_t k, std::size_t size, const char* what, const char* index) {
+  if (k < 0 || static_cast<std::size_t>(k) >= size)
+    throw InputError(std::string(what) + ": " + index + " " + std::to_string(k) + " does not exist (there are " +
+                     std::to_string(size) + ")");
+}
+}  // namespace
+
+double Scene::potential_at(index_t i) const {
+  const ElectricModel& e = solved(electric, "sim:potential_at");
+  check_index(i, domain->count(), "sim:potential_at", "element");
+  const auto g = static_cast<std::size_t>(i);
+  return value_at(e, e.solution->potential, g, g, e.share ? e.share->local(i) : -1);
+}
+
+double Scene::bond_current(index_t b) const {
+  const ElectricModel& e = solved(electric, "sim:bond_current");
+  check_index(b, domain->bond_count(), "sim:bond_current", "bond");
+  const auto g = static_cast<std::size_t>(b);
+  return value_at(e, e.solution->current, g, static_cast<std::size_t>(domain->bonds.first[g]),
+                  e.share ? e.share->local_bond(b) : -1);
+}
+
+WholeElectricFields::WholeElectricFields(Scene& s, GatherTo to) {
+  if (!s.electric || !s.electric->share) return;
+  ElectricModel& e = *s.electric;
+  const Subdomain& share = *e.share;
+  const Communicator& ranks = e.settings.solver.ranks();
+  auto elements = [&](const std::vector<double>& v) { return whole_element_field(share, v, ranks, to); };
+  auto bonds = [&](const std::vector<double>& v) { return whole_bond_field(share, v, ranks, to); };
+  ElectricalNetwork net;
+  net.surface = elements(e.network->surface);
+  net.volume_fraction = elements(e.network->volume_fraction);
+  net.resistivity = elements(e.network->resistivity);
+  net.bond_surface = bonds(e.network->bond_surface);
+  net.conductance = bonds(e.network->conductance);
+  net.first_share = bonds(e.network->first_share);
+  std::optional<ElectricSolution> whole;
+  if (e.solution) {
+    whole = *e.solution;  // the whole domain's figures, and the share's fields until replaced
+    whole->potential = elements(e.solution->potential);
+    whole->current = bonds(e.solution->current);
+    whole->voltage_drop = bonds(e.solution->voltage_drop);
+    if (!e.solution->contact_power.empty()) whole->contact_power = elements(e.solution->contact_power);
+  }
+  // Swapped in only once everything is gathered.
+  model_ = &e;
+  share_ = std::move(e.share);
+  network_ = std::exchange(e.network, std::move(net));
+  solution_ = std::exchange(e.solution, std::move(whole));
+}
+
+WholeElectricFields::~WholeElectricFields() {
+  if (!model_) return;
+  model_->share = std::move(share_);
+  model_->network = std::move(network_);
+  model_->solution = std::move(solution_);
 }
 
 HeatConduction Scene::heat_conduction() const {

@@ -31,6 +31,12 @@ struct ElectricModel {
   // number of such contacts in the last solve.
   bool contact_resistance = false;
   std::size_t contacts = 0;
+  // Under mpirun (scenes without mechanics): this rank's share of the domain
+  // (parallel/subdomain.h) that `network` and `solution` were built and
+  // solved on, so their per-element and per-bond fields are the share's
+  // (elements in share.element, bonds in share.bond); WholeElectricFields
+  // makes them whole for an output. Null: they are the whole domain's.
+  std::shared_ptr<Subdomain> share;
 };
 
 struct ThermalSettings {
@@ -56,6 +62,18 @@ struct Scene {
   std::optional<ThermalModel> thermal;
   std::optional<MechanicsModel> mechanics;
   double time = 0.0;  // s, advanced by the time loop
+  // Under mpirun, for a scene without mechanics: this rank's share of the
+  // domain (parallel/subdomain.h), on which the networks are built and the
+  // models solved; cut on first use by rank_share().
+  std::shared_ptr<Subdomain> share;
+
+  // The ranks the scene's models solve on (one rank: self).
+  const Communicator& ranks() const;
+  // This rank's share (cut on first use and kept: without mechanics the
+  // elements and bonds do not change; its materials are copied again at
+  // every call, so a d:set_material since is seen), or null on one rank and
+  // with mechanics, whose networks are the whole domain's on every rank.
+  std::shared_ptr<Subdomain> rank_share();
 
   // Builds the network from the domain as it is now (at the current
   // temperatures, if the scene is thermal) and solves, warm-started from the
@@ -70,18 +88,52 @@ struct Scene {
   bool electric_stale(bool geometry_checked = false);
 
   // The heat sources of the scene as it is: the Joule power of the last
-  // electrical solution (solving first if there is none), or none.
-  std::vector<double> joule_power();
+  // electrical solution (solving first if there is none), or none; per
+  // element of the whole domain, or of `share` (a rank_share()).
+  std::vector<double> joule_power(const Subdomain* share = nullptr);
   // The temperatures, set to the initial value and the imposed ones on first use.
   std::vector<double>& temperature();
-  // Throws InputError if the scene has no thermal model.
-  HeatConduction heat_conduction() const;
+  // The thermal network on the whole domain (with mechanics, on the deformed
+  // body without its broken bonds). Throws InputError if the scene has no
+  // thermal model.
   ThermalNetwork thermal_network() const;
+  // Heat conduction on that network, on this process alone (runs and
+  // sim:steady use scene/scene_heat.h, which works on a rank's share).
+  HeatConduction heat_conduction() const;
+
+  // The last solution's potential at element i and current in bond b of
+  // the whole domain, on every rank (under mpirun each rank calls it: the
+  // rank that holds the value sends it). Throws InputError if nothing is
+  // solved yet or the index does not exist.
+  double potential_at(index_t i) const;
+  double bond_current(index_t b) const;
 
   // The domain the networks are built on: the domain itself, or with
   // mechanics the geometry of its last network (MechanicsModel::
   // network_geometry), whose broken bonds the networks then cut.
   const Domain& conducting_geometry() const;
+};
+
+// While it lives, the electric model's network and solution are the whole
+// domain's, gathered from the ranks' shares (collective: every rank makes one
+// at the same point), until it ends and puts the share's fields back. With
+// GatherTo::first_rank only rank 0 holds the whole fields (O(N + M) values)
+// and the other ranks' model has none meanwhile: for a file rank 0 writes
+// (state files, time series, checkpoints); SPICE decks, built on every
+// rank, gather to all. On one rank, or for a model solved on the whole
+// domain, it does nothing.
+class WholeElectricFields {
+ public:
+  WholeElectricFields(Scene& s, GatherTo to);
+  ~WholeElectricFields();
+  WholeElectricFields(const WholeElectricFields&) = delete;
+  WholeElectricFields& operator=(const WholeElectricFields&) = delete;
+
+ private:
+  ElectricModel* model_ = nullptr;  // null: nothing to put back
+  std::shared_ptr<Subdomain> share_;
+  std::optional<ElectricalNetwork> network_;
+  std::optional<ElectricSolution> solution_;
 };
 
 }  // namespace ohm

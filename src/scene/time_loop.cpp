@@ -9,6 +9,7 @@
 #include "io/checkpoint.h"
 #include "io/state_file.h"
 #include "scene/interruption.h"
+#include "scene/scene_heat.h"
 
 namespace ohm {
 
@@ -162,8 +163,8 @@ RunReport run(Scene& s, const RunSettings& r) {
                      " = needs a scene with mechanics (it counts mechanical steps)");
   RunReport out;
   const auto start = Clock::now();
-  std::optional<HeatConduction> heat;
-  if (s.thermal) heat.emplace(*s.domain, s.thermal_network(), s.thermal->conditions);
+  std::optional<SceneHeat> heat;
+  if (s.thermal) heat.emplace(s);
   const double thermal_limit = heat ? heat->explicit_step_limit() : HUGE_VAL;
 
   // The step, and why; with mechanics, how often heat conduction steps.
@@ -191,23 +192,13 @@ RunReport run(Scene& s, const RunSettings& r) {
   out.plan = plan_text(s, duration, steps, out.dt, why, conduction_every);
   if (r.progress) std::fprintf(stderr, "%s\n", out.plan.c_str());
 
-  std::vector<double> no_temperature;
-  std::vector<double>& T = s.thermal ? s.temperature() : no_temperature;
-  if (heat) heat->impose(T);
-  std::vector<double> Q;
   double source_power = 0.0;  // into free elements
-  auto update_sources = [&] {
-    Q = heat->sources(s.electric ? s.joule_power() : std::vector<double>{});
-    source_power = 0.0;
-    for (std::size_t i = 0; i < Q.size(); ++i)
-      if (heat->free()[i]) source_power += Q[i];
-  };
   auto solve_electric = [&] {
     const auto t0 = Clock::now();
     s.solve_electric();
     out.electric_seconds += seconds_since(t0);
     ++out.electric_solves;
-    Q.clear();
+    if (heat) heat->forget_sources();
   };
   const std::size_t record_every = r.record_every > 0 ? r.record_every : std::max<std::size_t>(1, steps / 10000);
   std::optional<TimeSeriesWriter> series;
@@ -228,18 +219,11 @@ RunReport run(Scene& s, const RunSettings& r) {
   // pieces takes the same steps.
   MechanicsModel::Pending local;
   MechanicsModel::Pending& pending = s.mechanics ? s.mechanics->conduction_pending : local;
-  // On several ranks an explicit step exchanges only the ghosts' new
-  // temperatures; the whole field is gathered when something needs it
+  // On a rank's share a step updates only its own elements and its ghosts;
+  // the scene's whole field is made current when something needs it
   // (outputs, checkpoints, the end of the run), or after every step when
   // resistivities or the beams' rest lengths follow the temperatures.
-  const Communicator& ranks = s.thermal ? s.thermal->settings.solver.ranks() : Communicator::self();
-  const bool gather_each_step = (resistivity_follows_temperature(*s.domain) && s.electric) || s.mechanics;
-  bool scattered = false;  // T right only on this rank's elements and their ghosts
-  auto whole_field = [&] {
-    if (!scattered) return;
-    heat->gather_temperatures(T, ranks);
-    scattered = false;
-  };
+  const bool publish_each_step = (resistivity_follows_temperature(*s.domain) && s.electric) || s.mechanics;
   const InterruptGuard guard;
   for (std::size_t k = 0; k < steps; ++k) {
     // 1. Mechanics; a network that changed is rebuilt for heat conduction too.
@@ -252,10 +236,9 @@ RunReport run(Scene& s, const RunSettings& r) {
         if (s.electric) solve_electric();
         else s.mechanics->note_network_built(*s.domain);
         if (heat) {
-          heat.emplace(*s.domain, s.thermal_network(), s.thermal->conditions);
+          heat.emplace(s);
           if (r.thermal_every == 0)
             conduction_every = std::min(conduction_every, steps_within_limit(heat->explicit_step_limit(), out.dt, 10));
-          Q.clear();
         }
       }
     }
@@ -267,16 +250,12 @@ RunReport run(Scene& s, const RunSettings& r) {
     pending.time += out.dt;
     if (heat && pending.steps >= conduction_every) {
       const auto t0 = Clock::now();
-      if (Q.empty()) update_sources();
+      if (!heat->has_sources()) source_power = heat->update_sources();
       const double step = pending.time;
-      if (s.thermal->settings.stepping == Stepping::explicit_euler) {
-        heat->step_explicit(T, Q, step, ranks, gather_each_step);
-        scattered = ranks.distributed() && !gather_each_step;
-      } else
-        heat->step_implicit(T, Q, step, s.thermal->settings.solver);
+      heat->step(step, publish_each_step);
       s.thermal->heat_in += source_power * step;
       ++out.thermal_steps;
-      if (s.mechanics) s.mechanics->expand(*s.domain, T, s.thermal->settings.initial);
+      if (s.mechanics) s.mechanics->expand(*s.domain, s.temperature(), s.thermal->settings.initial);
       out.thermal_seconds += seconds_since(t0);
       pending = {};
     }
@@ -286,7 +265,7 @@ RunReport run(Scene& s, const RunSettings& r) {
     const bool checkpointed = !r.checkpoint.empty() &&
                               (k + 1 == steps || (r.checkpoint_every > 0 && (k + 1) % r.checkpoint_every == 0));
     const int signal = guard.received();
-    if (written || checkpointed || signal != 0 || k + 1 == steps) whole_field();
+    if (heat && (written || checkpointed || signal != 0 || k + 1 == steps)) heat->publish();
     if (series && written) series->write_step(s);
     if (checkpointed) {
       save_checkpoint(s, r.checkpoint);

@@ -266,6 +266,27 @@ void check_share_electric(const Domain& d, const std::string& name, bool face) {
   check(t.report.iterations == a.report.iterations && t.refinements == a.refinements,
         what + ": the same iterations and refinement rounds on the shares");
   if (face) check(same_bits_at(t.contact_power, a.contact_power, s.element), what + ": contact power on the shares");
+  // The share's fields made whole on every rank: the one-rank fields.
+  check(same_bits(whole_element_field(s, t.potential, all), a.potential) &&
+            same_bits(whole_bond_field(s, t.current, all), a.current) &&
+            same_bits(whole_bond_field(s, share_bond_field(s, a.voltage_drop), all), a.voltage_drop),
+        what + ": potentials and bond currents gathered from the shares");
+  // An EMF on a bond past the whole domain's last: refused on every rank as
+  // on the whole domain, though no share holds that bond.
+  ElectricalConditions wrong = bc;
+  wrong.emfs.push_back({{static_cast<index_t>(d.bond_count())}, 1.0});
+  auto refusal = [](auto&& solve) {
+    try {
+      solve();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  const std::string whole_message = refusal([&] { solve_electric(d, net, wrong, cg); });
+  const std::string share_message = refusal([&] { solve_electric(s, local, wrong, cg, all); });
+  check(share_message == whole_message && whole_message.find("does not exist") != std::string::npos,
+        what + ": an EMF on a bond that does not exist is refused on the shares (\"" + share_message + "\")");
 }
 
 void check_share_thermal(const Domain& d, const std::string& name) {

@@ -18,9 +18,21 @@ sim:potential{ elements = d:face("zmin", {tolerance = 3}), value = 1.0, name = "
 sim:potential{ elements = d:face("zmax", {tolerance = 3}), value = 0.0, name = "bottom" }
 local r = sim:solve()
 print(string.format("ranks %d: %d elements, R = %.17g ohm", ohm.ranks, d:count(), r.resistance))
+-- Values read back one at a time, wherever their rank: the same on every
+-- rank count (compare_ranks.cmake compares these lines).
+for k = 0, 6 do
+  local i, b = (k * (d:count() - 1)) // 6, (k * (d:bond_count() - 1)) // 6
+  print(string.format("probe %d: potential %.17g V, current %.17g A", k, sim:potential_at(i), sim:bond_current(b)))
+end
 local run = sim:run{ duration = 5e-3, output = out .. "_series.h5", every = 5, progress = false }
 print(string.format("explicit: %d steps of %.6g s", run.steps, run.dt))
 ohm.save(sim, out .. "_explicit.h5")
+-- A checkpoint written from the shares, read back on every rank and run on
+-- (the checkpoint itself holds the solve's wall time; the resumed run is compared).
+sim:checkpoint(out .. "_checkpoint.h5")
+local resumed = ohm.restart(out .. "_checkpoint.h5")
+resumed:run{ duration = 2e-3, progress = false }
+ohm.save(resumed, out .. "_resumed.h5")
 -- Implicit steps and the steady state, one face held.
 local cold = ohm.scene{ domain = d, electric = {}, thermal = { stepping = "implicit" } }
 cold:potential{ elements = d:face("zmin", {tolerance = 3}), value = 1.0, name = "top" }
