@@ -99,6 +99,8 @@ function(ohmdem_mpi_script_test name ranks script expect_exit pattern)
 endfunction()
 ohmdem_mpi_script_test(mpi_one_rank_fails 3 ${S}/mpi_faults.lua fail "mpi_faults.lua:[0-9]+: rank 2 gives up here" "fault=one_rank")
 ohmdem_mpi_script_test(mpi_inconsistent_inputs 2 ${S}/mpi_faults.lua fail "the ranks disagree on the network" "fault=inputs")
+ohmdem_mpi_script_test(mpi_inconsistent_heat 2 ${S}/mpi_faults.lua fail "the ranks disagree on the network" "fault=heat")
+ohmdem_mpi_script_test(mpi_inconsistent_sets 3 ${S}/mpi_faults.lua fail "the ranks disagree on the network" "fault=sets")
 ohmdem_mpi_script_test(mpi_two_ranks_run 2 ${S}/mpi_faults.lua pass "mpi_faults: no fault raised" "fault=none")
 ohmdem_mpi_script_test(mpi_direct_solver_refused 2 ${S}/mpi_faults.lua fail "mpi_faults.lua:[0-9]+: ohm.scene: electric: solver 'lu' runs on one rank only" "fault=direct")
 

@@ -1,5 +1,6 @@
 #include "scene/scene.h"
 
+#include <algorithm>
 #include <bit>
 #include <utility>
 
@@ -216,7 +217,10 @@ WholeElectricFields::WholeElectricFields(Scene& s, GatherTo to) {
     whole->potential = elements(e.solution->potential);
     whole->current = bonds(e.solution->current);
     whole->voltage_drop = bonds(e.solution->voltage_drop);
-    if (!e.solution->contact_power.empty()) whole->contact_power = elements(e.solution->contact_power);
+    // Decided by the conditions, alike on every rank (a share may hold no element).
+    const bool faces = std::any_of(e.conditions.potentials.begin(), e.conditions.potentials.end(),
+                                   [](const PotentialCondition& p) { return !p.held(); });
+    if (faces) whole->contact_power = elements(e.solution->contact_power);
   }
   // Swapped in only once everything is gathered.
   model_ = &e;

@@ -31,6 +31,7 @@ double SceneHeat::update_sources() {
   if (share_) into_free = whole_element_field(*share_, into_free, scene_.ranks());
   double total = 0.0;
   for (double q : into_free) total += q;
+  sources_ready_ = true;
   return total;
 }
 

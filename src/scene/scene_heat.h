@@ -29,8 +29,10 @@ class SceneHeat {
   // Returns the power into the free elements, W (the scene's heat_in grows by
   // it times each step).
   double update_sources();
-  bool has_sources() const { return !sources_.empty(); }
-  void forget_sources() { sources_.clear(); }
+  // Whether the sources are up to date (not their size: a rank's share may
+  // hold no element, and every rank must decide alike).
+  bool has_sources() const { return sources_ready_; }
+  void forget_sources() { sources_ready_ = false; }
   // One step of dt, explicit or implicit as the scene's thermal settings
   // say; publish: the scene's temperatures made current afterwards.
   void step(double dt, bool publish);
@@ -48,6 +50,7 @@ class SceneHeat {
   std::optional<HeatConduction> heat_;
   std::vector<double> local_;         // on a share: its temperatures
   std::vector<double> sources_;       // W per element (of the share)
+  bool sources_ready_ = false;
   bool stale_ = false;                // the scene's temperatures lag behind
   std::vector<double>& working();     // the temperatures stepped
   const std::vector<double>& working() const;

@@ -4,15 +4,26 @@
 --                   (MPI_Abort), not wait for it forever;
 --   fault=inputs    the ranks build different domains (the last rank another
 --                   spacing): refused before solving, on every rank;
---   fault=direct    a direct solver, which runs on one rank only: refused.
+--   fault=direct    a direct solver, which runs on one rank only: refused;
+--   fault=heat      the ranks build different domains for a thermal run
+--                   (no electrical solve): refused before stepping;
+--   fault=sets      the same domain, but the last rank holds another
+--                   electrode set: refused before solving.
 local fault = arg.fault
 local last = ohm.rank == ohm.ranks - 1
-local spacing = (fault == "inputs" and last) and 2.5e-4 or 2e-4
+local spacing = ((fault == "inputs" or fault == "heat") and last) and 2.5e-4 or 2e-4
 local d = ohm.lattice{ shape = ohm.box{ min = {0, 0, 0}, max = {2e-3, 2e-3, 5e-3} }, spacing = spacing,
-  material = ohm.material{ resistivity = 0.73e-6 } }
+  material = ohm.material{ resistivity = 0.73e-6, density = 7900, specific_heat = 500, conductivity = 15 } }
+if fault == "heat" then
+  local hot = ohm.scene{ domain = d, thermal = {} }
+  hot:heat_flux{ elements = d:face("zmax"), value = 1.0 }
+  hot:run{ duration = 1e-3, progress = false }
+  print("mpi_faults: no fault raised")
+  return
+end
 local sim = ohm.scene{ domain = d, electric = { solver = fault == "direct" and "lu" or "cg" } }
 sim:potential{ elements = d:face("zmin"), value = 1.0 }
-sim:potential{ elements = d:face("zmax"), value = 0.0 }
+sim:potential{ elements = (fault == "sets" and last) and d:face("zmax", {tolerance = 3}) or d:face("zmax"), value = 0.0 }
 if fault == "one_rank" and last then error("rank " .. ohm.rank .. " gives up here") end
 sim:solve()
 print("mpi_faults: no fault raised")

@@ -18,6 +18,8 @@ sim:potential{ elements = d:face("zmin", {tolerance = 3}), value = 1.0, name = "
 sim:potential{ elements = d:face("zmax", {tolerance = 3}), value = 0.0, name = "bottom" }
 local r = sim:solve()
 print(string.format("ranks %d: %d elements, R = %.17g ohm", ohm.ranks, d:count(), r.resistance))
+-- The network as a SPICE deck, gathered from the shares.
+ohm.export_spice(sim, out .. "_deck.cir")
 -- Values read back one at a time, wherever their rank: the same on every
 -- rank count (compare_ranks.cmake compares these lines).
 for k = 0, 6 do
@@ -42,6 +44,16 @@ cold:run{ duration = 5e-2, dt = 1e-2, progress = false }
 ohm.save(cold, out .. "_implicit.h5")
 cold:steady()
 ohm.save(cold, out .. "_steady.h5")
+-- A small bar heated by its current, without mechanics: 320 elements, two
+-- reduction blocks, so on 3 ranks one rank's share holds no element (every
+-- collective must still be taken by every rank).
+local small = ohm.lattice{ shape = ohm.box{ min = {0, 0, 0}, max = {4e-4, 4e-4, 2e-3} }, spacing = 1e-4,
+  arrangement = "cubic", material = steel }
+local warm = ohm.scene{ domain = small, electric = {}, thermal = {} }
+warm:potential{ face = "zmin", value = 1.0, name = "top" }
+warm:potential{ face = "zmax", value = 0.0, name = "bottom" }
+warm:run{ duration = 1e-3, progress = false }
+ohm.save(warm, out .. "_small.h5")
 -- A bonded bar pulled apart with the current on (contacts, Holm, Joule
 -- heating, expansion): the loop runs on every rank, the solves across them.
 -- 320 elements, two reduction blocks: on 3 ranks one rank owns no rows.
