@@ -3,7 +3,10 @@
 // and ~10^6 elements, measured in one run three ways:
 //   1 rank  x 1 thread     (rank 0 alone, Communicator::self)
 //   1 rank  x 2 threads    (the same, OMP 2)
-//   2 ranks x 1 thread     (both ranks, Communicator::world)
+//   2 ranks x 1 thread     (both ranks, Communicator::world, each on its
+//                           share of the domain as a scene is: its network
+//                           built on the share, solve_electric(share, ...),
+//                           HeatConduction(share, ...))
 // each with the Jacobi CG ("cg"), the multigrid one ("amg-cg", whose
 // setup is counted in its CG time) and the SSOR one ("ssor-cg").
 // While rank 0 runs alone, rank 1 waits in a sleeping poll (not a spinning
@@ -73,37 +76,72 @@ struct Timing {
   int iterations = 0;
 };
 
-Timing measure(const ohm::Domain& d, const ohm::ElectricalNetwork& net, const ohm::ElectricalConditions& bc,
-               const ohm::HeatConduction& heat, const ohm::Communicator& ranks, const char* solver, int repeats,
-               int steps) {
-  Timing t;
-  t.solve = t.cg = t.step = 1e300;
+// Best of `repeats` electrical solves (solve(settings) -> ElectricSolution):
+// the whole solve, the CG (for amg-cg its set-up included), its iterations.
+template <class Solve>
+void time_solves(Solve&& solve, const ohm::Communicator& ranks, const char* solver, int repeats, Timing& t) {
+  t.solve = t.cg = 1e300;
   ohm::ElectricSettings s;
   s.solver.name = solver;
   s.solver.tolerance = 1e-10;
   s.solver.communicator = &ranks;
-  std::vector<double> potential;
   for (int k = 0; k < repeats; ++k) {
     MPI_Barrier(ranks.handle());
     const auto t0 = Clock::now();
-    const ohm::ElectricSolution r = ohm::solve_electric(d, net, bc, s);
+    const ohm::ElectricSolution r = solve(s);
     t.solve = std::min(t.solve, since(t0));
-    t.cg = std::min(t.cg, r.report.seconds);  // amg-cg: its setup included
+    t.cg = std::min(t.cg, r.report.seconds);
     t.iterations = r.report.iterations;
   }
-  std::vector<double> T(d.count(), 293.15), Q(d.count(), 1e-6);
-  const double dt = heat.explicit_step_limit();
+}
+
+// Seconds per step of `steps` calls of step().
+template <class Step>
+double time_steps(Step&& step, const ohm::Communicator& ranks, int steps) {
   MPI_Barrier(ranks.handle());
   const auto t0 = Clock::now();
-  for (int k = 0; k < steps; ++k) heat.step_explicit(T, Q, dt, ranks);
-  t.step = since(t0) / steps;
-  MPI_Barrier(ranks.handle());
-  const auto t1 = Clock::now();
-  for (int k = 0; k < steps; ++k) heat.step_explicit(T, Q, dt, ranks, false);
-  t.halo_step = since(t1) / steps;
+  for (int k = 0; k < steps; ++k) step();
+  return since(t0) / steps;
+}
+
+// On the whole domain (one rank here): a heat step gathered to every rank,
+// or exchanging only the ghosts.
+Timing measure(const ohm::Domain& d, const ohm::ElectricalNetwork& net, const ohm::ElectricalConditions& bc,
+               const ohm::HeatConduction& heat, const ohm::Communicator& ranks, const char* solver, int repeats,
+               int steps) {
+  Timing t;
+  time_solves([&](const ohm::ElectricSettings& s) { return ohm::solve_electric(d, net, bc, s); }, ranks, solver,
+              repeats, t);
+  std::vector<double> T(d.count(), 293.15), Q(d.count(), 1e-6);
+  const double dt = heat.explicit_step_limit();
+  t.step = time_steps([&] { heat.step_explicit(T, Q, dt, ranks); }, ranks, steps);
+  t.halo_step = time_steps([&] { heat.step_explicit(T, Q, dt, ranks, false); }, ranks, steps);
   heat.gather_temperatures(T, ranks);
   return t;
 }
+
+// The same on this rank's share (both ranks): a heat step made whole on
+// every rank afterwards (what a run does when resistivities follow the
+// temperature), or exchanging only the ghosts (what it does otherwise).
+Timing measure_share(const ohm::Subdomain& share, const ohm::ElectricalNetwork& net,
+                     const ohm::ElectricalConditions& bc, const ohm::HeatConduction& heat,
+                     const ohm::Communicator& ranks, const char* solver, int repeats, int steps) {
+  Timing t;
+  time_solves([&](const ohm::ElectricSettings& s) { return ohm::solve_electric(share, net, bc, s, ranks); }, ranks,
+              solver, repeats, t);
+  const std::size_t n = share.element.size();
+  std::vector<double> T(n, 293.15), Q(n, 1e-6), whole;
+  const double dt = heat.explicit_step_limit();
+  t.step = time_steps(
+      [&] {
+        heat.step_explicit(T, Q, dt, ranks);
+        whole = ohm::whole_element_field(share, T, ranks);
+      },
+      ranks, steps);
+  t.halo_step = time_steps([&] { heat.step_explicit(T, Q, dt, ranks); }, ranks, steps);
+  return t;
+}
+
 template <class T>
 double bytes(const std::vector<T>& v) {
   return static_cast<double>(v.capacity() * sizeof(T));
@@ -314,6 +352,9 @@ int main(int argc, char** argv) {
     bc.potentials.push_back({"bottom", ohm::face_elements(d, ohm::Face::zmax).elements, 0.0});
     const ohm::ThermalConditions tc;
     const ohm::HeatConduction heat(d, ohm::build_thermal_network(d, surfaces), tc);
+    const ohm::Subdomain share = ohm::extract_subdomain(d, world.partition(d.count()), rank);
+    const ohm::ElectricalNetwork share_net = ohm::build_network(share.domain, surfaces);
+    const ohm::HeatConduction share_heat(share, ohm::build_thermal_network(share.domain, surfaces), tc, world);
     const std::size_t n = d.count(), m = d.bond_count();
     const int repeats = n > 200000 ? 1 : 3, steps = n > 200000 ? 20 : 100;
 
@@ -337,7 +378,7 @@ int main(int argc, char** argv) {
         if (w.ranks == 1)
           on_rank0_alone([&] { t = measure(d, net, bc, heat, ohm::Communicator::self(), w.solver, repeats, steps); });
         else
-          t = measure(d, net, bc, heat, world, w.solver, repeats, steps);
+          t = measure_share(share, share_net, bc, share_heat, world, w.solver, repeats, steps);
         if (round == 0 || t.cg < w.t.cg) w.t.cg = t.cg, w.t.solve = t.solve, w.t.iterations = t.iterations;
         if (round == 0 || t.step < w.t.step) w.t.step = t.step;
         if (round == 0 || t.halo_step < w.t.halo_step) w.t.halo_step = t.halo_step;
@@ -345,8 +386,8 @@ int main(int argc, char** argv) {
     // Communication of the distributed CG: per iteration one halo exchange
     // (values sent by each rank) and two reproducible reductions gathering
     // 1 + 2 series of block partials (values received by each rank).
-    std::vector<char> free(n, 1);
-    const ohm::NetworkLaplacian K(d.bonds, net.conductance, free, {}, world);
+    std::vector<char> free(share.element.size(), 1);
+    const ohm::NetworkLaplacian K(share, share_net.conductance, free, {}, world);
     long halo = static_cast<long>(K.halo()->values_sent()), halo_max = 0;
     MPI_Allreduce(&halo, &halo_max, 1, MPI_LONG, MPI_MAX, MPI_COMM_WORLD);
     const ohm::Partition part = world.partition(n);
@@ -371,7 +412,7 @@ int main(int argc, char** argv) {
                   "or %ld values sent in a halo-only step\n",
                   halo_max, 8e-3 * static_cast<double>(halo_max), reduction_values,
                   8e-3 * static_cast<double>(reduction_values), n / 2, 8e-6 * static_cast<double>(n / 2),
-                  static_cast<long>(heat.halo_values_sent()));
+                  static_cast<long>(share_heat.halo_values_sent()));
 
       // What this predicts for P = 64 ranks and N = 10^8: compute per rank
       // scales with N/P (time per row per iteration measured here on one
