@@ -38,6 +38,7 @@
 #include "electric/components.h"
 #include "electric/electric_solve.h"
 #include "electric/face_electrode.h"
+#include "geometry/box.h"
 #include "geometry/cylinder.h"
 #include "packing/compaction.h"
 #include "packing/lattice.h"
@@ -342,6 +343,60 @@ void check_share_thermal(const Domain& d, const std::string& name) {
         name + ": the heat steps changed the temperatures");
 }
 
+// A 320-element bar: two reduction blocks, so on 3 ranks one rank's share
+// holds no element and no bond. Every collective must still be taken by
+// every rank: the electrical solve with face electrodes, the whole fields
+// gathered, heat steps and the steady state, all the one-rank bits.
+void check_empty_share() {
+  const Communicator& all = Communicator::world();
+  LatticeParameters p;
+  p.shape = std::make_shared<Box>(Vec3(0, 0, 0), Vec3(4e-4, 4e-4, 2e-3));
+  p.spacing = 1e-4;
+  p.arrangement = Arrangement::cubic;
+  p.material.resistivity = 0.73e-6;
+  p.material.density = 7900;
+  p.material.specific_heat = 500;
+  p.material.conductivity = 15;
+  const Domain d = make_lattice(p);
+  const Subdomain s = extract_subdomain(d, all.partition(d.count()), all.rank());
+  const std::string name = "320-element bar (" + std::to_string(s.owned()) + " elements here)";
+  const TableSurfaces surfaces(terreros_table());
+  ElectricalConditions bc;
+  const std::vector<index_t> top = face_elements(d, Face::zmin).elements, bottom = face_elements(d, Face::zmax).elements;
+  bc.potentials.push_back(face_electrode(d, surfaces, top, Face::zmin, 1.0, "top"));
+  bc.potentials.push_back(face_electrode(d, surfaces, bottom, Face::zmax, 0.0, "bottom"));
+  ElectricSettings cg;
+  cg.solver.tolerance = 1e-10;
+  const ElectricSolution a = solve_electric(d, build_network(d, surfaces), bc, cg);
+  const ElectricSolution t = solve_electric(s, build_network(s.domain, surfaces), bc, cg, all);
+  check(same_bits(whole_element_field(s, t.potential, all), a.potential) &&
+            same_bits(whole_bond_field(s, t.current, all), a.current) &&
+            same_bits(whole_element_field(s, t.contact_power, all), a.contact_power) &&
+            same_bits({t.resistance}, {a.resistance}),
+        name + ": potentials, currents, contact power and R gathered from the shares");
+  ThermalConditions tc;
+  tc.fixed.push_back({"cold", top, 293.15});
+  tc.fluxes.push_back({"hot", bottom, 0.5});
+  SolverSettings solver;
+  solver.tolerance = 1e-10;
+  auto run = [&](const HeatConduction& h) {
+    std::vector<double> T(h.free().size(), 300.0);
+    const std::vector<double> Q = h.sources({});
+    h.impose(T);
+    for (int k = 0; k < 5; ++k) h.step_explicit(T, Q, 0.9 * h.explicit_step_limit(), all);
+    std::vector<double> steady = T;
+    h.steady(steady, Q, solver);
+    return std::pair{T, steady};
+  };
+  const HeatConduction whole(d, build_thermal_network(d, surfaces), tc);
+  const HeatConduction shared(s, build_thermal_network(s.domain, surfaces), tc, all);
+  const auto [T_whole, steady_whole] = run(whole);
+  const auto [T_share, steady_share] = run(shared);
+  check(same_bits(whole_element_field(s, T_share, all), T_whole) &&
+            same_bits(whole_element_field(s, steady_share, all), steady_whole),
+        name + ": explicit steps and the steady state on the shares");
+}
+
 void check_domain(const Domain& d, const std::string& name) {
   check_share_halo(d, name);
   check_share_thermal(d, name);
@@ -450,6 +505,7 @@ int main(int argc, char** argv) {
   try {
     check_domain(test::notched_two_materials(1.3e-4), "notched FCC lattice, two materials");
     check_domain(small_packing(), "packed cylinder");
+    check_empty_share();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rank %d: error: %s\n", rank, e.what());
     MPI_Abort(MPI_COMM_WORLD, 1);
