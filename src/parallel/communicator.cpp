@@ -104,41 +104,39 @@ void Communicator::on_first_rank(const std::function<void()>& work) const {
 }
 
 namespace {
+// Every rank's `mine` one after another in rank order, on every rank
+// (root < 0) or on rank `root` only (the others get nothing).
 template <class T>
-std::vector<T> concatenated(const std::vector<T>& mine, MPI_Datatype type, MPI_Comm comm, int size) {
+std::vector<T> concatenated(const std::vector<T>& mine, MPI_Datatype type, MPI_Comm comm, int rank, int size,
+                            int root) {
+  const bool receives = root < 0 || rank == root;
   int count = static_cast<int>(mine.size());
-  std::vector<int> counts(size), offsets(size + 1, 0);
-  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
-  for (int r = 0; r < size; ++r) offsets[r + 1] = offsets[r] + counts[r];
-  std::vector<T> all(static_cast<std::size_t>(offsets[size]));
-  MPI_Allgatherv(mine.data(), count, type, all.data(), counts.data(), offsets.data(), type, comm);
-  return all;
-}
-
-std::vector<double> gathered_on_first(const std::vector<double>& mine, MPI_Comm comm, int rank, int size) {
-  int count = static_cast<int>(mine.size());
-  std::vector<int> counts(rank == 0 ? size : 0), offsets(rank == 0 ? size + 1 : 0, 0);
-  MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
-  for (int r = 0; r < static_cast<int>(counts.size()); ++r) offsets[r + 1] = offsets[r] + counts[r];
-  std::vector<double> all(rank == 0 ? static_cast<std::size_t>(offsets[size]) : 0);
-  MPI_Gatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, 0, comm);
+  std::vector<int> counts(receives ? size : 0), offsets(receives ? size + 1 : 0, 0);
+  if (root < 0) MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+  else MPI_Gather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, root, comm);
+  for (std::size_t r = 0; r < counts.size(); ++r) offsets[r + 1] = offsets[r] + counts[r];
+  std::vector<T> all(receives ? static_cast<std::size_t>(offsets[size]) : 0);
+  if (root < 0)
+    MPI_Allgatherv(mine.data(), count, type, all.data(), counts.data(), offsets.data(), type, comm);
+  else
+    MPI_Gatherv(mine.data(), count, type, all.data(), counts.data(), offsets.data(), type, root, comm);
   return all;
 }
 }  // namespace
 
 std::vector<double> Communicator::concatenate_on_first(const std::vector<double>& mine) const {
   if (!distributed()) return mine;
-  return gathered_on_first(mine, comm_, rank_, size_);
+  return concatenated(mine, MPI_DOUBLE, comm_, rank_, size_, 0);
 }
 
 std::vector<double> Communicator::concatenate(const std::vector<double>& mine) const {
   if (!distributed()) return mine;
-  return concatenated(mine, MPI_DOUBLE, comm_, size_);
+  return concatenated(mine, MPI_DOUBLE, comm_, rank_, size_, -1);
 }
 
 std::vector<std::int64_t> Communicator::concatenate(const std::vector<std::int64_t>& mine) const {
   if (!distributed()) return mine;
-  return concatenated(mine, MPI_INT64_T, comm_, size_);
+  return concatenated(mine, MPI_INT64_T, comm_, rank_, size_, -1);
 }
 
 std::vector<std::int64_t> Communicator::union_of(std::vector<std::int64_t> mine) const {

@@ -12,45 +12,62 @@ namespace ohm {
 
 namespace {
 // What must be the same on every rank before the ranks solve on their
-// shares: the whole domain each cut its share from (element count,
-// positions, radii, materials, bonds) and the conditions' element sets. A
-// rank that differs (other arguments, another script) would cut a share
-// that fits no other, or hold other sets to sum over; every rank is refused
-// instead.
-std::uint64_t fingerprint(const Scene& s) {
-  std::uint64_t h = 1469598103934665603ull;
-  auto mix = [&](std::uint64_t v) {
-    h ^= v;
-    h *= 1099511628211ull;
-  };
-  auto set = [&](const std::vector<index_t>& elements) {
+// shares. A rank that differs (other arguments, another script) would cut a
+// share that fits no other, or hold other sets to sum over; every rank is
+// refused instead. The geometry (element count, positions, radii, bonds)
+// cannot change without mechanics, so it is checked when the share is cut;
+// materials and condition sets can, so they are checked at every use.
+class Fingerprint {
+ public:
+  void mix(std::uint64_t v) {
+    h_ ^= v;
+    h_ *= 1099511628211ull;
+  }
+  void doubles(const std::vector<double>& v) {
+    for (double a : v) mix(std::bit_cast<std::uint64_t>(a));
+  }
+  void set(const std::vector<index_t>& elements) {
     mix(elements.size());
     for (index_t i : elements) mix(static_cast<std::uint64_t>(i));
-  };
-  const Domain& d = *s.domain;
-  mix(d.count());
-  mix(d.bond_count());
-  for (const std::vector<double>* v : {&d.x, &d.y, &d.z, &d.radius})
-    for (double a : *v) mix(std::bit_cast<std::uint64_t>(a));
-  for (std::int32_t m : d.material) mix(static_cast<std::uint64_t>(m));
-  for (const Material& m : d.materials)
-    for (double a : {m.resistivity, m.resistivity_coefficient}) mix(std::bit_cast<std::uint64_t>(a));
+  }
+  std::uint64_t value() const { return h_; }
+
+ private:
+  std::uint64_t h_ = 1469598103934665603ull;
+};
+
+std::uint64_t geometry_fingerprint(const Domain& d) {
+  Fingerprint f;
+  f.mix(d.count());
+  f.mix(d.bond_count());
+  for (const std::vector<double>* v : {&d.x, &d.y, &d.z, &d.radius}) f.doubles(*v);
   for (std::size_t b = 0; b < d.bond_count(); ++b)
-    mix(static_cast<std::uint64_t>(d.bonds.first[b]) << 32 | static_cast<std::uint32_t>(d.bonds.second[b]));
+    f.mix(static_cast<std::uint64_t>(d.bonds.first[b]) << 32 | static_cast<std::uint32_t>(d.bonds.second[b]));
+  return f.value();
+}
+
+std::uint64_t materials_and_sets_fingerprint(const Scene& s) {
+  Fingerprint f;
+  const Domain& d = *s.domain;
+  for (std::int32_t m : d.material) f.mix(static_cast<std::uint64_t>(m));
+  for (const Material& m : d.materials) f.doubles({m.resistivity, m.resistivity_coefficient});
   if (s.electric) {
     const ElectricalConditions& bc = s.electric->conditions;
-    for (const std::size_t k : {bc.potentials.size(), bc.currents.size(), bc.emfs.size()}) mix(k);
-    for (const PotentialCondition& p : bc.potentials) set(p.elements);
-    for (const CurrentCondition& c : bc.currents) set(c.elements);
+    for (const std::size_t k : {bc.potentials.size(), bc.currents.size(), bc.emfs.size()}) f.mix(k);
+    for (const PotentialCondition& p : bc.potentials) f.set(p.elements);
+    for (const CurrentCondition& c : bc.currents) f.set(c.elements);
   }
   if (s.thermal) {
     const ThermalConditions& bc = s.thermal->conditions;
-    for (const std::size_t k : {bc.fixed.size(), bc.fluxes.size()}) mix(k);
-    for (const TemperatureCondition& c : bc.fixed) set(c.elements);
-    for (const HeatFluxCondition& c : bc.fluxes) set(c.elements);
+    for (const std::size_t k : {bc.fixed.size(), bc.fluxes.size()}) f.mix(k);
+    for (const TemperatureCondition& c : bc.fixed) f.set(c.elements);
+    for (const HeatFluxCondition& c : bc.fluxes) f.set(c.elements);
   }
-  return h;
+  return f.value();
 }
+
+constexpr const char* disagreement =
+    "the network: its domain (element count, positions, radii, materials, bonds) or its conditions' element sets";
 
 // Under mpirun: each rank builds the network on its share of the domain and
 // the ranks solve it together (parallel/subdomain.h; with cg the one-rank
@@ -145,12 +162,13 @@ const Communicator& Scene::ranks() const {
 std::shared_ptr<Subdomain> Scene::rank_share() {
   const Communicator& on = ranks();
   if (mechanics || !on.distributed()) return nullptr;
-  on.check_same(fingerprint(*this), "the network: its domain (element count, positions, radii, materials, bonds) "
-                                    "or its conditions' element sets");
   const Domain& whole = *domain;
   if (!share || share->partition.start.back() != whole.count() || share->whole_bonds != whole.bond_count() ||
-      share->partition.ranks() != on.size())
+      share->partition.ranks() != on.size()) {
+    on.check_same(geometry_fingerprint(whole), disagreement);
     share = std::make_shared<Subdomain>(extract_subdomain(whole, on.partition(whole.count()), on.rank()));
+  }
+  on.check_same(materials_and_sets_fingerprint(*this), disagreement);
   Domain& d = share->domain;
   for (std::size_t l = 0; l < share->element.size(); ++l) d.material[l] = whole.material[share->element[l]];
   d.materials = whole.materials;

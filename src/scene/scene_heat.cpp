@@ -23,16 +23,15 @@ SceneHeat::SceneHeat(Scene& s) : scene_(s) {
 std::vector<double>& SceneHeat::working() { return share_ ? local_ : scene_.temperature(); }
 const std::vector<double>& SceneHeat::working() const { return share_ ? local_ : scene_.thermal->temperature; }
 
-double SceneHeat::update_sources() {
+void SceneHeat::update_sources() {
   sources_ = heat_->sources(scene_.electric ? scene_.joule_power(share_.get()) : std::vector<double>{});
   // Summed in element order whatever the ranks (the one-rank bits).
   std::vector<double> into_free(sources_.size());
   for (std::size_t i = 0; i < into_free.size(); ++i) into_free[i] = heat_->free()[i] ? sources_[i] : 0.0;
   if (share_) into_free = whole_element_field(*share_, into_free, scene_.ranks());
-  double total = 0.0;
-  for (double q : into_free) total += q;
+  source_power_ = 0.0;
+  for (double q : into_free) source_power_ += q;
   sources_ready_ = true;
-  return total;
 }
 
 void SceneHeat::step(double dt, bool publish_after) {

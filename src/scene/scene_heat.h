@@ -26,9 +26,10 @@ class SceneHeat {
   double explicit_step_limit() const { return heat_->explicit_step_limit(); }
   // The sources from the scene as it is now: its Joule power (solving the
   // electrical problem first if it has no solution) and the imposed fluxes.
-  // Returns the power into the free elements, W (the scene's heat_in grows by
-  // it times each step).
-  double update_sources();
+  void update_sources();
+  // W into the free elements from the last sources (the scene's heat_in
+  // grows by it times each step).
+  double source_power() const { return source_power_; }
   // Whether the sources are up to date (not their size: a rank's share may
   // hold no element, and every rank must decide alike).
   bool has_sources() const { return sources_ready_; }
@@ -51,6 +52,7 @@ class SceneHeat {
   std::vector<double> local_;         // on a share: its temperatures
   std::vector<double> sources_;       // W per element (of the share)
   bool sources_ready_ = false;
+  double source_power_ = 0.0;
   bool stale_ = false;                // the scene's temperatures lag behind
   std::vector<double>& working();     // the temperatures stepped
   const std::vector<double>& working() const;

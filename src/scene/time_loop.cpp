@@ -192,7 +192,6 @@ RunReport run(Scene& s, const RunSettings& r) {
   out.plan = plan_text(s, duration, steps, out.dt, why, conduction_every);
   if (r.progress) std::fprintf(stderr, "%s\n", out.plan.c_str());
 
-  double source_power = 0.0;  // into free elements
   auto solve_electric = [&] {
     const auto t0 = Clock::now();
     s.solve_electric();
@@ -250,10 +249,10 @@ RunReport run(Scene& s, const RunSettings& r) {
     pending.time += out.dt;
     if (heat && pending.steps >= conduction_every) {
       const auto t0 = Clock::now();
-      if (!heat->has_sources()) source_power = heat->update_sources();
+      if (!heat->has_sources()) heat->update_sources();
       const double step = pending.time;
       heat->step(step, publish_each_step);
-      s.thermal->heat_in += source_power * step;
+      s.thermal->heat_in += heat->source_power() * step;
       ++out.thermal_steps;
       if (s.mechanics) s.mechanics->expand(*s.domain, s.temperature(), s.thermal->settings.initial);
       out.thermal_seconds += seconds_since(t0);
