@@ -161,6 +161,40 @@ double Communicator::sent_by(int root, double mine) const {
   return mine;
 }
 
+namespace {
+// MPI counts are int: a message goes in pieces of at most 1 GiB.
+constexpr std::size_t message_piece = std::size_t{1} << 30;
+
+int piece_length(std::size_t length, std::size_t at) {
+  return static_cast<int>(std::min(message_piece, length - at));
+}
+}  // namespace
+
+void Communicator::send(int to, const std::vector<std::byte>& message) const {
+  std::uint64_t length = message.size();
+  MPI_Send(&length, 1, MPI_UINT64_T, to, 0, comm_);
+  for (std::size_t at = 0; at < length; at += message_piece)
+    MPI_Send(message.data() + at, piece_length(length, at), MPI_BYTE, to, 0, comm_);
+}
+
+std::vector<std::byte> Communicator::receive(int from) const {
+  std::uint64_t length = 0;
+  MPI_Recv(&length, 1, MPI_UINT64_T, from, 0, comm_, MPI_STATUS_IGNORE);
+  std::vector<std::byte> message(length);
+  for (std::size_t at = 0; at < length; at += message_piece)
+    MPI_Recv(message.data() + at, piece_length(length, at), MPI_BYTE, from, 0, comm_, MPI_STATUS_IGNORE);
+  return message;
+}
+
+void Communicator::broadcast(std::vector<std::byte>& message) const {
+  if (!distributed()) return;
+  std::uint64_t length = message.size();
+  MPI_Bcast(&length, 1, MPI_UINT64_T, 0, comm_);
+  message.resize(length);
+  for (std::size_t at = 0; at < length; at += message_piece)
+    MPI_Bcast(message.data() + at, piece_length(length, at), MPI_BYTE, 0, comm_);
+}
+
 bool Communicator::any(bool mine) const {
   if (!distributed()) return mine;
   int flag = mine ? 1 : 0;

@@ -65,6 +65,12 @@ class Communicator {
 
   // Rank `root`'s value on every rank (the others' `mine` is not read).
   double sent_by(int root, double mine) const;
+  // A message of bytes (a share, a whole domain: parallel/distributed_domain.h),
+  // from one rank to another, or from rank 0 to every rank (the others'
+  // `message` is replaced). Any length: sent in pieces below 2^31 bytes.
+  void send(int to, const std::vector<std::byte>& message) const;
+  std::vector<std::byte> receive(int from) const;
+  void broadcast(std::vector<std::byte>& message) const;
   // True on every rank if `mine` is true on any.
   bool any(bool mine) const;
 

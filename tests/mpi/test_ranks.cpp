@@ -10,6 +10,10 @@
 //   - explicit heat steps exchanging only the halo, then gathered: the same bits;
 //   - inconsistent inputs (one rank's conductances differ) are refused on
 //     every rank with a message, not left to hang;
+//   - a domain scattered from rank 0 (parallel/distributed_domain.h): each
+//     rank receives the share it would cut from the whole domain, field for
+//     field; made whole again, every rank holds the domain rank 0 sent; a
+//     material set afterwards reaches the whole domain and the shares alike;
 //   - each rank's share of the domain (parallel/subdomain.h): its halo
 //     brings every ghost its owner's value, and has the ghosts and
 //     messages of the halo built from the whole domain; a CG on the shares
@@ -43,6 +47,7 @@
 #include "packing/compaction.h"
 #include "packing/lattice.h"
 #include "parallel/communicator.h"
+#include "parallel/distributed_domain.h"
 #include "parallel/halo.h"
 #include "parallel/subdomain.h"
 #include "thermal/heat_conduction.h"
@@ -347,6 +352,8 @@ void check_share_thermal(const Domain& d, const std::string& name) {
 // holds no element and no bond. Every collective must still be taken by
 // every rank: the electrical solve with face electrodes, the whole fields
 // gathered, heat steps and the steady state, all the one-rank bits.
+void check_scattered(const Domain& d, const std::string& name);
+
 void check_empty_share() {
   const Communicator& all = Communicator::world();
   LatticeParameters p;
@@ -360,6 +367,7 @@ void check_empty_share() {
   const Domain d = make_lattice(p);
   const Subdomain s = extract_subdomain(d, all.partition(d.count()), all.rank());
   const std::string name = "320-element bar (" + std::to_string(s.owned()) + " elements here)";
+  check_scattered(d, name);
   const TableSurfaces surfaces(terreros_table());
   ElectricalConditions bc;
   const std::vector<index_t> top = face_elements(d, Face::zmin).elements, bottom = face_elements(d, Face::zmax).elements;
@@ -397,7 +405,75 @@ void check_empty_share() {
         name + ": explicit steps and the steady state on the shares");
 }
 
+template <class T>
+bool same_vector(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+// Every field a domain carries between ranks, and its adjacency.
+bool same_domain(const Domain& a, const Domain& b) {
+  bool materials = a.materials.size() == b.materials.size();
+  for (std::size_t k = 0; materials && k < a.materials.size(); ++k) {
+    materials = a.materials[k].name == b.materials[k].name;
+    for (const MaterialProperty& p : material_properties)
+      materials = materials && same_bits({a.materials[k].*p.member}, {b.materials[k].*p.member});
+  }
+  return materials && same_vector(a.x, b.x) && same_vector(a.y, b.y) && same_vector(a.z, b.z) &&
+         same_vector(a.radius, b.radius) && same_vector(a.material, b.material) &&
+         same_vector(a.bonds.first, b.bonds.first) && same_vector(a.bonds.second, b.bonds.second) &&
+         same_vector(a.bonds.length, b.bonds.length) && same_vector(a.bonds.offset, b.bonds.offset) &&
+         same_vector(a.bonds.neighbor, b.bonds.neighbor) && same_vector(a.bonds.bond, b.bonds.bond) &&
+         same_vector(a.whole_degree, b.whole_degree) && a.bond_tolerance == b.bond_tolerance &&
+         a.container_bounds.min == b.container_bounds.min && a.container_bounds.max == b.container_bounds.max &&
+         a.container_volume == b.container_volume && a.figures == b.figures && a.container == b.container;
+}
+
+bool same_share(const Subdomain& a, const Subdomain& b) {
+  return same_domain(a.domain, b.domain) && a.owned_begin == b.owned_begin && a.owned_end == b.owned_end &&
+         same_vector(a.element, b.element) && same_vector(a.bond, b.bond) && a.whole_bonds == b.whole_bonds &&
+         a.partition.block == b.partition.block && a.partition.start == b.partition.start && a.rank == b.rank;
+}
+
+// Rank 0 scatters the domain; every rank compares what it received with
+// the share it cuts from its own copy, then makes it whole again.
+void check_scattered(const Domain& d, const std::string& name) {
+  const Communicator& all = Communicator::world();
+  std::shared_ptr<DistributedDomain> held =
+      DistributedDomain::scatter(all.rank() == 0 ? std::make_unique<Domain>(d) : nullptr, d.container, all);
+  const Subdomain cut = extract_subdomain(d, all.partition(d.count()), all.rank());
+  check(held->count() == d.count() && held->bond_count() == d.bond_count(), name + ": scattered counts");
+  check(all.distributed() == held->distributed(), name + ": distributed on several ranks only");
+  check(all.rank() == 0 || !all.distributed() ? held->whole() && same_domain(*held->whole(), d) : !held->whole(),
+        name + ": the whole domain is held by rank 0 alone");
+  if (all.distributed())
+    check(held->share() && same_share(*held->share(), cut), name + ": the share received is the share cut here");
+  // A second material on a set that crosses every share.
+  Material copper;
+  copper.name = "copper";
+  copper.resistivity = 1.7e-8;
+  std::vector<index_t> set;
+  for (std::size_t i = 0; i < d.count(); i += 7) set.push_back(static_cast<index_t>(i));
+  held->set_material(set, copper, "test");
+  Domain expected = d;
+  expected.materials.push_back(copper);
+  for (index_t i : set) expected.material[i] = static_cast<std::int32_t>(expected.materials.size() - 1);
+  if (held->share())
+    check(same_share(*held->share(), extract_subdomain(expected, all.partition(d.count()), all.rank())),
+          name + ": a material set after the scatter reaches the share");
+  held->make_whole();
+  check(!held->distributed() && held->whole() && same_domain(*held->whole(), expected),
+        name + ": made whole, every rank holds the domain rank 0 sent");
+  std::string message;
+  try {
+    held->set_material({static_cast<index_t>(d.count())}, copper, "d:set_material");
+  } catch (const InputError& e) {
+    message = e.what();
+  }
+  check(message.find("is not in this domain") != std::string::npos, name + ": an element beyond the domain is refused");
+}
+
 void check_domain(const Domain& d, const std::string& name) {
+  check_scattered(d, name);
   check_share_halo(d, name);
   check_share_thermal(d, name);
   check_share_electric(d, name, false);
