@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "io/atomic_file.h"
 #include "parallel/communicator.h"
+#include "parallel/distributed_domain.h"
 #include "io/hdf5_file.h"
 #include "io/xdmf.h"
 #include "scene/run_record.h"
@@ -126,11 +127,16 @@ void save_state(const Domain& d, const std::string& path, double time, Extra&& e
 }
 }  // namespace
 
-// Every rank holds the whole domain, and a scene's fields solved on the
-// ranks' shares are gathered first, so rank 0 writes for all: the file is the
+// Rank 0 holds the whole domain (on every rank, or held as shares:
+// parallel/distributed_domain.h), and a scene's fields solved on the ranks'
+// shares are gathered to it first, so rank 0 writes for all: the file is the
 // same whatever the rank count.
 void save_domain(const Domain& d, const std::string& path) {
   Communicator::world().on_first_rank([&] { save_state(d, path, 0.0, [](h5::File&, XdmfGrid&) {}); });
+}
+
+void save_domain(const DistributedDomain& d, const std::string& path) {
+  d.ranks().on_first_rank([&] { save_state(*d.whole(), path, 0.0, [](h5::File&, XdmfGrid&) {}); });
 }
 
 void save_scene(Scene& s, const std::string& path) {

@@ -25,7 +25,11 @@ namespace ohm {
 inline constexpr const char* state_format = "ohmdem-state";
 inline constexpr double state_format_version = 1;
 
+// Collective under mpirun: rank 0 writes for all.
 void save_domain(const Domain& d, const std::string& path);
+// A domain held as shares is whole on rank 0, which writes it.
+class DistributedDomain;
+void save_domain(const DistributedDomain& d, const std::string& path);
 
 // A scene adds what its models computed: /elements/surface,
 // /elements/volume_fraction, /elements/potential, /bonds/surface,

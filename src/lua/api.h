@@ -4,6 +4,7 @@
 // physics here.
 #include <lua.hpp>
 
+#include <functional>
 #include <memory>
 
 #include "core/domain.h"
@@ -12,6 +13,7 @@
 #include "geometry/shape.h"
 #include "io/spice_netlist.h"
 #include "lua/binding.h"
+#include "parallel/distributed_domain.h"
 #include "scene/scene.h"
 
 namespace ohm::lua {
@@ -36,8 +38,16 @@ ShapePtr check_shape(lua_State* L, int index, const std::string& what);
 int lattice(lua_State* L);
 int pack(lua_State* L);
 void register_domain_types(lua_State* L);
-void push_domain(lua_State* L, Domain domain);
+// A domain `make` makes from `source` (a file): under mpirun on rank 0
+// alone, which sends every rank its share (parallel/distributed_domain.h);
+// refused, naming `what`, if the ranks name different sources.
+void push_domain(lua_State* L, const char* what, const std::string& source, std::function<Domain()> make);
+// A domain held whole on every rank (a scene's own copy).
+void push_domain(lua_State* L, std::shared_ptr<Domain> whole);
 std::shared_ptr<const ElementSet> check_set(lua_State* L, int index, const std::string& what);
+std::shared_ptr<DistributedDomain> check_held_domain(lua_State* L, int index, const std::string& what);
+// The whole domain, made whole on every rank first if it is held as shares
+// (collective): for what works on the whole domain (mechanics, calibration).
 std::shared_ptr<Domain> check_domain(lua_State* L, int index, const std::string& what);
 
 // scenes.cpp
@@ -81,7 +91,7 @@ struct TypeName<const Shape> {
   static constexpr const char* value = "ohm.shape";
 };
 template <>
-struct TypeName<Domain> {
+struct TypeName<DistributedDomain> {
   static constexpr const char* value = "ohm.domain";
 };
 template <>

@@ -10,13 +10,14 @@ int save(lua_State* L) {
     save_scene(*s, path);
     return 0;
   }
-  save_domain(*check_domain(L, 1, "ohm.save: argument 1 (a domain or a scene)"), path);
+  save_domain(*check_held_domain(L, 1, "ohm.save: argument 1 (a domain or a scene)"), path);
   return 0;
 }
 
 // ohm.load(path) -> domain
 int load(lua_State* L) {
-  push_domain(L, load_domain(check_string(L, 1, "ohm.load: path")));
+  const std::string path = check_string(L, 1, "ohm.load: path");
+  push_domain(L, "ohm.load's path", path, [&] { return load_domain(path); });
   return 1;
 }
 

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <optional>
 
+#include "core/fingerprint.h"
 #include "electric/face_electrode.h"
 #include "electric/voronoi_surfaces.h"
 #include "io/checkpoint.h"
@@ -30,7 +31,7 @@ struct LaguerreScene {
 };
 
 // surfaces = "table" (default), "voronoi", or a list of rows {n =, alpha =, fv =}.
-std::shared_ptr<const SurfaceModel> read_surfaces(lua_State* L, TableReader& t, const Domain& d,
+std::shared_ptr<const SurfaceModel> read_surfaces(lua_State* L, TableReader& t, DistributedDomain& held,
                                                   LaguerreScene& voronoi) {
   t.push("surfaces");
   std::vector<SurfaceRow> rows = terreros_table();
@@ -40,6 +41,8 @@ std::shared_ptr<const SurfaceModel> read_surfaces(lua_State* L, TableReader& t, 
       lua_pop(L, 1);
       try {
         if (!voronoi.surfaces) {
+          // The tessellation is made on the whole domain, on every rank.
+          const Domain& d = *held.make_whole();
           const LaguerreCells cells = laguerre_cells(d);
           voronoi.domain = std::make_shared<Domain>(face_bonded(d, cells));
           voronoi.surfaces = std::make_shared<VoronoiSurfaces>(*voronoi.domain, cells);
@@ -92,7 +95,7 @@ double read_relaxation(TableReader& t, const std::string& solver) {
 
 // electric = { solver =, tolerance =, relaxation =, max_iterations =, floating =, surfaces =, resolve_tolerance =,
 //              contact_resistance = "none" | "holm" }
-ElectricModel read_electric(lua_State* L, int index, const Domain& d, LaguerreScene& voronoi) {
+ElectricModel read_electric(lua_State* L, int index, DistributedDomain& d, LaguerreScene& voronoi) {
   TableReader t(L, index, "ohm.scene: electric");
   ElectricModel e;
   e.settings.solver.name = t.string("solver", "cg");
@@ -120,7 +123,7 @@ ElectricModel read_electric(lua_State* L, int index, const Domain& d, LaguerreSc
 }
 
 // thermal = { initial =, eta =, stepping =, solver =, tolerance =, relaxation =, surfaces = }
-ThermalModel read_thermal(lua_State* L, int index, const Domain& d, LaguerreScene& voronoi) {
+ThermalModel read_thermal(lua_State* L, int index, DistributedDomain& d, LaguerreScene& voronoi) {
   TableReader t(L, index, "ohm.scene: thermal");
   ThermalModel m;
   m.settings.initial = t.positive("initial", 293.15);
@@ -200,14 +203,20 @@ struct SetCondition {
   std::optional<Face> face;
 };
 SetCondition read_set_condition(lua_State* L, const char* what, std::size_t existing,
-                                const Domain* faces = nullptr) {
+                                const Scene* faces = nullptr) {
   TableReader t(L, 2, what);
   SetCondition c;
   if (faces && t.has("face")) c.face = parse_face(t.string("face", ""));
   ElementSet set;
   t.push("elements");
-  if (c.face && lua_isnil(L, -1)) set = face_elements(*faces, *c.face);
-  else set = *check_set(L, -1, t.context("elements"));
+  if (c.face && lua_isnil(L, -1)) {
+    const Face face = *c.face;
+    set.elements = faces->answer<index_t>(what, static_cast<std::uint64_t>(face),
+                                          [&](const Domain& d) { return face_elements(d, face).elements; });
+    set.origin = std::string("face ") + face_name(face);
+  } else {
+    set = *check_set(L, -1, t.context("elements"));
+  }
   lua_pop(L, 1);
   c.elements = std::move(set.elements);
   c.value = t.required_number("value");
@@ -224,9 +233,22 @@ SetCondition read_set_condition(lua_State* L, const char* what, std::size_t exis
 int scene_potential(lua_State* L) {
   Scene& s = *check_scene(L, 1, "sim:potential");
   ElectricModel& e = electric_of(s, "sim:potential");
-  SetCondition c = read_set_condition(L, "sim:potential", e.conditions.potentials.size(), s.domain.get());
-  if (c.face) e.conditions.potentials.push_back(face_electrode(*s.domain, *e.surfaces, c.elements, *c.face, c.value, c.name));
-  else e.conditions.potentials.push_back({c.name, std::move(c.elements), c.value});
+  SetCondition c = read_set_condition(L, "sim:potential", e.conditions.potentials.size(), &s);
+  if (!c.face) {
+    e.conditions.potentials.push_back({c.name, std::move(c.elements), c.value});
+    return 0;
+  }
+  // Made on the whole domain (on rank 0 when it is held as shares).
+  PotentialCondition p{c.name, {}, c.value};
+  auto electrode = [&](const Domain& d) { return face_electrode(d, *e.surfaces, c.elements, *c.face, c.value, c.name); };
+  Fingerprint question;
+  question.mix(static_cast<std::uint64_t>(*c.face));
+  question.set(c.elements);
+  p.elements = s.answer<index_t>("sim:potential's face electrode", question.value(),
+                                 [&](const Domain& d) { return electrode(d).elements; });
+  p.contact = s.answer<double>("sim:potential's face electrode", question.value(),
+                               [&](const Domain& d) { return electrode(d).contact; });
+  e.conditions.potentials.push_back(std::move(p));
   return 0;
 }
 
@@ -561,14 +583,14 @@ const ElectricSolution& solution_of(Scene& s, const char* what) {
 int scene_potential_at(lua_State* L) {
   const Scene& s = *check_scene(L, 1, "sim:potential_at");
   lua_pushnumber(L, s.potential_at(static_cast<index_t>(
-                        check_integer(L, 2, "sim:potential_at: element index", 0, static_cast<long long>(s.domain->count()) - 1))));
+                        check_integer(L, 2, "sim:potential_at: element index", 0, static_cast<long long>(s.element_count()) - 1))));
   return 1;
 }
 
 int scene_bond_current(lua_State* L) {
   const Scene& s = *check_scene(L, 1, "sim:bond_current");
   lua_pushnumber(L, s.bond_current(static_cast<index_t>(check_integer(
-                        L, 2, "sim:bond_current: bond index", 0, static_cast<long long>(s.domain->bond_count()) - 1))));
+                        L, 2, "sim:bond_current: bond index", 0, static_cast<long long>(s.bond_count()) - 1))));
   return 1;
 }
 
@@ -610,14 +632,16 @@ int scene_time(lua_State* L) {
 }
 
 int scene_domain(lua_State* L) {
-  push_object(L, check_scene(L, 1, "sim:domain")->domain);
+  const auto s = check_scene(L, 1, "sim:domain");
+  if (s->held) push_object(L, s->held);
+  else push_domain(L, s->domain);
   return 1;
 }
 
 int scene_tostring(lua_State* L) {
   const auto s = check_scene(L, 1, "scene");
   lua_pushfstring(L, "ohm.scene (%I elements, electric %s, thermal %s, mechanics %s)",
-                  static_cast<lua_Integer>(s->domain->count()), s->electric ? "on" : "off", s->thermal ? "on" : "off",
+                  static_cast<lua_Integer>(s->element_count()), s->electric ? "on" : "off", s->thermal ? "on" : "off",
                   s->mechanics ? "on" : "off");
   return 1;
 }
@@ -627,14 +651,16 @@ int scene(lua_State* L) {
   TableReader t(L, 1, "ohm.scene");
   auto s = std::make_shared<Scene>();
   t.push("domain");
-  s->domain = check_domain(L, -1, t.context("domain"));
+  // The script's domain; under mpirun held as shares, whole on rank 0.
+  s->held = check_held_domain(L, -1, t.context("domain"));
+  s->domain = s->held->whole();
   lua_pop(L, 1);
   LaguerreScene voronoi;
   t.push("electric");
-  if (!lua_isnil(L, -1)) s->electric = read_electric(L, -1, *s->domain, voronoi);
+  if (!lua_isnil(L, -1)) s->electric = read_electric(L, -1, *s->held, voronoi);
   lua_pop(L, 1);
   t.push("thermal");
-  if (!lua_isnil(L, -1)) s->thermal = read_thermal(L, -1, *s->domain, voronoi);
+  if (!lua_isnil(L, -1)) s->thermal = read_thermal(L, -1, *s->held, voronoi);
   lua_pop(L, 1);
   if (voronoi.surfaces) {
     if ((s->electric && s->electric->surfaces != voronoi.surfaces) ||
@@ -642,7 +668,8 @@ int scene(lua_State* L) {
       throw InputError("ohm.scene: surfaces = \"voronoi\" must be given to both electric and thermal (the "
                        "Laguerre model conducts through the faces of the tessellation, which become the scene's "
                        "bonds, shared by both networks)");
-    s->domain = voronoi.domain;
+    s->domain = voronoi.domain;  // the face-bonded copy, whole on every rank
+    s->held = nullptr;
   }
   t.push("mechanics");
   if (!lua_isnil(L, -1)) {
@@ -650,7 +677,9 @@ int scene(lua_State* L) {
       throw InputError("ohm.scene: mechanics with surfaces = \"voronoi\" is not available: the Laguerre faces are "
                        "those of the rest state, and their bonds join cells that do not touch as spheres");
     // The scene's own copy is the rest state: the script's domain stays as it is.
-    s->domain = std::make_shared<Domain>(*s->domain);
+    // Its loop runs on the whole domain on every rank.
+    s->domain = std::make_shared<Domain>(*s->held->make_whole());
+    s->held = nullptr;
     s->mechanics = read_mechanics(L, -1, *s->domain);
   }
   lua_pop(L, 1);

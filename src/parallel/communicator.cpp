@@ -78,13 +78,14 @@ void Communicator::allgather(const double* local, const Partition& p, double* fu
                  MPI_DOUBLE, comm_);
 }
 
-void Communicator::on_first_rank(const std::function<void()>& work) const {
+void Communicator::on_first_rank(const std::function<void()>& work, const char* role) const {
   if (!distributed()) {
     work();
     return;
   }
   std::string message;
   std::exception_ptr failure;
+  int input = 0;  // the failure was an InputError
   if (rank_ == 0) {
     try {
       work();
@@ -92,15 +93,18 @@ void Communicator::on_first_rank(const std::function<void()>& work) const {
       failure = std::current_exception();
       message = e.what();
       if (message.empty()) message = "rank 0 failed";
+      input = dynamic_cast<const InputError*>(&e) != nullptr;
     }
   }
-  int length = static_cast<int>(message.size());
-  MPI_Bcast(&length, 1, MPI_INT, 0, comm_);
-  if (length == 0) return;
-  message.resize(static_cast<std::size_t>(length));
-  MPI_Bcast(message.data(), length, MPI_CHAR, 0, comm_);
+  int header[2] = {static_cast<int>(message.size()), input};
+  MPI_Bcast(header, 2, MPI_INT, 0, comm_);
+  if (header[0] == 0) return;
+  message.resize(static_cast<std::size_t>(header[0]));
+  MPI_Bcast(message.data(), header[0], MPI_CHAR, 0, comm_);
   if (failure) std::rethrow_exception(failure);
-  throw FileError(message + " (on rank 0, which writes for all ranks)");
+  message += std::string(" (on rank 0, which ") + role + ")";
+  if (header[1]) throw InputError(message);
+  throw FileError(message);
 }
 
 namespace {

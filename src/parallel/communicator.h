@@ -45,10 +45,12 @@ class Communicator {
   // be this rank's slice of `full` itself.
   void allgather(const double* local, const Partition& p, double* full) const;
 
-  // Runs `work` on rank 0 only (writing a file: one writer), then tells
-  // every rank how it went: if it threw, every rank throws the same message
-  // (rank 0 its own exception), so no rank goes on as if the file existed.
-  void on_first_rank(const std::function<void()>& work) const;
+  // Runs `work` on rank 0 only (writing a file: one writer; making a domain
+  // for all), then tells every rank how it went: if it threw, every rank
+  // throws the same message (rank 0 its own exception; the others an
+  // InputError if it was one, else a FileError, saying that rank 0 `role`),
+  // so no rank goes on as if the file or the domain existed.
+  void on_first_rank(const std::function<void()>& work, const char* role = "writes for all ranks") const;
 
   // Every rank's values, one rank's after another in rank order (on one
   // rank: `mine`).

@@ -179,6 +179,8 @@ Subdomain read_share_message(const std::vector<std::byte>& message) {
 
 DistributedDomain::DistributedDomain(Domain whole) : whole_(std::make_shared<Domain>(std::move(whole))) {}
 
+DistributedDomain::DistributedDomain(std::shared_ptr<Domain> whole) : whole_(std::move(whole)) {}
+
 std::shared_ptr<DistributedDomain> DistributedDomain::scatter(std::unique_ptr<Domain> whole_on_first,
                                                               ShapePtr container, const Communicator& ranks) {
   const bool first = ranks.rank() == 0;

@@ -10,7 +10,10 @@
 // it to every rank, which from then on holds it as on one rank.
 //
 // On one rank the domain is simply whole and there is no share.
+#include <cstring>
+#include <functional>
 #include <memory>
+#include <type_traits>
 
 #include "core/domain.h"
 #include "parallel/communicator.h"
@@ -22,6 +25,7 @@ class DistributedDomain {
  public:
   // A domain on one rank, or held whole on every rank.
   explicit DistributedDomain(Domain whole);
+  explicit DistributedDomain(std::shared_ptr<Domain> whole);
   // Collective over `ranks`: rank 0 passes the whole domain (the others
   // null), cuts every rank's share and sends it. `container` is the shape
   // the script gave every rank (Domain::container; not sent).
@@ -42,6 +46,16 @@ class DistributedDomain {
   // The materials (the same on every rank).
   const std::vector<Material>& materials() const;
 
+  // What `ask` finds on the whole domain, on every rank (collective): asked
+  // where the domain is whole, or on rank 0 and sent to the others (O(the
+  // answer)). If `ask` throws on rank 0, every rank throws its message.
+  // `question` fingerprints its arguments (core/fingerprint.h): where they
+  // differ between ranks, which would leave a rank with an answer to another
+  // question, every rank is refused with a message naming `what`.
+  template <class T>
+  std::vector<T> answer(const char* what, std::uint64_t question,
+                        const std::function<std::vector<T>(const Domain&)>& ask) const;
+
   // Collective: the whole domain on every rank (rank 0 sends it: O(N + M)
   // received per rank); from then on distributed() is false and the share
   // is dropped. Does nothing where the domain is already whole everywhere.
@@ -60,6 +74,22 @@ class DistributedDomain {
   ShapePtr container_;
   const Communicator* ranks_ = &Communicator::self();
 };
+
+template <class T>
+std::vector<T> DistributedDomain::answer(const char* what, std::uint64_t question,
+                                         const std::function<std::vector<T>(const Domain&)>& ask) const {
+  static_assert(std::is_trivially_copyable_v<T>);
+  if (!distributed()) return ask(*whole_);
+  ranks_->check_same(question, what);
+  std::vector<T> found;
+  ranks_->on_first_rank([&] { found = ask(*whole_); }, "holds the whole domain");
+  std::vector<std::byte> message(found.size() * sizeof(T));
+  if (!message.empty()) std::memcpy(message.data(), found.data(), message.size());
+  ranks_->broadcast(message);
+  found.resize(message.size() / sizeof(T));
+  if (!found.empty()) std::memcpy(found.data(), message.data(), message.size());
+  return found;
+}
 
 // The byte messages that carry a share or a whole domain between ranks.
 std::vector<std::byte> share_message(const Subdomain& share);

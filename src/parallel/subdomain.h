@@ -15,9 +15,10 @@
 // is their number (its transmission surface S_j = alpha(n_j) r_j^2), kept
 // in Domain::whole_degree.
 //
-// Packing and lattice generation run whole on every rank for now, and each
-// rank extracts its share from the whole domain (O(its elements + ghosts +
-// bonds), no message).
+// A script's domain is made on rank 0, which cuts every rank's share and
+// sends it (parallel/distributed_domain.h); a domain whole on every rank (a
+// checkpoint restarted, a Laguerre copy) is cut by each rank itself
+// (O(its elements + ghosts + bonds), no message).
 #include <cstdint>
 #include <vector>
 

@@ -1,10 +1,10 @@
 #include "scene/scene.h"
 
 #include <algorithm>
-#include <bit>
 #include <utility>
 
 #include "core/error.h"
+#include "core/fingerprint.h"
 #include "electric/contact_resistance.h"
 #include "electric/joule_heating.h"
 
@@ -16,26 +16,7 @@ namespace {
 // share that fits no other, or hold other sets to sum over; every rank is
 // refused instead. The geometry (element count, positions, radii, bonds)
 // cannot change without mechanics, so it is checked when the share is cut;
-// materials and condition sets can, so they are checked at every use.
-class Fingerprint {
- public:
-  void mix(std::uint64_t v) {
-    h_ ^= v;
-    h_ *= 1099511628211ull;
-  }
-  void doubles(const std::vector<double>& v) {
-    for (double a : v) mix(std::bit_cast<std::uint64_t>(a));
-  }
-  void set(const std::vector<index_t>& elements) {
-    mix(elements.size());
-    for (index_t i : elements) mix(static_cast<std::uint64_t>(i));
-  }
-  std::uint64_t value() const { return h_; }
-
- private:
-  std::uint64_t h_ = 1469598103934665603ull;
-};
-
+// materials and conditions can, so they are checked at every use.
 std::uint64_t geometry_fingerprint(const Domain& d) {
   Fingerprint f;
   f.mix(d.count());
@@ -46,28 +27,39 @@ std::uint64_t geometry_fingerprint(const Domain& d) {
   return f.value();
 }
 
-std::uint64_t materials_and_sets_fingerprint(const Scene& s) {
+std::uint64_t materials_and_conditions_fingerprint(const Scene& s) {
   Fingerprint f;
-  const Domain& d = *s.domain;
-  for (std::int32_t m : d.material) f.mix(static_cast<std::uint64_t>(m));
-  for (const Material& m : d.materials) f.doubles({m.resistivity, m.resistivity_coefficient});
+  // A domain held as shares came from rank 0 and d:set_material reaches
+  // every share: only the materials and the conditions a script gives can differ.
+  if (!s.on_held_shares())
+    for (std::int32_t m : s.domain->material) f.mix(static_cast<std::uint64_t>(m));
+  for (const Material& m : s.materials()) f.doubles({m.resistivity, m.resistivity_coefficient});
+  auto condition = [&f](const std::vector<index_t>& set, double value) {
+    f.set(set);
+    f.number(value);
+  };
   if (s.electric) {
     const ElectricalConditions& bc = s.electric->conditions;
     for (const std::size_t k : {bc.potentials.size(), bc.currents.size(), bc.emfs.size()}) f.mix(k);
-    for (const PotentialCondition& p : bc.potentials) f.set(p.elements);
-    for (const CurrentCondition& c : bc.currents) f.set(c.elements);
+    for (const PotentialCondition& p : bc.potentials) {
+      condition(p.elements, p.value);
+      f.doubles(p.contact);
+    }
+    for (const CurrentCondition& c : bc.currents) condition(c.elements, c.value);
+    for (const EmfCondition& m : bc.emfs) condition(m.bonds, m.value);
   }
   if (s.thermal) {
     const ThermalConditions& bc = s.thermal->conditions;
     for (const std::size_t k : {bc.fixed.size(), bc.fluxes.size()}) f.mix(k);
-    for (const TemperatureCondition& c : bc.fixed) f.set(c.elements);
-    for (const HeatFluxCondition& c : bc.fluxes) f.set(c.elements);
+    for (const TemperatureCondition& c : bc.fixed) condition(c.elements, c.value);
+    for (const HeatFluxCondition& c : bc.fluxes) condition(c.elements, c.value);
   }
   return f.value();
 }
 
 constexpr const char* disagreement =
-    "the network: its domain (element count, positions, radii, materials, bonds) or its conditions' element sets";
+    "the network: its domain (element count, positions, radii, materials, bonds) or its conditions' element sets "
+    "and values";
 
 // Under mpirun: each rank builds the network on its share of the domain and
 // the ranks solve it together (parallel/subdomain.h; with cg the one-rank
@@ -132,7 +124,13 @@ bool Scene::electric_stale(bool geometry_checked) {
   if (!electric || !electric->solution) return true;
   if (mechanics && !geometry_checked && mechanics->network_changed()) return true;
   if (mechanics && electric->contact_resistance && mechanics->loop->touching_count() != electric->contacts) return true;
-  if (!thermal || electric->solved_temperature.size() != domain->count()) return false;
+  if (!thermal || electric->solved_temperature.size() != element_count()) return false;
+  if (on_held_shares()) {  // each rank looks at its share; the largest change over all
+    const Subdomain& on = *held->share();
+    const double change = resistivity_change(on.domain, share_element_field(on, electric->solved_temperature),
+                                             share_element_field(on, temperature()));
+    return ranks().largest(change) > electric->resolve_tolerance;
+  }
   return resistivity_change(*domain, electric->solved_temperature, temperature()) > electric->resolve_tolerance;
 }
 
@@ -159,16 +157,27 @@ const Communicator& Scene::ranks() const {
   return Communicator::self();
 }
 
+std::size_t Scene::element_count() const { return held ? held->count() : domain->count(); }
+
+std::size_t Scene::bond_count() const { return held ? held->bond_count() : domain->bond_count(); }
+
+const std::vector<Material>& Scene::materials() const { return held ? held->materials() : domain->materials; }
+
 std::shared_ptr<Subdomain> Scene::rank_share() {
   const Communicator& on = ranks();
   if (mechanics || !on.distributed()) return nullptr;
+  if (on_held_shares()) {  // cut by rank 0; d:set_material reaches it
+    held->share()->require_rank(on.rank(), on.size(), "the scene's share");
+    on.check_same(materials_and_conditions_fingerprint(*this), disagreement);
+    return share = held->share();
+  }
   const Domain& whole = *domain;
   if (!share || share->partition.start.back() != whole.count() || share->whole_bonds != whole.bond_count() ||
       share->partition.ranks() != on.size()) {
     on.check_same(geometry_fingerprint(whole), disagreement);
     share = std::make_shared<Subdomain>(extract_subdomain(whole, on.partition(whole.count()), on.rank()));
   }
-  on.check_same(materials_and_sets_fingerprint(*this), disagreement);
+  on.check_same(materials_and_conditions_fingerprint(*this), disagreement);
   Domain& d = share->domain;
   for (std::size_t l = 0; l < share->element.size(); ++l) d.material[l] = whole.material[share->element[l]];
   d.materials = whole.materials;
@@ -176,15 +185,21 @@ std::shared_ptr<Subdomain> Scene::rank_share() {
 }
 
 namespace {
-// The value of a whole-domain element or bond on every rank: from the model's
-// whole fields, or sent by the rank that owns it (the owner of its element,
-// of a bond's first element).
-double value_at(const ElectricModel& e, const std::vector<double>& values, std::size_t global, std::size_t owned_by,
-                const std::int64_t local) {
-  if (!e.share) return values[global];
+// The value of a whole-domain element or bond on every rank, solved on the
+// shares: sent by the rank that owns it (the owner of the element, of a
+// bond's first element), where it is entry `local`.
+double sent_by_owner(const ElectricModel& e, const std::vector<double>& values, int owner, std::int64_t local) {
   const Communicator& ranks = e.settings.solver.ranks();
-  const int owner = e.share->partition.owner(owned_by);
   return ranks.sent_by(owner, ranks.rank() == owner ? values[static_cast<std::size_t>(local)] : 0.0);
+}
+
+// The rank that owns bond b (the owner of its first element), found by the
+// ranks that hold it: a rank holds only its own bonds' ends.
+int bond_owner(const Subdomain& share, const Communicator& ranks, index_t b) {
+  const std::int64_t l = share.local_bond(b);
+  const int here = l < 0 ? -1 : share.partition.owner(static_cast<std::size_t>(
+                                    share.element[static_cast<std::size_t>(share.domain.bonds.first[l])]));
+  return static_cast<int>(ranks.largest(here));
 }
 
 const ElectricModel& solved(const std::optional<ElectricModel>& e, const char* what) {
@@ -202,17 +217,19 @@ void check_index(std::int64_t k, std::size_t size, const char* what, const char*
 
 double Scene::potential_at(index_t i) const {
   const ElectricModel& e = solved(electric, "sim:potential_at");
-  check_index(i, domain->count(), "sim:potential_at", "element");
+  check_index(i, element_count(), "sim:potential_at", "element");
   const auto g = static_cast<std::size_t>(i);
-  return value_at(e, e.solution->potential, g, g, e.share ? e.share->local(i) : -1);
+  if (!e.share) return e.solution->potential[g];
+  return sent_by_owner(e, e.solution->potential, e.share->partition.owner(g), e.share->local(i));
 }
 
 double Scene::bond_current(index_t b) const {
   const ElectricModel& e = solved(electric, "sim:bond_current");
-  check_index(b, domain->bond_count(), "sim:bond_current", "bond");
+  check_index(b, bond_count(), "sim:bond_current", "bond");
   const auto g = static_cast<std::size_t>(b);
-  return value_at(e, e.solution->current, g, static_cast<std::size_t>(domain->bonds.first[g]),
-                  e.share ? e.share->local_bond(b) : -1);
+  if (!e.share) return e.solution->current[g];
+  return sent_by_owner(e, e.solution->current, bond_owner(*e.share, e.settings.solver.ranks(), b),
+                       e.share->local_bond(b));
 }
 
 WholeElectricFields::WholeElectricFields(Scene& s, GatherTo to) {
@@ -273,8 +290,8 @@ const Domain& Scene::conducting_geometry() const {
 std::vector<double>& Scene::temperature() {
   if (!thermal) throw InputError("the scene has no thermal model (add thermal = {...} to ohm.scene)");
   std::vector<double>& T = thermal->temperature;
-  if (T.size() != domain->count()) {
-    T.assign(domain->count(), thermal->settings.initial);
+  if (T.size() != element_count()) {
+    T.assign(element_count(), thermal->settings.initial);
     for (const TemperatureCondition& c : thermal->conditions.fixed)
       for (index_t i : c.elements)
         if (i >= 0 && static_cast<std::size_t>(i) < T.size()) T[i] = c.value;

@@ -10,6 +10,7 @@
 #include "electric/electric_solve.h"
 #include "electric/network.h"
 #include "electric/transmission_surface.h"
+#include "parallel/distributed_domain.h"
 #include "scene/mechanics_model.h"
 #include "thermal/heat_conduction.h"
 
@@ -56,8 +57,14 @@ struct ThermalModel {
 
 struct Scene {
   // With mechanics, the scene's own copy of the domain at rest (the loop
-  // holds the deformed state; scene/mechanics_model.h).
+  // holds the deformed state; scene/mechanics_model.h). Null on the ranks
+  // other than 0 while the scene works on the shares of `held`.
   std::shared_ptr<Domain> domain;
+  // Under mpirun, a scene without mechanics or Laguerre surfaces made on a
+  // domain held as shares (parallel/distributed_domain.h): that domain,
+  // whose shares the networks are built on (rank 0 alone holds it whole).
+  // Null otherwise.
+  std::shared_ptr<DistributedDomain> held;
   std::optional<ElectricModel> electric;
   std::optional<ThermalModel> thermal;
   std::optional<MechanicsModel> mechanics;
@@ -69,6 +76,19 @@ struct Scene {
 
   // The ranks the scene's models solve on (one rank: self).
   const Communicator& ranks() const;
+  // True if the scene works on the shares of `held` (the same on every rank).
+  bool on_held_shares() const { return held && held->share(); }
+  // The whole domain's counts and materials, on every rank.
+  std::size_t element_count() const;
+  std::size_t bond_count() const;
+  const std::vector<Material>& materials() const;
+  // What `ask` finds on the whole domain, on every rank (collective): see
+  // DistributedDomain::answer.
+  template <class T>
+  std::vector<T> answer(const char* what, std::uint64_t question,
+                        const std::function<std::vector<T>(const Domain&)>& ask) const {
+    return on_held_shares() ? held->answer(what, question, ask) : ask(*domain);
+  }
   // This rank's share (cut on first use and kept: without mechanics the
   // elements and bonds do not change; its materials are copied again at
   // every call, so a d:set_material since is seen), or null on one rank and

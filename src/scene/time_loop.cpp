@@ -94,8 +94,8 @@ std::size_t steps_within_limit(double limit, double dt, std::size_t most) {
   return !(k >= 1) ? 1 : k >= static_cast<double>(most) ? most : static_cast<std::size_t>(k);
 }
 
-bool resistivity_follows_temperature(const Domain& d) {
-  for (const Material& m : d.materials)
+bool resistivity_follows_temperature(const Scene& s) {
+  for (const Material& m : s.materials())
     if (m.temperature_dependent()) return true;
   return false;
 }
@@ -103,7 +103,7 @@ bool resistivity_follows_temperature(const Domain& d) {
 // What the run will do, said at its start.
 std::string plan_text(const Scene& s, double duration, std::size_t steps, double dt, const std::string& why,
                       std::size_t conduction_every) {
-  const bool dependent = resistivity_follows_temperature(*s.domain);
+  const bool dependent = resistivity_follows_temperature(s);
   std::string electric;
   if (s.electric) {
     std::vector<std::string> changes;
@@ -222,7 +222,7 @@ RunReport run(Scene& s, const RunSettings& r) {
   // the scene's whole field is made current when something needs it
   // (outputs, checkpoints, the end of the run), or after every step when
   // resistivities or the beams' rest lengths follow the temperatures.
-  const bool publish_each_step = (resistivity_follows_temperature(*s.domain) && s.electric) || s.mechanics;
+  const bool publish_each_step = (resistivity_follows_temperature(s) && s.electric) || s.mechanics;
   const InterruptGuard guard;
   for (std::size_t k = 0; k < steps; ++k) {
     // 1. Mechanics; a network that changed is rebuilt for heat conduction too.
