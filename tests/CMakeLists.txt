@@ -103,6 +103,7 @@ ohmdem_mpi_script_test(mpi_inconsistent_heat 2 ${S}/mpi_faults.lua fail "the ran
 ohmdem_mpi_script_test(mpi_inconsistent_sets 3 ${S}/mpi_faults.lua fail "the ranks disagree on domain:face's arguments" "fault=sets")
 ohmdem_mpi_script_test(mpi_inconsistent_values 3 ${S}/mpi_faults.lua fail "the ranks disagree on the network" "fault=values")
 ohmdem_mpi_script_test(mpi_inconsistent_flux 2 ${S}/mpi_faults.lua fail "the ranks disagree on the network" "fault=flux")
+ohmdem_mpi_script_test(mpi_nested_collective 2 ${S}/mpi_faults.lua fail "a check that the ranks agree needs every rank, but rank 0 is doing work alone" "fault=nested")
 ohmdem_mpi_script_test(mpi_two_ranks_run 2 ${S}/mpi_faults.lua pass "mpi_faults: no fault raised" "fault=none")
 ohmdem_mpi_script_test(mpi_direct_solver_refused 2 ${S}/mpi_faults.lua fail "mpi_faults.lua:[0-9]+: ohm.scene: electric: solver 'lu' runs on one rank only" "fault=direct")
 

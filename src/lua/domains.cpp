@@ -15,13 +15,6 @@ std::shared_ptr<const ElementSet> check_set(lua_State* L, int index, const std::
 
 namespace {
 
-// Under mpirun a script's domain is held as shares, whole on rank 0 alone
-// (parallel/distributed_domain.h): what a method asks of the whole domain is
-// answered there and sent to every rank.
-std::shared_ptr<DistributedDomain> check_held(lua_State* L, int index, const std::string& what) {
-  return check_object<DistributedDomain>(L, index, what);
-}
-
 // A question's arguments, for the ranks to compare (DistributedDomain::answer).
 std::uint64_t question(std::initializer_list<double> arguments) {
   Fingerprint f;
@@ -36,7 +29,8 @@ std::uint64_t function_fingerprint(lua_State* L, int index) {
   lua_dump(
       L,
       [](lua_State*, const void* p, std::size_t n, void* into) {
-        for (std::size_t k = 0; k < n; ++k) static_cast<Fingerprint*>(into)->mix(static_cast<const unsigned char*>(p)[k]);
+        for (std::size_t k = 0; k < n; ++k)
+          static_cast<Fingerprint*>(into)->mix(static_cast<const unsigned char*>(p)[k]);
         return 0;
       },
       &f, 1);
@@ -82,30 +76,32 @@ void push_made_domain(lua_State* L, const char* what, std::uint64_t question, co
 }
 
 int domain_count(lua_State* L) {
-  lua_pushinteger(L, static_cast<lua_Integer>(check_held(L, 1, "domain:count")->count()));
+  lua_pushinteger(L, static_cast<lua_Integer>(check_held_domain(L, 1, "domain:count")->count()));
   return 1;
 }
 
 int domain_bond_count(lua_State* L) {
-  lua_pushinteger(L, static_cast<lua_Integer>(check_held(L, 1, "domain:bond_count")->bond_count()));
+  lua_pushinteger(L, static_cast<lua_Integer>(check_held_domain(L, 1, "domain:bond_count")->bond_count()));
   return 1;
 }
 
 int domain_packing_fraction(lua_State* L) {
-  const auto d = check_held(L, 1, "domain:packing_fraction");
-  lua_pushnumber(L, d->answer<double>("domain:packing_fraction", 0, [](const Domain& w) { return std::vector{w.packing_fraction()}; })[0]);
+  const auto d = check_held_domain(L, 1, "domain:packing_fraction");
+  lua_pushnumber(L, d->answer<double>("domain:packing_fraction", 0,
+                                      [](const Domain& w) { return std::vector{w.packing_fraction()}; })[0]);
   return 1;
 }
 
 int domain_coordination(lua_State* L) {
-  const auto d = check_held(L, 1, "domain:coordination");
-  lua_pushnumber(L, d->answer<double>("domain:coordination", 0, [](const Domain& w) { return std::vector{w.coordination()}; })[0]);
+  const auto d = check_held_domain(L, 1, "domain:coordination");
+  lua_pushnumber(L, d->answer<double>("domain:coordination", 0,
+                                      [](const Domain& w) { return std::vector{w.coordination()}; })[0]);
   return 1;
 }
 
 // {[n] = number of elements with n bonds}, for n = 0 .. max.
 int domain_coordination_histogram(lua_State* L) {
-  const auto h = check_held(L, 1, "domain:coordination_histogram")
+  const auto h = check_held_domain(L, 1, "domain:coordination_histogram")
                      ->answer<std::int64_t>("domain:coordination_histogram", 0,
                                             [](const Domain& w) { return w.coordination_histogram(); });
   lua_createtable(L, 0, static_cast<int>(h.size()));
@@ -121,7 +117,7 @@ void push_set(lua_State* L, std::vector<index_t> elements, std::string origin) {
 }
 
 int domain_face(lua_State* L) {
-  const auto d = check_held(L, 1, "domain:face");
+  const auto d = check_held_domain(L, 1, "domain:face");
   const Face face = parse_face(check_string(L, 2, "domain:face: face name"));
   double tolerance = 0.05;
   if (!lua_isnoneornil(L, 3)) {
@@ -130,61 +126,62 @@ int domain_face(lua_State* L) {
     t.finish();
     if (!(tolerance >= 0.0)) throw InputError("domain:face: tolerance must be zero or positive");
   }
-  ElementSet f;
-  f.elements = d->answer<index_t>("domain:face's arguments", question({double(face), tolerance}), [&](const Domain& w) {
-    f = face_elements(w, face, tolerance);
-    return f.elements;
-  });
-  push_set(L, std::move(f.elements), std::string("face ") + face_name(face));
+  push_set(L,
+           d->answer<index_t>("domain:face's arguments", question({double(face), tolerance}),
+                              [&](const Domain& w) { return face_elements(w, face, tolerance).elements; }),
+           std::string("face ") + face_name(face));
   return 1;
 }
 
 // The function is called on the whole domain: on rank 0 under mpirun, which
 // sends the set to every rank.
 int domain_select(lua_State* L) {
-  const auto d = check_held(L, 1, "domain:select");
+  const auto d = check_held_domain(L, 1, "domain:select");
   if (lua_type(L, 2) != LUA_TFUNCTION)
     throw InputError("domain:select expects a function(x, y, z, r), got " + type_of(L, 2));
-  std::vector<index_t> elements = d->answer<index_t>("domain:select's function", function_fingerprint(L, 2), [&](const Domain& w) {
-    std::vector<index_t> chosen;
-    for (std::size_t i = 0; i < w.count(); ++i) {
-      lua_pushvalue(L, 2);
-      lua_pushnumber(L, w.x[i]);
-      lua_pushnumber(L, w.y[i]);
-      lua_pushnumber(L, w.z[i]);
-      lua_pushnumber(L, w.radius[i]);
-      if (lua_pcall(L, 4, 1, 0) != LUA_OK) {
-        std::string message = lua_tostring(L, -1) ? lua_tostring(L, -1) : "(error object is not a string)";
-        lua_pop(L, 1);
-        throw InputError("domain:select: the function failed at element " + std::to_string(i) + ": " + message);
-      }
-      if (lua_toboolean(L, -1)) chosen.push_back(static_cast<index_t>(i));
-      lua_pop(L, 1);
-    }
-    return chosen;
-  });
+  std::vector<index_t> elements =
+      d->answer<index_t>("domain:select's function", function_fingerprint(L, 2), [&](const Domain& w) {
+        std::vector<index_t> chosen;
+        for (std::size_t i = 0; i < w.count(); ++i) {
+          lua_pushvalue(L, 2);
+          lua_pushnumber(L, w.x[i]);
+          lua_pushnumber(L, w.y[i]);
+          lua_pushnumber(L, w.z[i]);
+          lua_pushnumber(L, w.radius[i]);
+          if (lua_pcall(L, 4, 1, 0) != LUA_OK) {
+            std::string message = lua_tostring(L, -1) ? lua_tostring(L, -1) : "(error object is not a string)";
+            lua_pop(L, 1);
+            throw InputError("domain:select: the function failed at element " + std::to_string(i) + ": " + message);
+          }
+          if (lua_toboolean(L, -1)) chosen.push_back(static_cast<index_t>(i));
+          lua_pop(L, 1);
+        }
+        return chosen;
+      });
   push_set(L, std::move(elements), "select() at " + where(L));
   return 1;
 }
 
 int domain_position(lua_State* L) {
-  const auto d = check_held(L, 1, "domain:position");
+  const auto d = check_held_domain(L, 1, "domain:position");
   const index_t i = check_element(L, 2, *d, "domain:position");
-  const auto p = d->answer<double>("domain:position's element", question({double(i)}), [&](const Domain& w) { return std::vector{w.x[i], w.y[i], w.z[i]}; });
+  const auto p = d->answer<double>("domain:position's element", question({double(i)}), [&](const Domain& w) {
+    return std::vector{w.x[i], w.y[i], w.z[i]};
+  });
   for (double v : p) lua_pushnumber(L, v);
   return 3;
 }
 
 int domain_radius(lua_State* L) {
-  const auto d = check_held(L, 1, "domain:radius");
+  const auto d = check_held_domain(L, 1, "domain:radius");
   const index_t i = check_element(L, 2, *d, "domain:radius");
   lua_pushnumber(L, d->answer<double>("domain:radius's element", question({double(i)}),
-                                    [&](const Domain& w) { return std::vector{w.radius[i]}; })[0]);
+                                      [&](const Domain& w) { return std::vector{w.radius[i]}; })[0]);
   return 1;
 }
 
 int domain_neighbors(lua_State* L) {
-  const auto d = check_held(L, 1, "domain:neighbors");
+  const auto d = check_held_domain(L, 1, "domain:neighbors");
   const index_t i = check_element(L, 2, *d, "domain:neighbors");
   const auto neighbors = d->answer<index_t>("domain:neighbors's element", question({double(i)}), [&](const Domain& w) {
     return std::vector<index_t>(w.bonds.neighbor.begin() + w.bonds.offset[i],
@@ -201,7 +198,7 @@ int domain_neighbors(lua_State* L) {
 // d:set_material(elements, material): those elements are made of another
 // material (two-material domains; bonds across become two half-bonds).
 int domain_set_material(lua_State* L) {
-  const auto d = check_held(L, 1, "domain:set_material");
+  const auto d = check_held_domain(L, 1, "domain:set_material");
   const auto set = check_set(L, 2, "domain:set_material: elements");
   const auto m = check_material(L, 3, "domain:set_material: material");
   d->set_material(set->elements, *m, "domain:set_material");
@@ -212,8 +209,9 @@ std::string report_text(const Domain& d) {
   std::string text;
   char line[512];
   auto add = [&](int length) { text.append(line, static_cast<std::size_t>(std::clamp(length, 0, 511))); };
-  add(std::snprintf(line, sizeof line, "domain: %zu elements, %zu bonds, mean coordination %.4f, packing fraction %.4f\n",
-                    d.count(), d.bond_count(), d.coordination(), d.packing_fraction()));
+  add(std::snprintf(line, sizeof line,
+                    "domain: %zu elements, %zu bonds, mean coordination %.4f, packing fraction %.4f\n", d.count(),
+                    d.bond_count(), d.coordination(), d.packing_fraction()));
   add(std::snprintf(line, sizeof line, "  container [%g %g %g] - [%g %g %g], volume %.6g m^3, bond tolerance %g\n",
                     d.container_bounds.min.x(), d.container_bounds.min.y(), d.container_bounds.min.z(),
                     d.container_bounds.max.x(), d.container_bounds.max.y(), d.container_bounds.max.z(),
@@ -223,12 +221,13 @@ std::string report_text(const Domain& d) {
   for (std::size_t n = 0; n < h.size(); ++n)
     if (h[n]) add(std::snprintf(line, sizeof line, " %zu:%lld", n, static_cast<long long>(h[n])));
   text += "\n";
-  for (const auto& [name, value] : d.figures) add(std::snprintf(line, sizeof line, "  %-26s %.6g\n", name.c_str(), value));
+  for (const auto& [name, value] : d.figures)
+    add(std::snprintf(line, sizeof line, "  %-26s %.6g\n", name.c_str(), value));
   return text;
 }
 
 int domain_report(lua_State* L) {
-  const auto text = check_held(L, 1, "domain:report")->answer<char>("domain:report", 0, [](const Domain& w) {
+  const auto text = check_held_domain(L, 1, "domain:report")->answer<char>("domain:report", 0, [](const Domain& w) {
     const std::string t = report_text(w);
     return std::vector<char>(t.begin(), t.end());
   });
@@ -238,7 +237,7 @@ int domain_report(lua_State* L) {
 }
 
 int domain_tostring(lua_State* L) {
-  const auto d = check_held(L, 1, "domain");
+  const auto d = check_held_domain(L, 1, "domain");
   lua_pushfstring(L, "ohm.domain (%I elements, %I bonds)", static_cast<lua_Integer>(d->count()),
                   static_cast<lua_Integer>(d->bond_count()));
   return 1;
@@ -343,12 +342,15 @@ void push_domain(lua_State* L, std::shared_ptr<Domain> whole) {
   push_object(L, std::make_shared<DistributedDomain>(std::move(whole)));
 }
 
+// Under mpirun a script's domain is held as shares, whole on rank 0 alone
+// (parallel/distributed_domain.h): what a method asks of the whole domain is
+// answered there and sent to every rank.
 std::shared_ptr<DistributedDomain> check_held_domain(lua_State* L, int index, const std::string& what) {
-  return check_held(L, index, what);
+  return check_object<DistributedDomain>(L, index, what);
 }
 
 std::shared_ptr<Domain> check_domain(lua_State* L, int index, const std::string& what) {
-  return check_held(L, index, what)->make_whole();
+  return check_held_domain(L, index, what)->make_whole();
 }
 
 void register_domain_types(lua_State* L) {

@@ -240,7 +240,9 @@ int scene_potential(lua_State* L) {
   }
   // Made on the whole domain (on rank 0 when it is held as shares).
   PotentialCondition p{c.name, {}, c.value};
-  auto electrode = [&](const Domain& d) { return face_electrode(d, *e.surfaces, c.elements, *c.face, c.value, c.name); };
+  auto electrode = [&](const Domain& d) {
+    return face_electrode(d, *e.surfaces, c.elements, *c.face, c.value, c.name);
+  };
   Fingerprint question;
   question.mix(static_cast<std::uint64_t>(*c.face));
   question.set(c.elements);

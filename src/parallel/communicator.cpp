@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <exception>
+#include <memory>
 #include <string>
 
 #include "core/error.h"
@@ -27,6 +28,7 @@ const Communicator& Communicator::world() {
 }
 
 void Communicator::ordered_sums(const double* partials, const Partition& p, int k, double* totals) const {
+  require_all("a reduction");
   auto blocks_of = [&](int r) { return static_cast<int>((p.count(r) + p.block - 1) / p.block); };
   if (!distributed()) {
     const int blocks = blocks_of(0);
@@ -60,6 +62,7 @@ void Communicator::ordered_sums(const double* partials, const Partition& p, int 
 }
 
 void Communicator::allgather(const double* local, const Partition& p, double* full) const {
+  require_all("a gather");
   if (!distributed()) {
     if (full + p.begin(0) != local) std::copy(local, local + p.count(0), full + p.begin(0));
     return;
@@ -83,11 +86,14 @@ void Communicator::on_first_rank(const std::function<void()>& work, const char* 
     work();
     return;
   }
+  require_all("work on rank 0 alone");
   std::string message;
   std::exception_ptr failure;
   int input = 0;  // the failure was an InputError
   if (rank_ == 0) {
     try {
+      alone_ = true;
+      const std::unique_ptr<bool, void (*)(bool*)> together(&alone_, [](bool* b) { *b = false; });
       work();
     } catch (const std::exception& e) {
       failure = std::current_exception();
@@ -129,16 +135,19 @@ std::vector<T> concatenated(const std::vector<T>& mine, MPI_Datatype type, MPI_C
 }  // namespace
 
 std::vector<double> Communicator::concatenate_on_first(const std::vector<double>& mine) const {
+  require_all("a gather");
   if (!distributed()) return mine;
   return concatenated(mine, MPI_DOUBLE, comm_, rank_, size_, 0);
 }
 
 std::vector<double> Communicator::concatenate(const std::vector<double>& mine) const {
+  require_all("a gather");
   if (!distributed()) return mine;
   return concatenated(mine, MPI_DOUBLE, comm_, rank_, size_, -1);
 }
 
 std::vector<std::int64_t> Communicator::concatenate(const std::vector<std::int64_t>& mine) const {
+  require_all("a gather");
   if (!distributed()) return mine;
   return concatenated(mine, MPI_INT64_T, comm_, rank_, size_, -1);
 }
@@ -151,18 +160,28 @@ std::vector<std::int64_t> Communicator::union_of(std::vector<std::int64_t> mine)
 }
 
 std::uint64_t Communicator::total(std::uint64_t mine) const {
+  require_all("a reduction");
   if (distributed()) MPI_Allreduce(MPI_IN_PLACE, &mine, 1, MPI_UINT64_T, MPI_SUM, comm_);
   return mine;
 }
 
 double Communicator::largest(double mine) const {
+  require_all("a reduction");
   if (distributed()) MPI_Allreduce(MPI_IN_PLACE, &mine, 1, MPI_DOUBLE, MPI_MAX, comm_);
   return mine;
 }
 
 double Communicator::sent_by(int root, double mine) const {
+  require_all("a broadcast");
   if (distributed()) MPI_Bcast(&mine, 1, MPI_DOUBLE, root, comm_);
   return mine;
+}
+
+void Communicator::require_all(const char* what) const {
+  if (alone_)
+    throw InputError(std::string(what) + " needs every rank, but rank 0 is doing work alone (writing a file, or "
+                     "answering for the domain, as in domain:select's function), while the others wait for it: "
+                     "call it outside that function");
 }
 
 namespace {
@@ -175,6 +194,7 @@ int piece_length(std::size_t length, std::size_t at) {
 }  // namespace
 
 void Communicator::send(int to, const std::vector<std::byte>& message) const {
+  require_all("a message to another rank");
   std::uint64_t length = message.size();
   MPI_Send(&length, 1, MPI_UINT64_T, to, 0, comm_);
   for (std::size_t at = 0; at < length; at += message_piece)
@@ -182,6 +202,7 @@ void Communicator::send(int to, const std::vector<std::byte>& message) const {
 }
 
 std::vector<std::byte> Communicator::receive(int from) const {
+  require_all("a message from another rank");
   std::uint64_t length = 0;
   MPI_Recv(&length, 1, MPI_UINT64_T, from, 0, comm_, MPI_STATUS_IGNORE);
   std::vector<std::byte> message(length);
@@ -191,6 +212,7 @@ std::vector<std::byte> Communicator::receive(int from) const {
 }
 
 void Communicator::broadcast(std::vector<std::byte>& message) const {
+  require_all("a broadcast");
   if (!distributed()) return;
   std::uint64_t length = message.size();
   MPI_Bcast(&length, 1, MPI_UINT64_T, 0, comm_);
@@ -200,6 +222,7 @@ void Communicator::broadcast(std::vector<std::byte>& message) const {
 }
 
 bool Communicator::any(bool mine) const {
+  require_all("a reduction");
   if (!distributed()) return mine;
   int flag = mine ? 1 : 0;
   MPI_Allreduce(MPI_IN_PLACE, &flag, 1, MPI_INT, MPI_LOR, comm_);
@@ -207,6 +230,7 @@ bool Communicator::any(bool mine) const {
 }
 
 void Communicator::check_same(std::uint64_t value, const char* what) const {
+  require_all("a check that the ranks agree");
   if (!distributed()) return;
   std::uint64_t low = value, high = value;
   MPI_Allreduce(MPI_IN_PLACE, &low, 1, MPI_UINT64_T, MPI_MIN, comm_);

@@ -29,7 +29,11 @@ class Communicator {
   int rank() const { return rank_; }
   int size() const { return size_; }
   bool distributed() const { return size_ > 1; }
-  MPI_Comm handle() const { return comm_; }
+  // For MPI calls made directly (halo, hypre): collective like the rest.
+  MPI_Comm handle() const {
+    require_all("an MPI call");
+    return comm_;
+  }
 
   // The partition of n elements over these ranks.
   Partition partition(std::size_t n) const { return make_partition(n, size_); }
@@ -49,7 +53,10 @@ class Communicator {
   // for all), then tells every rank how it went: if it threw, every rank
   // throws the same message (rank 0 its own exception; the others an
   // InputError if it was one, else a FileError, saying that rank 0 `role`),
-  // so no rank goes on as if the file or the domain existed.
+  // so no rank goes on as if the file or the domain existed. While rank 0
+  // does `work` alone, the other ranks wait for its end: a collective call
+  // made inside it (a script's function calling the scene from within
+  // domain:select) throws there instead of waiting forever.
   void on_first_rank(const std::function<void()>& work, const char* role = "writes for all ranks") const;
 
   // Every rank's values, one rank's after another in rank order (on one
@@ -81,6 +88,10 @@ class Communicator {
 
  private:
   Communicator(MPI_Comm comm, int rank, int size) : comm_(comm), rank_(rank), size_(size) {}
+  // Throws InputError naming `what` if this rank is inside on_first_rank's
+  // work, where the other ranks cannot join a collective.
+  void require_all(const char* what) const;
+  mutable bool alone_ = false;
   MPI_Comm comm_;
   int rank_, size_;
   // Gather layouts and buffer, kept between calls (collectives run on the
