@@ -25,12 +25,11 @@ const std::vector<double>& SceneHeat::working() const { return share_ ? local_ :
 
 void SceneHeat::update_sources() {
   sources_ = heat_->sources(scene_.electric ? scene_.joule_power(share_.get()) : std::vector<double>{});
-  // Summed in element order whatever the ranks (the one-rank bits).
+  // Summed in reduction blocks, the one-rank bits on any rank count, each
+  // rank over its own elements (no whole-domain field).
   std::vector<double> into_free(sources_.size());
   for (std::size_t i = 0; i < into_free.size(); ++i) into_free[i] = heat_->free()[i] ? sources_[i] : 0.0;
-  if (share_) into_free = whole_element_field(*share_, into_free, scene_.ranks());
-  source_power_ = 0.0;
-  for (double q : into_free) source_power_ += q;
+  source_power_ = heat_->total(into_free);
   sources_ready_ = true;
 }
 

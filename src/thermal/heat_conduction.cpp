@@ -270,22 +270,35 @@ std::unique_ptr<NetworkLaplacian> HeatConduction::operator_on(const std::vector<
   return std::make_unique<NetworkLaplacian>(d_.bonds, net_.conductance, free, shift, ranks);
 }
 
-double HeatConduction::stored_heat(const std::vector<double>& T) const {
-  const double* c = net_.capacity.data();
-  const double* t = T.data();
+template <class Term>
+double HeatConduction::owned_sum(Term&& term) const {
   if (!share_) {
-    BlockSums sums(T.size());
-    return sums.sum([=](std::size_t i) { return c[i] * t[i]; });
+    BlockSums sums(d_.count());
+    return sums.sum(term);
   }
   // The share's own elements in the whole range's blocks (ranks own whole
   // blocks), every block's partial gathered and added in order.
   const Partition& p = share_->partition;
   BlockSums sums(last_ - first_, p.block);
   const std::size_t first = first_;
-  sums.sum([=](std::size_t r) { return c[first + r] * t[first + r]; });
-  double total = 0.0;
-  share_ranks_->ordered_sums(sums.a.data(), p, 1, &total);
-  return total;
+  sums.sum([&](std::size_t r) { return term(first + r); });
+  double sum = 0.0;
+  share_ranks_->ordered_sums(sums.a.data(), p, 1, &sum);
+  return sum;
+}
+
+double HeatConduction::stored_heat(const std::vector<double>& T) const {
+  const double* c = net_.capacity.data();
+  const double* t = T.data();
+  return owned_sum([=](std::size_t i) { return c[i] * t[i]; });
+}
+
+double HeatConduction::total(const std::vector<double>& v) const {
+  if (v.size() != d_.count())
+    throw InputError("heat conduction: a field of " + std::to_string(v.size()) + " values for " +
+                     std::to_string(d_.count()) + " elements");
+  const double* x = v.data();
+  return owned_sum([=](std::size_t i) { return x[i]; });
 }
 
 }  // namespace ohm

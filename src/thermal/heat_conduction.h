@@ -97,8 +97,16 @@ class HeatConduction {
 
   // sum_i C_i T_i, J (relative to 0 K): the stored heat.
   double stored_heat(const std::vector<double>& T) const;
+  // sum_i v_i over the domain of a field per element held here (the whole
+  // domain's, or the share's: its own elements; collective on a share), in
+  // reduction blocks: the same bits on any thread and rank count.
+  double total(const std::vector<double>& v) const;
 
  private:
+  // sum over this rank's elements of term(i), i local, as total() says.
+  template <class Term>
+  double owned_sum(Term&& term) const;
+
   const Domain& d_;
   ThermalNetwork net_;
   const Subdomain* share_ = nullptr;
