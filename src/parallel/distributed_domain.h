@@ -6,8 +6,8 @@
 // then holds O(its elements + ghosts + bonds), not O(N + M).
 //
 // What needs the whole domain on every rank (mechanics, the Laguerre
-// tessellation, a SPICE deck) asks for it with make_whole(): rank 0 sends
-// it to every rank, which from then on holds it as on one rank.
+// tessellation, the beam calibration) asks for it with make_whole(): rank 0
+// sends it to every rank, which from then on holds it as on one rank.
 //
 // On one rank the domain is simply whole and there is no share.
 #include <cstring>
@@ -57,8 +57,9 @@ class DistributedDomain {
                         const std::function<std::vector<T>(const Domain&)>& ask) const;
 
   // Collective: the whole domain on every rank (rank 0 sends it: O(N + M)
-  // received per rank); from then on distributed() is false and the share
-  // is dropped. Does nothing where the domain is already whole everywhere.
+  // received per rank); from then on distributed() is false. The share is
+  // kept: scenes made on it go on solving there, and d:set_material keeps
+  // both alike. Does nothing where the domain is already whole everywhere.
   const std::shared_ptr<Domain>& make_whole();
 
   // d:set_material: `elements` (whole-domain indices, checked) are made of
