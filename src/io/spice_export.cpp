@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 
 #include "core/error.h"
 #include "io/atomic_file.h"
+#include "parallel/communicator.h"
 
 namespace ohm {
 
@@ -57,7 +59,8 @@ void describe(const Scene& s, const SpiceRegion* region, std::size_t floating, N
 SceneNetlist scene_netlist(Scene& s, const SpiceRegion* region) {
   if (!s.electric) throw InputError("export_spice: the scene has no electric model (add electric = {...})");
   if (!s.electric->solution) s.solve_electric();
-  const WholeElectricFields whole(s, GatherTo::every_rank);
+  if (s.electric->share)
+    throw InputError("export_spice: the solution is a rank's share: gather it to the writer first");
   const Domain& d = *s.domain;
   const ElectricModel& e = *s.electric;
   const ElectricSolution& sol = *e.solution;
@@ -164,6 +167,16 @@ void write_spice_file(const Netlist& n, const std::string& path, const SpiceDeck
     if (!file) throw FileError("cannot write netlist '" + path + "' (disk full?)");
   }
   output.commit();
+}
+
+void export_scene_spice(Scene& s, const std::string& path, const SpiceRegion* region) {
+  if (!s.electric) throw InputError("export_spice: the scene has no electric model (add electric = {...})");
+  if (!s.electric->solution) s.solve_electric();
+  const WholeElectricFields whole(s, GatherTo::first_rank);
+  Communicator::world().on_first_rank([&] {
+    const SceneNetlist n = scene_netlist(s, region);
+    write_spice_file(n.netlist, path, SpiceDeck{std::filesystem::path(path).stem().string() + ".raw"});
+  });
 }
 
 }  // namespace ohm

@@ -38,9 +38,17 @@ struct SceneNetlist {
 };
 
 // The network of the scene's last solve (the scene is solved first if it
-// has not been). Throws InputError if the scene has no electric model or a
-// region that selects nothing or no bond.
+// has not been), where the domain and the fields are whole: on one rank, or
+// on rank 0 inside export_scene_spice. Throws InputError if the scene has no
+// electric model or a region that selects nothing or no bond.
 SceneNetlist scene_netlist(Scene& s, const SpiceRegion* region = nullptr);
+
+// ohm.export_spice: the netlist of the scene's last solve (solved first if
+// it has not been) written to `path` as a deck whose .control block writes
+// NAME.raw beside it when ngspice runs in its folder (cd there; ngspice -b
+// NAME.cir). Collective under mpirun: the fields are gathered to rank 0,
+// which holds the whole domain, builds the deck and writes it.
+void export_scene_spice(Scene& s, const std::string& path, const SpiceRegion* region = nullptr);
 
 // Writes the netlist whole or not at all (io/atomic_file.h); the deck's
 // .control block writes its results to data_file when that is not empty.

@@ -1,5 +1,4 @@
 #include <cstdio>
-#include <filesystem>
 
 #include "io/spice_check.h"
 #include "io/spice_export.h"
@@ -128,16 +127,7 @@ int export_spice(lua_State* L) {
     region = read_region(L, t, set);
     t.finish();
   }
-  if (!s->electric) throw InputError("ohm.export_spice: the scene has no electric model (add electric = {...})");
-  if (!s->electric->solution) s->solve_electric();
-  // Rank 0 holds the whole domain: the fields are gathered to it, and it
-  // builds and writes the deck. Its .control block writes NAME.raw beside it
-  // when ngspice runs in the netlist's folder (cd there; ngspice -b NAME.cir).
-  const WholeElectricFields whole(*s, GatherTo::first_rank);
-  Communicator::world().on_first_rank([&] {
-    const SceneNetlist n = scene_netlist(*s, set ? &region : nullptr);
-    write_spice_file(n.netlist, path, SpiceDeck{std::filesystem::path(path).stem().string() + ".raw"});
-  });
+  export_scene_spice(*s, path, set ? &region : nullptr);
   return 0;
 }
 

@@ -169,7 +169,7 @@ std::shared_ptr<Subdomain> Scene::rank_share() {
   if (on_held_shares()) {  // cut by rank 0; d:set_material reaches it
     held->share()->require_rank(on.rank(), on.size(), "the scene's share");
     on.check_same(materials_and_conditions_fingerprint(*this), disagreement);
-    return share = held->share();
+    return held->share();
   }
   const Domain& whole = *domain;
   if (!share || share->partition.start.back() != whole.count() || share->whole_bonds != whole.bond_count() ||

@@ -69,9 +69,11 @@ struct Scene {
   std::optional<ThermalModel> thermal;
   std::optional<MechanicsModel> mechanics;
   double time = 0.0;  // s, advanced by the time loop
-  // Under mpirun, for a scene without mechanics: this rank's share of the
-  // domain (parallel/subdomain.h), on which the networks are built and the
-  // models solved; cut on first use by rank_share().
+  // Under mpirun, for a scene without mechanics whose domain is whole on
+  // every rank (a checkpoint restarted, a Laguerre copy): this rank's share
+  // of it (parallel/subdomain.h), on which the networks are built and the
+  // models solved; cut on first use by rank_share(). A scene on `held`
+  // uses held's share instead.
   std::shared_ptr<Subdomain> share;
 
   // The ranks the scene's models solve on (one rank: self).
