@@ -197,8 +197,12 @@ struct FreeSystem {
   }
 };
 
-// The operator's sliced-ELLPACK product against the plain CSR row loop it
-// replaced (kept here only as the reference), one thread, same vectors.
+// The operator's product (SELL-C-sigma: rows sorted by degree within
+// windows of sigma rows) against the two layouts it replaced, kept here
+// only as references: SELL-C with rows in curve order (each chunk of 8
+// consecutive rows padded to its longest) and the plain CSR row loop. One
+// thread, the same vectors; the three take turns (best of 15 x 1000
+// products each), so that this machine's drifting speed hits them alike.
 void operator_layouts(const ohm::Domain& d, const ohm::ElectricalNetwork& net) {
   omp_set_num_threads(1);
   const std::size_t n = d.count();
@@ -206,8 +210,39 @@ void operator_layouts(const ohm::Domain& d, const ohm::ElectricalNetwork& net) {
   const ohm::BondGraph& g = d.bonds;
   std::vector<double> coupling(g.neighbor.size());
   for (std::size_t k = 0; k < coupling.size(); ++k) coupling[k] = net.conductance[g.bond[k]];
-  std::vector<double> x(n), y_sell, y_csr(n);
+  // SELL-C in curve order: chunk c holds rows [8 c, 8 c + 8).
+  constexpr std::size_t C = 8;
+  const std::size_t chunks = (n + C - 1) / C;
+  std::vector<std::int64_t> start(chunks + 1, 0);
+  for (std::size_t c = 0; c < chunks; ++c) {
+    std::int64_t width = 0;
+    for (std::size_t i = c * C; i < std::min(n, c * C + C); ++i) width = std::max(width, g.offset[i + 1] - g.offset[i]);
+    start[c + 1] = start[c] + width * static_cast<std::int64_t>(C);
+  }
+  std::vector<ohm::index_t> column(static_cast<std::size_t>(start[chunks]));
+  std::vector<double> value(column.size(), 0.0);
+  for (std::size_t c = 0; c < chunks; ++c)
+    for (std::size_t r = 0; r < C; ++r) {
+      const std::size_t i = std::min(n - 1, c * C + r);
+      for (std::int64_t s = 0; s < (start[c + 1] - start[c]) / static_cast<std::int64_t>(C); ++s) {
+        const auto e = static_cast<std::size_t>(start[c] + s * static_cast<std::int64_t>(C)) + r;
+        const std::int64_t k = g.offset[i] + s;
+        const bool coupled = c * C + r < n && k < g.offset[i + 1];
+        column[e] = coupled ? g.neighbor[k] : static_cast<ohm::index_t>(i);
+        value[e] = coupled ? coupling[k] : 0.0;
+      }
+    }
+  std::vector<double> x(n), y_sigma, y_sell(n), y_csr(n);
   for (std::size_t i = 0; i < n; ++i) x[i] = std::sin(0.1 * static_cast<double>(i));
+  auto sell = [&] {
+    for (std::size_t c = 0; c < chunks; ++c) {
+      double s[C];
+      for (std::size_t r = 0; r < C; ++r) s[r] = c * C + r < n ? K.diagonal()[c * C + r] * x[c * C + r] : 0.0;
+      for (std::int64_t e = start[c]; e < start[c + 1]; e += static_cast<std::int64_t>(C))
+        for (std::size_t r = 0; r < C; ++r) s[r] -= value[e + r] * x[column[e + r]];
+      for (std::size_t r = 0; r < C && c * C + r < n; ++r) y_sell[c * C + r] = s[r];
+    }
+  };
   auto csr = [&] {
     for (std::size_t i = 0; i < n; ++i) {
       double s = K.diagonal()[i] * x[i];
@@ -216,17 +251,29 @@ void operator_layouts(const ohm::Domain& d, const ohm::ElectricalNetwork& net) {
     }
   };
   const int repeats = 1000;
-  const double sell_s = best_of(15, [&] {
-    for (int r = 0; r < repeats; ++r) K.apply(x, y_sell);
-  });
-  const double csr_s = best_of(15, [&] {
-    for (int r = 0; r < repeats; ++r) csr();
-  });
+  double sigma_s = 1e300, sell_s = 1e300, csr_s = 1e300;
+  for (int round = 0; round < 15; ++round) {
+    sigma_s = std::min(sigma_s, best_of(1, [&] {
+                         for (int r = 0; r < repeats; ++r) K.apply(x, y_sigma);
+                       }));
+    sell_s = std::min(sell_s, best_of(1, [&] {
+                        for (int r = 0; r < repeats; ++r) sell();
+                      }));
+    csr_s = std::min(csr_s, best_of(1, [&] {
+                       for (int r = 0; r < repeats; ++r) csr();
+                     }));
+  }
   double difference = 0;
-  for (std::size_t i = 0; i < n; ++i) difference = std::max(difference, std::abs(y_sell[i] - y_csr[i]));
-  std::printf("  operator y = K x, 1 thread, best of 15 x %d: sliced ELLPACK %.1f us, CSR rows %.1f us (ratio %.2f); "
-              "largest difference %.1e\n",
-              repeats, 1e6 * sell_s / repeats, 1e6 * csr_s / repeats, csr_s / sell_s, difference);
+  for (std::size_t i = 0; i < n; ++i)
+    difference = std::max({difference, std::abs(y_sigma[i] - y_csr[i]), std::abs(y_sell[i] - y_csr[i])});
+  // Stored entries (padding included) per coupling.
+  const double couplings = static_cast<double>(g.offset[n]);
+  std::printf("  operator y = K x, 1 thread, best of 15 x %d, taking turns: SELL-C-sigma %.1f us (%.3f entries per "
+              "coupling); SELL-C in curve order %.1f us (%.3f; ratio %.2f); CSR rows %.1f us (ratio %.2f); largest "
+              "difference %.1e\n",
+              repeats, 1e6 * sigma_s / repeats, static_cast<double>(K.stored_entries()) / couplings,
+              1e6 * sell_s / repeats, static_cast<double>(start[chunks]) / couplings, sell_s / sigma_s,
+              1e6 * csr_s / repeats, csr_s / sigma_s, difference);
 }
 
 // The domains of Table 1: a packed cylinder (spacing 0) and cubic lattices

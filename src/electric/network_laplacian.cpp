@@ -85,32 +85,39 @@ void NetworkLaplacian::build_layout() const {
     return halo_ && !share_ ? static_cast<index_t>(halo_->local(j)) : j;
   };
   const std::size_t chunks = (rows_ + C - 1) / C;
-  // Chunk widths (its longest row), then their running sum.
+  auto degree = [&](std::size_t row) { return graph_.offset[graph_first_ + row + 1] - graph_.offset[graph_first_ + row]; };
+  // Each window's rows, longest first; a stable sort, so the layout is one
+  // function of the graph.
+  chunk_row_.resize(rows_);
+  for (std::size_t r = 0; r < rows_; ++r) chunk_row_[r] = static_cast<index_t>(r);
+  for (std::size_t w = 0; w < rows_; w += sigma)
+    std::stable_sort(chunk_row_.begin() + static_cast<std::ptrdiff_t>(w),
+                     chunk_row_.begin() + static_cast<std::ptrdiff_t>(std::min(rows_, w + sigma)),
+                     [&](index_t a, index_t b) { return degree(static_cast<std::size_t>(a)) > degree(static_cast<std::size_t>(b)); });
+  // Chunk widths (its longest row: the first), then their running sum.
   chunk_start_.assign(chunks + 1, 0);
-  for (std::size_t c = 0; c < chunks; ++c) {
-    std::int64_t width = 0;
-    for (std::size_t r = c * C; r < std::min(rows_, c * C + C); ++r)
-      width = std::max(width, graph_.offset[graph_first_ + r + 1] - graph_.offset[graph_first_ + r]);
-    chunk_start_[c + 1] = chunk_start_[c] + width * static_cast<std::int64_t>(C);
-  }
+  for (std::size_t c = 0; c < chunks; ++c)
+    chunk_start_[c + 1] = chunk_start_[c] + degree(static_cast<std::size_t>(chunk_row_[c * C])) * static_cast<std::int64_t>(C);
   column_.resize(static_cast<std::size_t>(chunk_start_[chunks]));
   value_.resize(column_.size());
   std::vector<char> touches_ghost(chunks, 0);
   parallel_for(chunks, rows_, [&](std::size_t c) {
     const std::int64_t width = (chunk_start_[c + 1] - chunk_start_[c]) / static_cast<std::int64_t>(C);
     for (std::size_t r = 0; r < C; ++r) {
-      const std::size_t local_row = c * C + r, i = graph_first_ + local_row;
+      const bool held = c * C + r < rows_;  // a place of the last chunk may hold no row
+      const std::size_t local_row = static_cast<std::size_t>(chunk_row_[held ? c * C + r : c * C]);
+      const std::size_t i = graph_first_ + local_row;
       for (std::int64_t s = 0; s < width; ++s) {
         const std::size_t e = static_cast<std::size_t>(chunk_start_[c] + s * static_cast<std::int64_t>(C)) + r;
-        const std::int64_t k = local_row < rows_ ? graph_.offset[i] + s : 0;
-        if (local_row < rows_ && k < graph_.offset[i + 1]) {
+        const std::int64_t k = graph_.offset[i] + s;
+        if (held && k < graph_.offset[i + 1]) {
           const index_t j = graph_.neighbor[k];
           column_[e] = slot(j);
           value_[e] = free_[i] && free_[j] ? conductance_[graph_.bond[k]] : 0.0;
           const auto column = static_cast<std::size_t>(column_[e]);
           if (column < row_slot_ || column >= row_slot_ + rows_) touches_ghost[c] = 1;
         } else {
-          column_[e] = static_cast<index_t>(row_slot_ + (local_row < rows_ ? local_row : c * C));
+          column_[e] = static_cast<index_t>(row_slot_ + local_row);
           value_[e] = 0.0;
         }
       }
@@ -129,19 +136,26 @@ void NetworkLaplacian::apply_chunks(const double* in, double* out, const std::ve
   const double* value = value_.data();
   const double* diagonal = diagonal_.data();
   const long* list = chunks ? chunks->data() : nullptr;
+  const index_t* chunk_row = chunk_row_.data();
   const std::size_t n = rows_;
   const double* own = in + row_slot_;  // row r's own value
   parallel_for(static_cast<std::size_t>(count), static_cast<std::size_t>(count) * C, [&](std::size_t k) {
     const long c = list ? list[k] : static_cast<long>(k);
     // Rows of elements that are not free have a zero diagonal and zero
     // couplings, so y is zero there whatever x holds.
-    const std::size_t row0 = static_cast<std::size_t>(c) * C, rows = std::min(C, n - row0);
+    const std::size_t place0 = static_cast<std::size_t>(c) * C, rows = std::min(C, n - place0);
+    const index_t* row = chunk_row + place0;
     double s[C];
-    for (std::size_t r = 0; r < C; ++r) s[r] = r < rows ? diagonal[row0 + r] * own[row0 + r] : 0.0;
+    for (std::size_t r = 0; r < C; ++r) s[r] = r < rows ? diagonal[row[r]] * own[row[r]] : 0.0;
     for (std::int64_t e = start[c]; e < start[c + 1]; e += static_cast<std::int64_t>(C))
       for (std::size_t r = 0; r < C; ++r) s[r] -= value[e + r] * in[column[e + r]];
-    for (std::size_t r = 0; r < rows; ++r) out[row0 + r] = s[r];
+    for (std::size_t r = 0; r < rows; ++r) out[row[r]] = s[r];
   });
+}
+
+std::size_t NetworkLaplacian::stored_entries() const {
+  std::call_once(layout_built_, [this] { build_layout(); });
+  return column_.size();
 }
 
 void NetworkLaplacian::apply(const std::vector<double>& x, std::vector<double>& y) const {

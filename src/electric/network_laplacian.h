@@ -5,12 +5,19 @@
 // assembling K:
 //   (K x)_i = sum_{bonds b of i} c_b (x_i - x_j)   for free i, j free,
 // with the fixed neighbours' known potentials moved to the right-hand side.
-// The couplings are laid out once in sliced ELLPACK (SELL-C, Kreutzer et
-// al., SIAM J. Sci. Comput. 36, 2014): rows in chunks of C = 8, each chunk
-// padded to its longest row and stored column by column, so the hot loop
-// walks C independent rows in lock step with no per-row loop exit (the
+// The couplings are laid out once in sliced ELLPACK (SELL-C-sigma, Kreutzer
+// et al., SIAM J. Sci. Comput. 36, 2014): rows in chunks of C = 8, each
+// chunk padded to its longest row and stored column by column, so the hot
+// loop walks C independent rows in lock step with no per-row loop exit (the
 // degree of a packed element varies from 1 to 14, and a per-row CSR loop
-// mispredicts its exit at nearly every row). K's values are never summed
+// mispredicts its exit at nearly every row). Rows are first sorted by
+// degree within windows of sigma = 128 consecutive rows, so that a chunk
+// holds rows of nearly one length: on the 5000-element packing, chunks of
+// 8 consecutive rows stored 1.37 entries per coupling, sorted ones 1.04
+// (benchmarks/README.md, "SELL-C-sigma"). A window is 16 chunks of nearby
+// elements along the curve, so the gathers stay as local as before. Each
+// row is still summed in CSR order: the product is the same bits as
+// without the sort. K's values are never summed
 // into a sparse matrix. Vectors keep the full element length; entries of
 // elements that are not free stay zero. Each row is summed by one thread in
 // CSR order: no atomics, and the same result for any thread count.
@@ -70,6 +77,8 @@ class NetworkLaplacian final : public LinearOperator {
   // Row sums of all conductances at each free element of this rank's rows,
   // plus the shift (K's diagonal).
   const std::vector<double>& diagonal() const { return diagonal_; }
+  // Entries the product's layout stores, padding included (builds it).
+  std::size_t stored_entries() const;
   bool distributed() const { return halo_ != nullptr; }
   const Communicator& communicator() const { return communicator_; }
   const Partition& partition() const { return partition_; }
@@ -113,11 +122,18 @@ class NetworkLaplacian final : public LinearOperator {
   mutable std::vector<long> inner_chunks_, halo_chunks_;  // distributed: chunks without / with ghost columns
   mutable std::vector<double> extended_;           // distributed: owned values, then ghosts (a share: in its numbering)
   std::vector<double> diagonal_;
-  // SELL-C layout. Chunk c holds rows [C c, C c + C); its entries start at
-  // chunk_start_[c], entry (slot s, row r) at chunk_start_[c] + C s + r.
+  // SELL-C-sigma layout. Within each window of sigma rows the rows are
+  // sorted by their number of couplings, longest first (stable), and cut
+  // into chunks of C: chunk c holds the rows chunk_row_[C c .. C c + C)
+  // (local rows; a last chunk may hold fewer). Its entries start at
+  // chunk_start_[c], entry (slot s, place r) at chunk_start_[c] + C s + r.
   // column_ is the neighbour (its local slot), value_ the bond conductance, zero where the
   // neighbour is not free; padding points at the row itself with value 0.
-  static constexpr std::size_t C = 8;
+  static constexpr std::size_t C = 8, sigma = 128;
+  // A chunk's width is its first row's degree: the longest only if every
+  // chunk lies inside one sorted window.
+  static_assert(sigma % C == 0, "a window must hold whole chunks");
+  mutable std::vector<index_t> chunk_row_;
   mutable std::vector<std::int64_t> chunk_start_;
   mutable std::vector<index_t> column_;
   mutable std::vector<double> value_;

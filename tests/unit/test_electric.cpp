@@ -192,9 +192,10 @@ TEST_CASE("random packing: CG agrees with the direct solvers and is independent 
   ElectricSettings warm = with_solver("cg");
   const auto again = solve_electric(d, net, bc, warm, &cg1.potential);
   CHECK(again.report.iterations <= 1);
-  // The matrix-free operator (sliced ELLPACK, padded rows) against K
-  // assembled from the CSR adjacency by Eigen: the same products to
-  // round-off, zero on fixed rows (603 rows: the last chunk is partial).
+  // The matrix-free operator (SELL-C-sigma: rows sorted by degree within
+  // windows of 128 and padded in chunks of 8) against K assembled from the
+  // CSR adjacency by Eigen: the same products to round-off, zero on fixed
+  // rows (603 rows: the last window and the last chunk are partial).
   std::vector<char> free(d.count(), 1);
   for (index_t i : bc.potentials[0].elements) free[i] = 0;
   const NetworkLaplacian K(d.bonds, net.conductance, free);
@@ -212,6 +213,17 @@ TEST_CASE("random packing: CG agrees with the direct solvers and is independent 
   for (std::size_t i = 0; i < d.count(); ++i) {
     if (free[i]) CHECK(std::abs(y[i] - yc[compact[i]]) <= 1e-13 * norm);
     else CHECK(y[i] == 0.0);
+  }
+  // Sorting the rows moves where a row is stored, not the order of its
+  // sum: each is the CSR row loop's, bit for bit (so solves are unchanged).
+  for (std::size_t i = 0; i < d.count(); ++i) {
+    if (!free[i]) continue;
+    double row = K.diagonal()[i] * x[i];
+    for (std::int64_t k = d.bonds.offset[i]; k < d.bonds.offset[i + 1]; ++k) {
+      const index_t j = d.bonds.neighbor[k];
+      row -= (free[j] ? net.conductance[d.bonds.bond[k]] : 0.0) * x[j];
+    }
+    CHECK(y[i] == row);
   }
 }
 
