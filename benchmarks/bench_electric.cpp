@@ -252,16 +252,16 @@ void operator_layouts(const ohm::Domain& d, const ohm::ElectricalNetwork& net) {
   };
   const int repeats = 1000;
   double sigma_s = 1e300, sell_s = 1e300, csr_s = 1e300;
+  // One turn: `repeats` products, the best turn kept.
+  auto turn = [&](double& best, auto&& product) {
+    const auto t0 = Clock::now();
+    for (int r = 0; r < repeats; ++r) product();
+    best = std::min(best, since(t0));
+  };
   for (int round = 0; round < 15; ++round) {
-    sigma_s = std::min(sigma_s, best_of(1, [&] {
-                         for (int r = 0; r < repeats; ++r) K.apply(x, y_sigma);
-                       }));
-    sell_s = std::min(sell_s, best_of(1, [&] {
-                        for (int r = 0; r < repeats; ++r) sell();
-                      }));
-    csr_s = std::min(csr_s, best_of(1, [&] {
-                       for (int r = 0; r < repeats; ++r) csr();
-                     }));
+    turn(sigma_s, [&] { K.apply(x, y_sigma); });
+    turn(sell_s, sell);
+    turn(csr_s, csr);
   }
   double difference = 0;
   for (std::size_t i = 0; i < n; ++i)

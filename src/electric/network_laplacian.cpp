@@ -90,10 +90,13 @@ void NetworkLaplacian::build_layout() const {
   // function of the graph.
   chunk_row_.resize(rows_);
   for (std::size_t r = 0; r < rows_; ++r) chunk_row_[r] = static_cast<index_t>(r);
-  for (std::size_t w = 0; w < rows_; w += sigma)
-    std::stable_sort(chunk_row_.begin() + static_cast<std::ptrdiff_t>(w),
-                     chunk_row_.begin() + static_cast<std::ptrdiff_t>(std::min(rows_, w + sigma)),
-                     [&](index_t a, index_t b) { return degree(static_cast<std::size_t>(a)) > degree(static_cast<std::size_t>(b)); });
+  parallel_for((rows_ + sigma - 1) / sigma, rows_, [&](std::size_t window) {
+    const auto first = chunk_row_.begin() + static_cast<std::ptrdiff_t>(window * sigma);
+    const auto last = chunk_row_.begin() + static_cast<std::ptrdiff_t>(std::min(rows_, window * sigma + sigma));
+    std::stable_sort(first, last, [&](index_t a, index_t b) {
+      return degree(static_cast<std::size_t>(a)) > degree(static_cast<std::size_t>(b));
+    });
+  });
   // Chunk widths (its longest row: the first), then their running sum.
   chunk_start_.assign(chunks + 1, 0);
   for (std::size_t c = 0; c < chunks; ++c)
@@ -154,12 +157,12 @@ void NetworkLaplacian::apply_chunks(const double* in, double* out, const std::ve
 }
 
 std::size_t NetworkLaplacian::stored_entries() const {
-  std::call_once(layout_built_, [this] { build_layout(); });
+  require_layout();
   return column_.size();
 }
 
 void NetworkLaplacian::apply(const std::vector<double>& x, std::vector<double>& y) const {
-  std::call_once(layout_built_, [this] { build_layout(); });
+  require_layout();
   y.resize(rows_);
   if (!halo_) {
     apply_chunks(x.data(), y.data(), nullptr);

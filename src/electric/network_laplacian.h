@@ -103,6 +103,7 @@ class NetworkLaplacian final : public LinearOperator {
  private:
   void apply_chunks(const double* in, double* out, const std::vector<long>* chunks) const;
   void build_layout() const;
+  void require_layout() const { std::call_once(layout_built_, [this] { build_layout(); }); }
   void build_diagonal(const std::vector<double>& shift);
 
   const BondGraph& graph_;

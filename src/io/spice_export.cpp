@@ -54,11 +54,16 @@ void describe(const Scene& s, const SpiceRegion* region, std::size_t floating, N
   c.push_back("rc<k>_e<i> + node c<k>_e<i>: the contact of element i with face electrode k");
 }
 
+// The scene's electric solution, solved first if it has not been.
+void solve_if_needed(Scene& s) {
+  if (!s.electric) throw InputError("export_spice: the scene has no electric model (add electric = {...})");
+  if (!s.electric->solution) s.solve_electric();
+}
+
 }  // namespace
 
 SceneNetlist scene_netlist(Scene& s, const SpiceRegion* region) {
-  if (!s.electric) throw InputError("export_spice: the scene has no electric model (add electric = {...})");
-  if (!s.electric->solution) s.solve_electric();
+  solve_if_needed(s);
   if (s.electric->share)
     throw InputError("export_spice: the solution is a rank's share: gather it to the writer first");
   const Domain& d = *s.domain;
@@ -170,8 +175,7 @@ void write_spice_file(const Netlist& n, const std::string& path, const SpiceDeck
 }
 
 void export_scene_spice(Scene& s, const std::string& path, const SpiceRegion* region) {
-  if (!s.electric) throw InputError("export_spice: the scene has no electric model (add electric = {...})");
-  if (!s.electric->solution) s.solve_electric();
+  solve_if_needed(s);  // collective, before the gather
   const WholeElectricFields whole(s, GatherTo::first_rank);
   Communicator::world().on_first_rank([&] {
     const SceneNetlist n = scene_netlist(s, region);
