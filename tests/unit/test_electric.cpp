@@ -483,7 +483,8 @@ TEST_CASE("on a random packing: CG matches cholesky and lu, Kirchhoff holds, R i
         const index_t b = d.bonds.bond[k];
         out += d.bonds.first[b] == i ? cg.current[b] : -cg.current[b];
       }
-      by_current.currents.push_back({"e" + std::to_string(i), {i}, out});
+      // (std::string("e").append: gcc 12 warns -Wrestrict, falsely, on "e" + std::string)
+      by_current.currents.push_back({std::string("e").append(std::to_string(i)), {i}, out});
     }
     const auto r = solve_electric(d, net, by_current, with_solver("cg", 1e-13));
     for (std::size_t k = 0; k < bc.potentials[0].elements.size(); ++k) {
