@@ -15,12 +15,12 @@
 // holds rows of nearly one length: on the 5000-element packing, chunks of
 // 8 consecutive rows stored 1.37 entries per coupling, sorted ones 1.04
 // (benchmarks/README.md, "SELL-C-sigma"). A window is 16 chunks of nearby
-// elements along the curve, so the gathers stay as local as before. Each
-// row is still summed in CSR order: the product is the same bits as
-// without the sort. K's values are never summed
-// into a sparse matrix. Vectors keep the full element length; entries of
-// elements that are not free stay zero. Each row is summed by one thread in
-// CSR order: no atomics, and the same result for any thread count.
+// elements along the curve, so the gathers stay as local as before. K's
+// values are never summed into a sparse matrix. Vectors keep the full
+// element length; entries of elements that are not free stay zero. Each row
+// is summed by one thread in CSR order, wherever the sort stored it: no
+// atomics, the same bits as without the sort, and the same result for any
+// thread count.
 //
 // On several ranks (a distributed communicator) each rank builds only the
 // rows it owns (parallel/partition.h), its columns numbered locally: owned
