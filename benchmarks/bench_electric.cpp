@@ -24,6 +24,10 @@
 //         ./build/benchmarks/bench_electric ssor [max_elements=1e6]: ssor-cg's
 //         relaxation factor and block size on the same domains (iterations,
 //         time on 1 and 2 threads); CSV electric_ssor.csv.
+//         ./build/benchmarks/bench_electric heads [max_elements=1e5]:
+//         ssor-cg's padded heads, each length against the automatic one, on
+//         the 5000- and 20 000-element packings and the ~10^5 lattice (one
+//         thread, taking turns); CSV electric_ssor_heads.csv.
 //         ./build/benchmarks/bench_electric regions [max_elements=1e5]: what
 //         entering an OpenMP region costs (an empty parallel loop, 1 and 2
 //         threads), and whole solves of cg and ssor-cg on the Table 1
@@ -453,6 +457,63 @@ void ssor_choices(double max_elements) {
       for (int threads : {1, 2}) run("ssor-cg", 0.0, block, threads);
   }
 }
+// ssor-cg's padded heads (ssor_cg.h): each head length and the automatic
+// choice, on packings of 5000 and 20 000 elements and the ~10^5 lattice,
+// one thread, the lengths taking turns (best of rounds x solves), since
+// this machine's speed drifts. Every length gives the same bits; head 1 is
+// nearly the loop without padding (each row's first coupling in place).
+void ssor_heads(double max_elements) {
+  const ohm::TableSurfaces surfaces(ohm::terreros_table());
+  std::filesystem::create_directories("benchmarks/results");
+  std::ofstream csv("benchmarks/results/electric_ssor_heads.csv");
+  csv << "domain,elements,head,chosen,iterations,setup_seconds,solve_seconds,ratio_to_chosen\n";
+  std::printf("ssor-cg: couplings in each row's fixed head; 1 thread, relative residual 1e-10, solves from zero\n");
+  struct Case {
+    const char* name;
+    std::size_t packed;  // elements of a packing, or 0: the 10^5 lattice
+  };
+  const int threads = omp_get_max_threads();
+  for (const Case c : {Case{"packed cylinder", 5000}, Case{"packed cylinder", 20000}, Case{"cubic lattice", 0}}) {
+    omp_set_num_threads(threads);
+    ohm::Domain d;
+    if (c.packed > max_elements || !table1_domain(c.packed ? table1_cases[0] : table1_cases[1], max_elements, c.packed, d))
+      break;
+    omp_set_num_threads(1);  // after the packing, which uses every thread
+    const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
+    const FreeSystem system(d, net, end_faces(d));
+    const ohm::NetworkLaplacian K(d.bonds, net.conductance, system.free);
+    const std::size_t n = d.count();
+    const double omega = ohm::relaxation_for(K, ohm::SolverSettings{});
+    ohm::SolverSettings s;
+    s.tolerance = 1e-10;
+    const std::size_t chosen = ohm::SsorSystem(K, omega).head_length();
+    const int rounds = 5, solves = n > 50000 ? 2 : n > 10000 ? 5 : 40;
+    double setup[7], solve[7];
+    int iterations[7] = {};
+    std::fill(std::begin(setup), std::end(setup), 1e300);
+    std::fill(std::begin(solve), std::end(solve), 1e300);
+    for (int round = 0; round < rounds; ++round)
+      for (std::size_t head = 0; head <= 6; ++head) {  // 0: the automatic choice
+        const auto t0 = Clock::now();
+        const ohm::SsorSystem A(K, omega, ohm::SsorSystem::default_block_rows, head);
+        setup[head] = std::min(setup[head], since(t0));
+        solve[head] = std::min(solve[head], best_of(solves, [&] {
+                                 std::vector<double> x(n, 0.0);
+                                 iterations[head] = ohm::ssor_cg(A, K, system.rhs, x, s).iterations;
+                               }));
+      }
+    std::printf("\n%s: %zu elements, head chosen: %zu couplings\n", c.name, n, chosen);
+    std::printf("%6s %6s %10s %10s %8s\n", "head", "iter", "setup us", "solve ms", "ratio");
+    for (std::size_t head = 0; head <= 6; ++head) {
+      const std::size_t shown = head ? head : chosen;
+      std::printf("%6s %6d %10.1f %10.3f %8.2f\n", head ? std::to_string(head).c_str() : "auto", iterations[head],
+                  1e6 * setup[head], 1e3 * solve[head], solve[head] / solve[0]);
+      csv << c.name << "," << n << "," << shown << "," << (head == 0 || head == chosen) << "," << iterations[head] << ","
+          << setup[head] << "," << solve[head] << "," << solve[head] / solve[0] << "\n";
+    }
+  }
+}
+
 // The fork-join cost and what running short loops on one thread saves.
 void regions(double max_elements) {
   std::printf("An empty omp parallel for over 8 entries, best of 5 x 100000:\n");
@@ -508,8 +569,9 @@ int main(int argc, char** argv) {
   else if (what == "solvers_packed") solvers(0, argc > 2 ? static_cast<std::size_t>(std::atof(argv[2])) : 100000);
   else if (what == "ssor") ssor_choices(argc > 2 ? std::atof(argv[2]) : 1e6);
   else if (what == "regions") regions(argc > 2 ? std::atof(argv[2]) : 1e5);
+  else if (what == "heads") ssor_heads(argc > 2 ? std::atof(argv[2]) : 1e5);
   else {
-    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] [min_count] | solvers [max_elements] | solvers_packed [count] | ssor [max_elements] | regions [max_elements]\n");
+    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] [min_count] | solvers [max_elements] | solvers_packed [count] | ssor [max_elements] | regions [max_elements] | heads [max_elements]\n");
     return 2;
   }
 }

@@ -13,7 +13,49 @@
 
 namespace ohm {
 
-SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t block_rows)
+namespace {
+// The head: the shortest length that at most a fifth of the coupled rows
+// exceed, in either triangle (a packing: 4; a simple-cubic lattice: 3).
+// Measured on the 5000- and 20 000-element packings and the 95 511-element
+// lattice (benchmarks/README.md, "Padded heads"): on the 20 000 packing a
+// head of 3 leaves the remainder loop to a third of the rows (1.68 times
+// the solve time of 4), 5 stores more padding than it saves (1.07); on the
+// lattice 4 takes 1.16 times the time of 3.
+constexpr std::size_t max_head_length = 6;
+
+std::size_t choose_head_length(const std::vector<SsorSystem::RowCounts>& counts) {
+  constexpr std::size_t longest = max_head_length, most = 16;
+  std::size_t lower[most + 1] = {}, upper[most + 1] = {}, coupled = 0;
+  for (const auto& r : counts) {
+    ++lower[std::min<std::size_t>(r.lower, most)];
+    ++upper[std::min<std::size_t>(r.upper, most)];
+    coupled += r.lower + r.upper > 0;
+  }
+  std::size_t head = 1;
+  for (; head < longest; ++head) {
+    std::size_t beyond_lower = 0, beyond_upper = 0;  // rows with more couplings than the head holds
+    for (std::size_t c = head + 1; c <= most; ++c) beyond_lower += lower[c], beyond_upper += upper[c];
+    if (5 * std::max(beyond_lower, beyond_upper) <= coupled) break;
+  }
+  return head;
+}
+
+// Calls f with the head length as a compile-time constant, so that the head
+// loop is unrolled.
+template <class F>
+void with_head_length(std::size_t head, F&& f) {
+  switch (head) {
+    case 1: return f(std::integral_constant<std::size_t, 1>{});
+    case 2: return f(std::integral_constant<std::size_t, 2>{});
+    case 3: return f(std::integral_constant<std::size_t, 3>{});
+    case 4: return f(std::integral_constant<std::size_t, 4>{});
+    case 5: return f(std::integral_constant<std::size_t, 5>{});
+    default: return f(std::integral_constant<std::size_t, 6>{});
+  }
+}
+}  // namespace
+
+SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t block_rows, std::size_t head)
     : n_(K.size()), halo_(K.halo()) {
   block_rows = std::max<std::size_t>(1, block_rows);
   if (!(omega > 0.0 && omega < 2.0))
@@ -53,8 +95,14 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
       std::uint64_t packed = 0;  // four 16-bit counters, one per kind
       for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) packed += std::uint64_t{1} << (16 * kind(i, k, begin, end));
       counts_[i - g0] = {static_cast<std::uint16_t>(packed), static_cast<std::uint16_t>(packed >> 16),
-                            static_cast<std::uint16_t>(packed >> 32)};
+                         static_cast<std::uint16_t>(packed >> 32)};
     });
+  }
+  if (head > max_head_length) throw std::logic_error("SsorSystem: a head of " + std::to_string(head) + " couplings");
+  head_slots_ = head ? head : choose_head_length(counts_);
+  for (RowCounts& r : counts_) {  // from here on, the couplings beyond the head
+    r.lower = static_cast<std::uint16_t>(r.lower > head_slots_ ? r.lower - head_slots_ : 0);
+    r.upper = static_cast<std::uint16_t>(r.upper > head_slots_ ? r.upper - head_slots_ : 0);
   }
   // Each block's first entry of each kind (a running sum over the rows).
   Couplings* parts[3] = {&lower_, &upper_, &between_};
@@ -63,8 +111,8 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
   for (std::size_t block = 0; block < blocks(); ++block) {
     for (int p = 0; p < 3; ++p) parts[p]->block_start[block] = total[p];
     for (std::size_t r = block_first_[block]; r < block_first_[block + 1]; ++r) {
-      total[0] += counts_[r].lower;
-      total[1] += counts_[r].upper;
+      total[0] += static_cast<std::int64_t>(head_slots_) + counts_[r].lower;
+      total[1] += static_cast<std::int64_t>(head_slots_) + counts_[r].upper;
       total[2] += counts_[r].between;
     }
   }
@@ -91,7 +139,20 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
                               &scratch_conductance};
     std::int64_t next[4] = {lower_.block_start[block], upper_.block_start[block], between_.block_start[block], 0};
     const std::size_t begin = g0 + block_first_[block], end = g0 + block_first_[block + 1];
+    // Padding reads the row each sweep writes first, once it is written:
+    // the block's first row going forward, its last going back (those rows
+    // have no couplings of that kind, and the sweeps skip their heads).
+    const index_t pad_column[2] = {static_cast<index_t>(block_first_[block]),
+                                   static_cast<index_t>(block_first_[block + 1] - 1)};
     for (std::size_t i = begin; i < end; ++i) {
+      // Every row has a head: pad it first, its couplings then overwrite
+      // the padding (without a loop that exits at the row's count).
+      const std::int64_t row_start[2] = {next[0], next[1]};
+      for (int p = 0; p < 2; ++p)
+        for (std::size_t h = 0; h < head_slots_; ++h) {
+          column[p][next[p] + static_cast<std::int64_t>(h)] = pad_column[p];
+          conductance[p][next[p] + static_cast<std::int64_t>(h)] = 0.0;
+        }
       for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {  // CSR order inside each kind
         const int p = kind(i, k, begin, end);
         const index_t j = neighbor[k];
@@ -100,6 +161,7 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
         conductance[p][next[p]] = conductance_of[bond[k]];
         next[p] += p < 3;
       }
+      for (int p = 0; p < 2; ++p) next[p] = std::max(next[p], row_start[p] + static_cast<std::int64_t>(head_slots_));
       const double d = diagonal[i - g0];
       if (free[i] && d > 0.0) {
         scaled_diagonal_[i - g0] = d / omega;
@@ -145,13 +207,19 @@ void SsorSystem::forward_sweep(const std::vector<double>& b, std::vector<double>
   const Rows k = rows();
   const double* in = b.data();
   double* y = b_hat.data();
-  parallel_for(blocks(), n_, [&](std::size_t block) {
-    std::int64_t e = k.lower.block_start[block];
-    for (std::size_t i = k.first(block); i < k.last(block); ++i) {
-      double s = in[i];
-      for (const std::int64_t end = e + k.counts[i].lower; e < end; ++e) s += k.lower.conductance[e] * y[k.lower.column[e]];
-      y[i] = s * k.inverse[i];
-    }
+  if (&b == &b_hat) throw std::logic_error("SsorSystem::forward_sweep: the output must not be the input");
+  with_head_length(head_slots_, [&](auto head) {
+    parallel_for(blocks(), n_, [&](std::size_t block) {
+      std::int64_t e = k.lower.block_start[block];
+      if (k.last(block) > k.first(block)) y[k.first(block)] = 0.0;  // what the first row's padding reads
+      for (std::size_t i = k.first(block); i < k.last(block); ++i) {
+        double s = in[i];
+        for (std::size_t h = 0; h < head; ++h) s += k.lower.conductance[e + h] * y[k.lower.column[e + h]];
+        e += head;
+        for (const std::int64_t end = e + k.counts[i].lower; e < end; ++e) s += k.lower.conductance[e] * y[k.lower.column[e]];
+        y[i] = s * k.inverse[i];
+      }
+    });
   });
 }
 
@@ -160,16 +228,22 @@ void SsorSystem::backward_sweep(const std::vector<double>& x_hat, std::vector<do
   const Rows k = rows();
   const double* in = x_hat.data();
   double* t = x.data();
-  parallel_for(blocks(), n_, [&](std::size_t block) {
-    std::int64_t e = k.upper.block_start[block + 1];
-    for (std::size_t i = k.last(block); i-- > k.first(block);) {
-      double s = in[i];
-      for (const std::int64_t begin = e - k.counts[i].upper; e > begin;) {
-        --e;
-        s += k.upper.conductance[e] * t[k.upper.column[e]];
+  if (&x_hat == &x) throw std::logic_error("SsorSystem::backward_sweep: the output must not be the input");
+  with_head_length(head_slots_, [&](auto head) {
+    parallel_for(blocks(), n_, [&](std::size_t block) {
+      std::int64_t e = k.upper.block_start[block + 1];
+      if (k.last(block) > k.first(block)) t[k.last(block) - 1] = 0.0;  // what the last row's padding reads
+      for (std::size_t i = k.last(block); i-- > k.first(block);) {
+        double s = in[i];
+        for (const std::int64_t begin = e - k.counts[i].upper; e > begin;) {  // the row in reverse
+          --e;
+          s += k.upper.conductance[e] * t[k.upper.column[e]];
+        }
+        e -= head;
+        for (std::size_t h = head; h-- > 0;) s += k.upper.conductance[e + h] * t[k.upper.column[e + h]];
+        t[i] = s * k.inverse[i];
       }
-      t[i] = s * k.inverse[i];
-    }
+    });
   });
 }
 
@@ -180,13 +254,17 @@ void SsorSystem::triangle_product(bool lower, const std::vector<double>& x, std:
   const std::uint16_t RowCounts::*count = lower ? &RowCounts::lower : &RowCounts::upper;
   const double* in = x.data();
   double* o = out.data();
-  parallel_for(blocks(), n_, [&](std::size_t block) {
-    std::int64_t e = part.block_start[block];
-    for (std::size_t i = k.first(block); i < k.last(block); ++i) {
-      double s = k.scaled[i] * in[i];
-      for (const std::int64_t end = e + k.counts[i].*count; e < end; ++e) s -= part.conductance[e] * in[part.column[e]];
-      o[i] = s;
-    }
+  with_head_length(head_slots_, [&](auto head) {
+    parallel_for(blocks(), n_, [&](std::size_t block) {
+      std::int64_t e = part.block_start[block];
+      for (std::size_t i = k.first(block); i < k.last(block); ++i) {
+        double s = k.scaled[i] * in[i];
+        for (std::size_t h = 0; h < head; ++h) s -= part.conductance[e + h] * in[part.column[e + h]];
+        e += head;
+        for (const std::int64_t end = e + k.counts[i].*count; e < end; ++e) s -= part.conductance[e] * in[part.column[e]];
+        o[i] = s;
+      }
+    });
   });
 }
 
@@ -223,24 +301,28 @@ void SsorSystem::apply(const std::vector<double>& v, std::vector<double>& out) c
   double* o = out.data();
   // Without couplings between blocks (one block on one rank) the row loop
   // has no E part at all (5000 elements: 21.2 against 22.7 us per product).
-  auto sweep = [&]<bool between>(std::size_t block) {
+  auto sweep = [&]<bool between, std::size_t head>(std::size_t block) {
     std::int64_t e = k.lower.block_start[block], f = k.between.block_start[block];
+    if (k.last(block) > k.first(block)) y[k.first(block)] = 0.0;  // what the first row's padding reads
     for (std::size_t i = k.first(block); i < k.last(block); ++i) {
       double s = in[i] + k.shift[i] * t[i];
       if constexpr (between)
         for (const std::int64_t end = f + k.counts[i].between; f < end; ++f)
           s -= k.between.conductance[f] * t_between[k.between.column[f]];
+      for (std::size_t h = 0; h < head; ++h) s += k.lower.conductance[e + h] * y[k.lower.column[e + h]];
+      e += head;
       for (const std::int64_t end = e + k.counts[i].lower; e < end; ++e) s += k.lower.conductance[e] * y[k.lower.column[e]];
       const double yi = s * k.inverse[i];
       y[i] = yi;
       o[i] = yi + t[i];
     }
   };
-  if (between_.column.empty()) {
-    parallel_for(blocks(), n_, [&](std::size_t block) { sweep.template operator()<false>(block); });
-    return;
-  }
-  parallel_for(blocks(), n_, [&](std::size_t block) { sweep.template operator()<true>(block); });
+  with_head_length(head_slots_, [&](auto head) {
+    if (between_.column.empty())
+      parallel_for(blocks(), n_, [&](std::size_t block) { sweep.template operator()<false, head>(block); });
+    else
+      parallel_for(blocks(), n_, [&](std::size_t block) { sweep.template operator()<true, head>(block); });
+  });
 }
 
 double automatic_relaxation(std::size_t unknowns) {

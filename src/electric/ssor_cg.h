@@ -58,15 +58,20 @@ class SsorSystem final : public LinearOperator {
   static constexpr std::size_t default_block_rows = 524288;
 
   // omega in (0, 2): the relaxation factor (1: symmetric Gauss-Seidel);
-  // block_rows: rows per block (smaller only to test or measure blocking).
-  SsorSystem(const NetworkLaplacian& K, double omega, std::size_t block_rows = default_block_rows);
+  // block_rows: rows per block (smaller only to test or measure blocking);
+  // head: couplings in each row's fixed-length head, 1 to 6, or 0 to choose
+  // it from the rows (another value only to test or measure the layout:
+  // every head length gives the same bits).
+  SsorSystem(const NetworkLaplacian& K, double omega, std::size_t block_rows = default_block_rows,
+             std::size_t head = 0);
   SsorSystem(const SsorSystem&) = delete;  // original_residual_ refers to this object
   SsorSystem& operator=(const SsorSystem&) = delete;
   std::size_t size() const override { return n_; }
   // y = A^ v.
   void apply(const std::vector<double>& v, std::vector<double>& y) const override;
 
-  // b^ = (D~ + L)^-1 b, and x = (D~ + U)^-1 x^.
+  // b^ = (D~ + L)^-1 b, and x = (D~ + U)^-1 x^ (the output another vector
+  // than the input).
   void forward_sweep(const std::vector<double>& b, std::vector<double>& b_hat) const;
   void backward_sweep(const std::vector<double>& x_hat, std::vector<double>& x) const;
   // x^ = (D~ + U) x: a starting guess moved into the transformed system.
@@ -75,6 +80,8 @@ class SsorSystem final : public LinearOperator {
   const std::vector<double>& scaled_diagonal() const { return scaled_diagonal_; }
   // Blocks of this rank's rows (0 on a rank with none).
   std::size_t blocks() const { return block_first_.size() - 1; }
+  // Couplings each row keeps in its fixed-length head (the rest follow it).
+  std::size_t head_length() const { return head_slots_; }
   // r = (D~ + L) r^: maps a residual of the transformed system to K's.
   const LinearOperator& original_residual() const { return original_residual_; }
 
@@ -96,16 +103,31 @@ class SsorSystem final : public LinearOperator {
 
   // Couplings of one kind, conductances c > 0 (K's entries are -c), row
   // after row in row order: each sweep streams the parts it needs once.
+  // Lower and upper couplings: every row starts with a head of
+  // head_length() entries, a short row's filled up with conductance 0 (its
+  // column a row the sweep has already written), so that the sweeps sum the
+  // head in a loop of fixed length and only the rest, of the rows that have
+  // more, in a loop whose length changes from row to row. A packed element
+  // has 0 to 9 couplings to earlier rows, and a loop exit that moves with
+  // them mispredicts at nearly every row: on the 20 000-element packing the
+  // solve is 2.2 times faster with heads of 4 than with heads of 1
+  // (benchmarks/README.md, "Padded heads"). The sums run in the same order,
+  // so the bits are those of rows without padding.
   struct Couplings {
     std::vector<index_t> column;
     std::vector<double> conductance;
     std::vector<std::int64_t> block_start;  // first entry of each block's rows
   };
-  // How many couplings row i has to earlier and later rows of its block, and
-  // to other blocks.
+  std::size_t head_slots_ = 1;  // chosen from the rows' counts (ssor_cg.cpp, choose_head_length)
+
+ public:
+  // How many couplings row i has to earlier and later rows of its block
+  // beyond its head, and to other blocks.
   struct RowCounts {
     std::uint16_t lower = 0, upper = 0, between = 0;
   };
+
+ private:
 
   std::size_t n_ = 0;                     // this rank's rows
   const Halo* halo_ = nullptr;            // several ranks: K's ghosts
