@@ -139,9 +139,10 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
                               &scratch_conductance};
     std::int64_t next[4] = {lower_.block_start[block], upper_.block_start[block], between_.block_start[block], 0};
     const std::size_t begin = g0 + block_first_[block], end = g0 + block_first_[block + 1];
-    // Padding reads the row each sweep writes first, once it is written:
-    // the block's first row going forward, its last going back (those rows
-    // have no couplings of that kind, and the sweeps skip their heads).
+    // Padding reads the row each sweep writes first: the block's first row
+    // going forward, its last going back. Those rows have no couplings of
+    // that kind; each sweep writes 0 into that row's slot before it starts,
+    // so their own padding reads 0, and every later row a written value.
     const index_t pad_column[2] = {static_cast<index_t>(block_first_[block]),
                                    static_cast<index_t>(block_first_[block + 1] - 1)};
     for (std::size_t i = begin; i < end; ++i) {
