@@ -15,7 +15,8 @@ namespace ohm {
 
 namespace {
 // The head: the shortest length that at most a fifth of the coupled rows
-// exceed, in either triangle (a packing: 4; a simple-cubic lattice: 3).
+// exceed, in either triangle (the packings of 5000 and 20 000 elements: 4,
+// of 10^5: 5, whose rows have more couplings; the simple-cubic lattice: 3).
 // Measured on the 5000- and 20 000-element packings and the 95 511-element
 // lattice (benchmarks/README.md, "Padded heads"): on the 20 000 packing a
 // head of 3 leaves the remainder loop to a third of the rows (1.68 times
