@@ -14,33 +14,6 @@
 namespace ohm {
 
 namespace {
-// The head: the shortest length that at most a fifth of the coupled rows
-// exceed, in either triangle (the packings of 5000 and 20 000 elements: 4,
-// of 10^5: 5, whose rows have more couplings; the simple-cubic lattice: 3).
-// Measured on the 5000- and 20 000-element packings and the 95 511-element
-// lattice (benchmarks/README.md, "Padded heads"): on the 20 000 packing a
-// head of 3 leaves the remainder loop to a third of the rows (1.68 times
-// the solve time of 4), 5 stores more padding than it saves (1.07); on the
-// lattice 4 takes 1.16 times the time of 3.
-constexpr std::size_t max_head_length = 6;
-
-std::size_t choose_head_length(const std::vector<SsorSystem::RowCounts>& counts) {
-  constexpr std::size_t longest = max_head_length, most = 16;
-  std::size_t lower[most + 1] = {}, upper[most + 1] = {}, coupled = 0;
-  for (const auto& r : counts) {
-    ++lower[std::min<std::size_t>(r.lower, most)];
-    ++upper[std::min<std::size_t>(r.upper, most)];
-    coupled += r.lower + r.upper > 0;
-  }
-  std::size_t head = 1;
-  for (; head < longest; ++head) {
-    std::size_t beyond_lower = 0, beyond_upper = 0;  // rows with more couplings than the head holds
-    for (std::size_t c = head + 1; c <= most; ++c) beyond_lower += lower[c], beyond_upper += upper[c];
-    if (5 * std::max(beyond_lower, beyond_upper) <= coupled) break;
-  }
-  return head;
-}
-
 // Calls f with the head length as a compile-time constant, so that the head
 // loop is unrolled.
 template <class F>
@@ -61,6 +34,8 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
   block_rows = std::max<std::size_t>(1, block_rows);
   if (!(omega > 0.0 && omega < 2.0))
     throw InputError("ssor-cg: relaxation = " + std::to_string(omega) + " is outside (0, 2), where SSOR converges");
+  static_assert(max_head_length == 6, "with_head_length has a case for each length");
+  if (head > max_head_length) throw std::logic_error("SsorSystem: a head of " + std::to_string(head) + " couplings");
   const BondGraph& g = K.graph();
   const std::vector<double>& c = K.conductance();
   const std::vector<char>& free = K.free();
@@ -99,7 +74,6 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
                          static_cast<std::uint16_t>(packed >> 32)};
     });
   }
-  if (head > max_head_length) throw std::logic_error("SsorSystem: a head of " + std::to_string(head) + " couplings");
   head_slots_ = head ? head : choose_head_length(counts_);
   for (RowCounts& r : counts_) {  // from here on, the couplings beyond the head
     r.lower = static_cast<std::uint16_t>(r.lower > head_slots_ ? r.lower - head_slots_ : 0);
@@ -325,6 +299,31 @@ void SsorSystem::apply(const std::vector<double>& v, std::vector<double>& out) c
     else
       parallel_for(blocks(), n_, [&](std::size_t block) { sweep.template operator()<true, head>(block); });
   });
+}
+
+// The head: the shortest length that at most a fifth of the coupled rows
+// exceed, in either triangle (the packings of 5000 and 20 000 elements: 4,
+// of 10^5: 5, whose rows have more couplings; the simple-cubic lattice: 3).
+// Measured on the 5000- and 20 000-element packings and the 95 511-element
+// lattice (benchmarks/README.md, "Padded heads"): on the 20 000 packing a
+// head of 3 leaves the remainder loop to a third of the rows (1.68 times
+// the solve time of 4), 5 stores more padding than it saves (1.07); on the
+// lattice 4 takes 1.16 times the time of 3.
+std::size_t SsorSystem::choose_head_length(const std::vector<RowCounts>& counts) {
+  constexpr std::size_t most = 16;  // longer rows are counted as 16
+  std::size_t lower[most + 1] = {}, upper[most + 1] = {}, coupled = 0;
+  for (const RowCounts& r : counts) {
+    ++lower[std::min<std::size_t>(r.lower, most)];
+    ++upper[std::min<std::size_t>(r.upper, most)];
+    coupled += r.lower + r.upper > 0;
+  }
+  std::size_t head = 1;
+  for (; head < max_head_length; ++head) {
+    std::size_t beyond_lower = 0, beyond_upper = 0;  // rows with more couplings than the head holds
+    for (std::size_t c = head + 1; c <= most; ++c) beyond_lower += lower[c], beyond_upper += upper[c];
+    if (5 * std::max(beyond_lower, beyond_upper) <= coupled) break;
+  }
+  return head;
 }
 
 double automatic_relaxation(std::size_t unknowns) {

@@ -118,22 +118,22 @@ class SsorSystem final : public LinearOperator {
     std::vector<double> conductance;
     std::vector<std::int64_t> block_start;  // first entry of each block's rows
   };
-  std::size_t head_slots_ = 1;  // chosen from the rows' counts (ssor_cg.cpp, choose_head_length)
-
- public:
   // How many couplings row i has to earlier and later rows of its block
   // beyond its head, and to other blocks.
   struct RowCounts {
     std::uint16_t lower = 0, upper = 0, between = 0;
   };
-
- private:
+  static constexpr std::size_t max_head_length = 6;
+  // The head length for rows with these counts (all couplings, before the
+  // head is taken off).
+  static std::size_t choose_head_length(const std::vector<RowCounts>& counts);
 
   std::size_t n_ = 0;                     // this rank's rows
   const Halo* halo_ = nullptr;            // several ranks: K's ghosts
   std::vector<std::size_t> block_first_;  // first local row of each block, then n_
   Couplings lower_, upper_, between_;
   std::vector<RowCounts> counts_;
+  std::size_t head_slots_ = 1;            // couplings in each row's head
   std::vector<double> scaled_diagonal_;   // D~ = D / omega, 0 outside the system
   std::vector<double> inverse_scaled_;    // 1 / D~, 0 outside the system
   std::vector<double> diagonal_shift_;    // D - 2 D~

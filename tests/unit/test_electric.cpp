@@ -297,13 +297,13 @@ TEST_CASE("SSOR-preconditioned CG (Eisenstat's trick): the direct solution in fe
   // The padded heads: every head length stores the same couplings in the
   // same order, so each gives the same bits of A^ v and of the sweeps.
   std::vector<double> y_head, t_head;
+  A.apply(v, y);  // t is still A's backward sweep of v
   for (std::size_t head = 1; head <= 6; ++head) {
     INFO("head of " << head << " couplings");
     const SsorSystem H(K, 1.3, 64, head);
     CHECK(H.head_length() == head);
     H.apply(v, y_head);
     H.backward_sweep(v, t_head);
-    A.apply(v, y);
     CHECK(std::memcmp(y_head.data(), y.data(), y.size() * sizeof(double)) == 0);
     CHECK(std::memcmp(t_head.data(), t.data(), t.size() * sizeof(double)) == 0);
   }
