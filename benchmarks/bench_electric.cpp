@@ -18,12 +18,18 @@
 //         time per iteration against the memory-bandwidth bound (bytes one
 //         iteration moves / measured triad bandwidth).
 //         CSV: benchmarks/results/electric_solvers.csv.
-//         ./build/benchmarks/bench_electric solvers_packed [count=1e5]: the
-//         same on a packed cylinder of count elements only (the packing takes
-//         ~10 ms per element on 2 threads); CSV electric_solvers_packed.csv.
-//         ./build/benchmarks/bench_electric ssor [max_elements=1e6]: ssor-cg's
-//         relaxation factor and block size on the same domains (iterations,
-//         time on 1 and 2 threads); CSV electric_ssor.csv.
+//         ./build/benchmarks/bench_electric solvers_packed [count=1e5] [domain.h5]:
+//         the same on a packed cylinder of count elements only (the packing
+//         takes ~10 ms per element on 2 threads; with domain.h5 it is loaded
+//         from that state file when the file holds count elements, else
+//         packed and saved there for the next run); CSV
+//         electric_solvers_packed.csv.
+//         ./build/benchmarks/bench_electric ssor [max_elements=1e6] [packing.h5]:
+//         ssor-cg's relaxation factor and block size on the same domains
+//         (iterations, time on 1 and 2 threads), and on the packing saved in
+//         packing.h5 if given (solvers_packed's file); CSV electric_ssor.csv.
+//         Then the automatic factor on the ~10^5 lattice shifted and with
+//         random conductances; CSV electric_ssor_variants.csv.
 //         ./build/benchmarks/bench_electric heads [max_elements=1e5]:
 //         ssor-cg's padded heads, each length against the automatic one, on
 //         the 5000- and 20 000-element packings and the ~10^5 lattice (one
@@ -49,7 +55,10 @@
 #include <fstream>
 #include <memory>
 #include <numbers>
+#include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/parallel_for.h"
 #include "kept_rows.h"
@@ -57,6 +66,7 @@
 #include "electric/network_laplacian.h"
 #include "electric/ssor_cg.h"
 #include "geometry/cylinder.h"
+#include "io/state_file.h"
 #include "packing/compaction.h"
 #include "packing/lattice.h"
 
@@ -288,11 +298,22 @@ struct Table1Case {
 };
 const Table1Case table1_cases[] = {{"packed cylinder", 0.0}, {"cubic lattice", 5e-3 / 93}, {"cubic lattice", 5e-3 / 200}};
 
-// Builds the case's domain (packed_count elements for the packing); false
-// when a lattice would have more than max_elements.
-bool table1_domain(const Table1Case& c, double max_elements, std::size_t packed_count, ohm::Domain& d) {
+// Builds the case's domain (packed_count elements for the packing, read
+// from or saved to `cache` when one is named); false when a lattice would
+// have more than max_elements.
+bool table1_domain(const Table1Case& c, double max_elements, std::size_t packed_count, ohm::Domain& d,
+                   const std::string& cache = "") {
   if (c.spacing == 0) {
+    if (!cache.empty() && std::filesystem::exists(cache)) {
+      d = ohm::load_domain(cache);
+      if (d.count() == packed_count) {
+        std::printf("packing read from %s\n", cache.c_str());
+        return true;
+      }
+      std::printf("%s holds %zu elements, not %zu: packing again\n", cache.c_str(), d.count(), packed_count);
+    }
     d = packed(packed_count, 1);
+    if (!cache.empty()) ohm::save_domain(d, cache);
     return true;
   }
   if (std::numbers::pi * 1e-6 * 5e-3 / std::pow(c.spacing, 3) > max_elements * 1.2) return false;
@@ -306,7 +327,7 @@ bool table1_domain(const Table1Case& c, double max_elements, std::size_t packed_
 
 // packed_count > 0: only a packed cylinder of that many elements (Table 1
 // on a packing instead of a lattice), into electric_solvers_packed.csv.
-void solvers(double max_elements, std::size_t packed_count = 0) {
+void solvers(double max_elements, std::size_t packed_count = 0, const std::string& cache = "") {
   const ohm::TableSurfaces surfaces(ohm::terreros_table());
   const double bandwidth = triad_bandwidth(1);
   std::filesystem::create_directories("benchmarks/results");
@@ -318,7 +339,7 @@ void solvers(double max_elements, std::size_t packed_count = 0) {
   for (std::size_t k = 0; k < cases; ++k) {
     const Table1Case& c = table1_cases[k];
     ohm::Domain d;
-    if (!table1_domain(c, max_elements, packed_count ? packed_count : 5000, d)) break;
+    if (!table1_domain(c, max_elements, packed_count ? packed_count : 5000, d, packed_count ? cache : "")) break;
     const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
     const auto bc = end_faces(d);
     const std::size_t n = d.count(), m = d.bond_count();
@@ -414,25 +435,31 @@ void solvers(double max_elements, std::size_t packed_count = 0) {
 // ssor-cg's two choices on the same domains as Table 1, one solve each to
 // 1e-10 from zero: the relaxation factor (blocks of the default size, 1
 // thread), then the block size at the automatic factor on 1 and 2 threads,
-// beside Jacobi's cg. CSV: benchmarks/results/electric_ssor.csv.
-void ssor_choices(double max_elements) {
+// beside Jacobi's cg; then the same on the packing in `packing` (a state
+// file, such as solvers_packed's), if one is named.
+// CSV: benchmarks/results/electric_ssor.csv.
+void ssor_choices(double max_elements, const std::string& packing) {
   const ohm::TableSurfaces surfaces(ohm::terreros_table());
   std::filesystem::create_directories("benchmarks/results");
   std::ofstream csv("benchmarks/results/electric_ssor.csv");
   csv << "domain,elements,solver,relaxation,block_rows,threads,iterations,seconds\n";
   std::printf("ssor-cg: relaxation factor and block size; relative residual 1e-10, solves from zero\n");
+  std::vector<std::pair<const char*, ohm::Domain>> domains;
   for (const Table1Case& c : table1_cases) {
-    const char* name = c.name;
     ohm::Domain d;
     if (!table1_domain(c, max_elements, 5000, d)) break;
+    domains.emplace_back(c.name, std::move(d));
+  }
+  if (!packing.empty()) domains.emplace_back("packed cylinder", ohm::load_domain(packing));
+  for (const auto& [name, d] : domains) {
     const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
     const FreeSystem system(d, net, end_faces(d));
     const ohm::NetworkLaplacian K(d.bonds, net.conductance, system.free);
     const std::size_t n = d.count();
     const std::size_t unknowns = static_cast<std::size_t>(std::count(system.free.begin(), system.free.end(), 1));
     const int repeats = n > 200000 ? 1 : n > 20000 ? 3 : 9;
-    std::printf("\n%s: %zu elements, %zu unknowns, automatic relaxation %.3f\n", name, n, unknowns,
-                ohm::automatic_relaxation(unknowns));
+    const double automatic = ohm::relaxation_for(K, ohm::SolverSettings{});
+    std::printf("\n%s: %zu elements, %zu unknowns, automatic relaxation %.3f\n", name, n, unknowns, automatic);
     std::printf("%8s %10s %10s %7s %6s %10s\n", "solver", "relaxation", "block rows", "threads", "iter", "ms");
     auto run = [&](const char* solver, double omega, std::size_t block, int threads) {
       omp_set_num_threads(threads);
@@ -445,7 +472,7 @@ void ssor_choices(double max_elements) {
         std::vector<double> x(n, 0.0);
         r = std::string(solver) == "cg" ? ohm::solve_network(K, system.rhs, x, s) : ohm::ssor_cg(K, system.rhs, x, s, block);
       });
-      const double shown = omega == 0 ? ohm::automatic_relaxation(unknowns) : omega;
+      const double shown = omega == 0 ? automatic : omega;
       std::printf("%8s %10.3f %10zu %7d %6d %10.2f\n", solver, std::string(solver) == "cg" ? 0.0 : shown,
                   std::string(solver) == "cg" ? 0 : block, threads, r.iterations, 1e3 * t);
       csv << name << "," << n << "," << solver << "," << shown << "," << block << "," << threads << "," << r.iterations
@@ -457,6 +484,57 @@ void ssor_choices(double max_elements) {
       for (int threads : {1, 2}) run("ssor-cg", 0.0, block, threads);
   }
 }
+// The automatic relaxation factor where a regular mesh's rule alone (2 /
+// (1 + 8 n^(-1/3))) misses: the ~10^5 lattice with a diagonal shift of a
+// tenth of each diagonal (an implicit heat step's C / dt) and with its
+// conductances spread log-uniformly over two decades (seed 7). Iterations
+// at omega = 1.0, 1.1 ... 1.9, at that rule's omega and at the automatic
+// one; manufactured solutions, 1 thread. CSV: electric_ssor_variants.csv.
+void ssor_relaxation_variants() {
+  const ohm::TableSurfaces surfaces(ohm::terreros_table());
+  std::ofstream csv("benchmarks/results/electric_ssor_variants.csv");
+  csv << "system,unknowns,relaxation,automatic,iterations\n";
+  ohm::Domain d;
+  table1_domain(table1_cases[1], 1e300, 0, d);
+  ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
+  const std::size_t n = d.count();
+  std::vector<char> free(n, 1);
+  for (const auto& p : end_faces(d).potentials)
+    for (ohm::index_t i : p.elements) free[i] = 0;
+  const auto unknowns = static_cast<std::size_t>(std::count(free.begin(), free.end(), 1));
+  std::vector<double> truth(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) truth[i] = free[i] ? 1.0 + std::cos(0.11 * static_cast<double>(i)) : 0.0;
+  omp_set_num_threads(1);
+  auto scan = [&](const char* name, const ohm::NetworkLaplacian& K) {
+    std::vector<double> rhs;
+    K.apply(truth, rhs);
+    std::printf("\n%s, %zu unknowns:", name, unknowns);
+    std::vector<double> omegas;
+    for (int k = 0; k <= 9; ++k) omegas.push_back(1.0 + 0.1 * k);
+    omegas.push_back(ohm::automatic_relaxation(unknowns));  // the regular mesh's rule alone
+    omegas.push_back(ohm::relaxation_for(K, ohm::SolverSettings{}));
+    for (std::size_t k = 0; k < omegas.size(); ++k) {
+      ohm::SolverSettings s;
+      s.tolerance = 1e-10;
+      s.relaxation = omegas[k];
+      std::vector<double> x(n, 0.0);
+      const int iterations = ohm::ssor_cg(K, rhs, x, s).iterations;
+      const char* label = k + 2 == omegas.size() ? " (n only)" : k + 1 == omegas.size() ? " (automatic)" : "";
+      std::printf("  %.3f%s: %d", omegas[k], label, iterations);
+      csv << name << "," << unknowns << "," << omegas[k] << "," << (k + 1 == omegas.size()) << "," << iterations << "\n";
+    }
+    std::printf("\n");
+  };
+  const ohm::NetworkLaplacian plain(d.bonds, net.conductance, free);
+  std::vector<double> shift(n);
+  for (std::size_t i = 0; i < n; ++i) shift[i] = 0.1 * plain.diagonal()[i];
+  scan("lattice, diagonal shift 0.1 d", ohm::NetworkLaplacian(d.bonds, net.conductance, free, shift));
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> exponent(0.0, std::log(100.0));
+  for (double& c : net.conductance) c *= std::exp(exponent(random));
+  scan("lattice, conductances over two decades", ohm::NetworkLaplacian(d.bonds, net.conductance, free));
+}
+
 // ssor-cg's padded heads (ssor_cg.h): each head length and the automatic
 // choice, on packings of 5000 and 20 000 elements and the ~10^5 lattice,
 // one thread, the lengths taking turns (best of rounds x solves), since
@@ -566,12 +644,16 @@ int main(int argc, char** argv) {
   if (what == "accuracy")
     accuracy(argc > 2 ? std::atof(argv[2]) : 20000, argc > 3 ? std::atoi(argv[3]) : 3, argc > 4 ? std::atof(argv[4]) : 0);
   else if (what == "solvers") solvers(argc > 2 ? std::atof(argv[2]) : 1e6);
-  else if (what == "solvers_packed") solvers(0, argc > 2 ? static_cast<std::size_t>(std::atof(argv[2])) : 100000);
-  else if (what == "ssor") ssor_choices(argc > 2 ? std::atof(argv[2]) : 1e6);
+  else if (what == "solvers_packed")
+    solvers(0, argc > 2 ? static_cast<std::size_t>(std::atof(argv[2])) : 100000, argc > 3 ? argv[3] : "");
+  else if (what == "ssor") {
+    ssor_choices(argc > 2 ? std::atof(argv[2]) : 1e6, argc > 3 ? argv[3] : "");
+    ssor_relaxation_variants();
+  }
   else if (what == "regions") regions(argc > 2 ? std::atof(argv[2]) : 1e5);
   else if (what == "heads") ssor_heads(argc > 2 ? std::atof(argv[2]) : 1e5);
   else {
-    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] [min_count] | solvers [max_elements] | solvers_packed [count] | ssor [max_elements] | regions [max_elements] | heads [max_elements]\n");
+    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] [min_count] | solvers [max_elements] | solvers_packed [count] [domain.h5] | ssor [max_elements] [packing.h5] | regions [max_elements] | heads [max_elements]\n");
     return 2;
   }
 }

@@ -326,9 +326,63 @@ std::size_t SsorSystem::choose_head_length(const std::vector<RowCounts>& counts)
   return head;
 }
 
-double automatic_relaxation(std::size_t unknowns) {
-  return 2.0 / (1.0 + 8.0 / std::cbrt(static_cast<double>(std::max<std::size_t>(unknowns, 1))));
+double automatic_relaxation(std::size_t unknowns, double shift, double imbalance) {
+  const double regular = 16.0 / std::pow(static_cast<double>(std::max<std::size_t>(unknowns, 1)), 2.0 / 3.0);
+  return 2.0 / (1.0 + 2.0 * std::sqrt(std::max({regular, 0.5 * shift, 1.5 * imbalance})));
 }
+
+namespace {
+// The two shares automatic_relaxation reads from K's free rows: s, the
+// diagonal not in couplings between unknowns over the whole diagonal, and
+// v, the couplings' weighted mean of (f_i - 1/2)^2 (f_i: the share of row
+// i's couplings to later rows). Summed in the reduction blocks, then in
+// block order over the ranks (parallel/communicator.h), so every rank gets
+// one rank's bits.
+struct RowSplit {
+  double shift = 0.0, imbalance = 0.0;
+};
+RowSplit row_split(const NetworkLaplacian& K) {
+  const BondGraph& g = K.graph();
+  const std::vector<double>& c = K.conductance();
+  const std::vector<char>& free = K.free();
+  const std::vector<double>& diagonal = K.diagonal();
+  const std::size_t rows = K.size(), block = K.partition().block, blocks = (rows + block - 1) / block;
+  std::vector<double> partials(4 * blocks);  // the blocks' diagonal, shift, couplings, imbalance
+  parallel_for(blocks, rows, [&](std::size_t b) {
+    double d = 0.0, s = 0.0, w = 0.0, v = 0.0;
+    for (std::size_t r = b * block; r < std::min(rows, (b + 1) * block); ++r) {
+      const std::size_t i = K.row_element(r);
+      if (!free[i] || !(diagonal[r] > 0.0)) continue;
+      // Without branches (the choices index two-entry tables): j > i is a
+      // coin toss, and mispredicting it made this pass 3 % of a
+      // 5000-element solve_electric.
+      double later = 0.0, coupled = 0.0;
+      for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {
+        const auto j = static_cast<std::size_t>(g.neighbor[k]);
+        const double coupling[2] = {0.0, c[g.bond[k]]};
+        const double to_unknown = coupling[free[j] == 1];
+        const double forward[2] = {0.0, to_unknown};
+        coupled += to_unknown;
+        later += forward[j > i];
+      }
+      d += diagonal[r];
+      s += diagonal[r] - coupled;
+      if (coupled > 0.0) {
+        const double f = later / coupled - 0.5;
+        w += coupled;
+        v += coupled * f * f;
+      }
+    }
+    partials[b] = d, partials[blocks + b] = s, partials[2 * blocks + b] = w, partials[3 * blocks + b] = v;
+  });
+  double total[4];
+  K.communicator().ordered_sums(partials.data(), K.partition(), 4, total);
+  RowSplit split;
+  if (total[0] > 0.0) split.shift = total[1] / total[0];
+  if (total[2] > 0.0) split.imbalance = total[3] / total[2];
+  return split;
+}
+}  // namespace
 
 SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                     const SolverSettings& settings) {
@@ -349,11 +403,14 @@ SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, s
 
 double relaxation_for(const NetworkLaplacian& K, const SolverSettings& settings) {
   if (settings.relaxation != 0.0) return settings.relaxation;
+  const RowSplit split = row_split(K);
   if (!K.on_share())
-    return automatic_relaxation(static_cast<std::size_t>(std::count(K.free().begin(), K.free().end(), 1)));
+    return automatic_relaxation(static_cast<std::size_t>(std::count(K.free().begin(), K.free().end(), 1)),
+                                split.shift, split.imbalance);
   std::uint64_t unknowns = 0;  // a share's own free elements, summed over the ranks
   for (std::size_t r = 0; r < K.size(); ++r) unknowns += K.free()[K.row_element(r)] == 1;
-  return automatic_relaxation(static_cast<std::size_t>(K.communicator().total(unknowns)));
+  return automatic_relaxation(static_cast<std::size_t>(K.communicator().total(unknowns)), split.shift,
+                              split.imbalance);
 }
 
 SolveReport ssor_cg(const SsorSystem& A, const NetworkLaplacian& K, const std::vector<double>& rhs,

@@ -27,15 +27,33 @@
 // numbered along the Morton curve, so a block is a compact cluster and E is
 // small.
 //
-// The relaxation factor: omega = 2 / (1 + 8 n^(-1/3)) for n unknowns unless
-// given. The best omega of SSOR grows towards 2 as the mesh refines (as
-// 2 / (1 + c h)); c = 8 was fitted on the paper's cylinder, 1 thread,
-// tolerance 1e-10; iterations at omega = 1.0 / 1.3 / 1.5 / 1.7 / 1.8 / 1.9
-// (benchmarks/README.md, bench_electric ssor):
-//   5000 packed       54 /  49 /  50 /  62 /  71 /  91  -> omega 1.36: 49
+// The relaxation factor, unless given: omega = 2 / (1 + 2 sqrt(X)), after
+// Axelsson's optimal omega 2 / (1 + 2 sqrt((1/2 + delta) mu)) for SSOR-PCG
+// (Iterative Solution Methods, sec. 7.4; mu the smallest eigenvalue of
+// D^-1 K, delta how far L D^-1 U strays from D / 4), with X the largest of
+// three estimates, each read from K in one pass (automatic_relaxation):
+//   16 n^(-2/3)   a regular mesh of n unknowns (mu ~ h^2): omega -> 2 as
+//                 it refines;
+//   s / 2         s the share of the diagonal that is not coupling between
+//                 unknowns (imposed neighbours, a diagonal shift such as an
+//                 implicit heat step's C / dt), which raises mu;
+//   1.5 v         v the imbalance of the split: the coupling-weighted mean
+//                 of (f_i - 1/2)^2, f_i the share of row i's couplings that
+//                 go to later rows. 0 on a lattice in curve order (half of
+//                 each row's bonds go forward); ~0.04 on a random packing,
+//                 whose best omega stays near 1.35 at every size.
+// 16 was fitted on the lattices and 1.5 on the packings of the paper's
+// cylinder (1 thread, tolerance 1e-10); the shift term was checked on
+// shifted systems, not fitted (benchmarks/README.md, "Relaxation factor").
+// Iterations at omega = 1.0 / 1.3 / 1.5 / 1.7 / 1.8 / 1.9, and at the
+// automatic omega:
+//   5000 packed       54 /  49 /  50 /  62 /  71 /  91  -> omega 1.34: 49
+//   100 000 packed   143 / 128 / 129 / 153 / 184 / 237  -> omega 1.35: 127
 //   95 511 lattice   123 / 100 /  83 /  71 /  70 /  86  -> omega 1.70: 71
 //   974 400 lattice  307 / 248 / 207 / 165 / 150 / 154  -> omega 1.85: 144
-// Jacobi's cg needs 134, 340 and 590.
+// (omega = 2 / (1 + 8 n^(-1/3)) alone, the rule before the other two
+// terms, gave the 100 000 packing 1.71 and 154 iterations). Jacobi's cg
+// needs 134, 334, 340 and 590.
 //
 // On several ranks each rank sweeps its own rows: the global blocks are cut
 // at the rank boundaries, and t's ghosts are exchanged (K's halo) before
@@ -146,8 +164,9 @@ class SsorSystem final : public LinearOperator {
   LowerProduct original_residual_{*this};
 };
 
-// omega for n unknowns when none is given.
-double automatic_relaxation(std::size_t unknowns);
+// The automatic omega (above) for n unknowns, the diagonal's share s not
+// coupling unknowns, and the split's imbalance v.
+double automatic_relaxation(std::size_t unknowns, double shift = 0.0, double imbalance = 0.0);
 
 // The "ssor-cg" row of the solver registry: rhs and x whole vectors (every
 // element) on every rank, x the warm start on entry and the solution on
@@ -157,7 +176,8 @@ SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, s
 // The same with blocks of block_rows rows.
 SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                     const SolverSettings& settings, std::size_t block_rows);
-// The omega ssor_cg uses: settings.relaxation, or the automatic one for K's free elements.
+// The omega ssor_cg uses: settings.relaxation, or the automatic one for K's
+// free elements (the same on every rank, and the same bits as on one).
 double relaxation_for(const NetworkLaplacian& K, const SolverSettings& settings);
 // The same solve on a system built before (for several solves on one K).
 SolveReport ssor_cg(const SsorSystem& A, const NetworkLaplacian& K, const std::vector<double>& rhs,

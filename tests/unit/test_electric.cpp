@@ -8,7 +8,9 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <numbers>
+#include <random>
 
 #include "core/parallel_for.h"
 #include "core/error.h"
@@ -331,6 +333,57 @@ TEST_CASE("SSOR-preconditioned CG (Eisenstat's trick): the direct solution in fe
   // Relaxation outside (0, 2), where SSOR diverges, is refused by name.
   settings.relaxation = 2.0;
   CHECK_THROWS_WITH(ssor_cg(K, rhs, x1, settings), Catch::Contains("relaxation = 2.0") && Catch::Contains("(0, 2)"));
+}
+
+TEST_CASE("SSOR's automatic relaxation factor is near the best one, on a shifted lattice and on random conductances") {
+  // The 95 511-element simple-cubic lattice of the paper's cylinder, faces
+  // zmin and zmax imposed. The rule before the shift and imbalance terms
+  // (2 / (1 + 8 n^(-1/3)) = 1.70 here) takes 19 iterations against the
+  // best 13 with the shift, and 205 against 160 with the random conductances.
+  LatticeParameters p;
+  p.shape = std::make_shared<Cylinder>(Vec3::Zero(), 2, 1e-3, 5e-3);
+  p.spacing = 5e-3 / 93;
+  p.material.resistivity = 0.73e-6;
+  const Domain d = make_lattice(p);
+  const std::size_t n = d.count();
+  std::vector<char> free(n, 1);
+  for (Face f : {Face::zmin, Face::zmax})
+    for (index_t i : face_elements(d, f).elements) free[i] = 0;
+  std::vector<double> truth(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) truth[i] = free[i] ? 1.0 + std::cos(0.11 * static_cast<double>(i)) : 0.0;
+  // Iterations to 1e-10 at each omega of 1.0, 1.1 ... 1.9 and at the
+  // automatic one (0): within 5 % (and one iteration) of the best.
+  auto check_near_best = [&](const NetworkLaplacian& K) {
+    std::vector<double> rhs;
+    K.apply(truth, rhs);
+    auto iterations = [&](double omega) {
+      SolverSettings s;
+      s.tolerance = 1e-10;
+      s.relaxation = omega;
+      std::vector<double> x(n, 0.0);
+      const SolveReport r = ssor_cg(K, rhs, x, s);
+      CHECK(r.converged);
+      return r.iterations;
+    };
+    int best = std::numeric_limits<int>::max();
+    for (int k = 0; k <= 9; ++k) best = std::min(best, iterations(1.0 + 0.1 * k));
+    const int automatic = iterations(0.0);
+    INFO("automatic omega " << relaxation_for(K, SolverSettings{}) << ": " << automatic << " iterations, best " << best);
+    CHECK(automatic <= 1.05 * best + 1);
+  };
+  ElectricalNetwork net = build_network(d, terreros);
+  {  // A diagonal shift of a tenth of each diagonal (an implicit heat step's C / dt).
+    const NetworkLaplacian plain(d.bonds, net.conductance, free);
+    std::vector<double> shift(n);
+    for (std::size_t i = 0; i < n; ++i) shift[i] = 0.1 * plain.diagonal()[i];
+    check_near_best(NetworkLaplacian(d.bonds, net.conductance, free, shift));
+  }
+  {  // Conductances spread over two decades (log-uniform), a fixed seed.
+    std::mt19937 random(7);
+    std::uniform_real_distribution<double> exponent(0.0, std::log(100.0));
+    for (double& c : net.conductance) c *= std::exp(exponent(random));
+    check_near_best(NetworkLaplacian(d.bonds, net.conductance, free));
+  }
 }
 
 TEST_CASE("a solver set up once solves again as a fresh one would, bit for bit") {
