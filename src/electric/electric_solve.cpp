@@ -189,6 +189,7 @@ std::vector<double> right_hand_side(const Domain& d, const ElectricalNetwork& ne
   const BondGraph& g = d.bonds;
   std::vector<double> rhs(n, 0.0);
   emf.assign(g.bond_count(), 0.0);
+  const bool with_emf = !bc.emfs.empty();
   for (const EmfCondition& e : bc.emfs)
     for (index_t b : e.bonds) {
       check_bond(b, g.bond_count());
@@ -209,8 +210,10 @@ std::vector<double> right_hand_side(const Domain& d, const ElectricalNetwork& ne
     for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {
       const index_t j = g.neighbor[k], b = g.bond[k];
       const double c = net.conductance[b];
-      // (A^T C b)_i: -c b where i is the bond's first element, +c b where second.
-      s += (g.first[b] == static_cast<index_t>(i) ? -c : c) * emf[b];
+      // (A^T C b)_i: -c b where i is the bond's first element, +c b where
+      // second (only with EMFs: every other term is 0, and which end i is
+      // is a coin toss that mispredicts at every other bond).
+      if (with_emf) s += (g.first[b] == static_cast<index_t>(i) ? -c : c) * emf[b];
       if (role[j] == fixed_element) s += c * u[j];
     }
     rhs[i] = s;
@@ -315,11 +318,14 @@ ElectricSolution solve(const Domain& d, const ElectricalNetwork& net, const Elec
 
     // 4. Electrode currents (bonds inside the set cancel) and the resistance.
     // leaving_one needs every bond of i: only for this rank's own elements.
+    // (The bond's direction picks the sign from a table, not a branch:
+    // which end i is is a coin toss.)
     auto leaving_one = [&](index_t i) {
       double total = 0.0;
       for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {
         const index_t b = g.bond[k];
-        total += g.first[b] == i ? out.current[b] : -out.current[b];
+        const double current = out.current[b], signed_current[2] = {-current, current};
+        total += signed_current[g.first[b] == i];
       }
       return total;
     };
