@@ -484,6 +484,7 @@ void ssor_choices(double max_elements, const std::string& packing) {
       for (int threads : {1, 2}) run("ssor-cg", 0.0, block, threads);
   }
 }
+
 // The automatic relaxation factor where a regular mesh's rule alone (2 /
 // (1 + 8 n^(-1/3))) misses: the ~10^5 lattice with a diagonal shift of a
 // tenth of each diagonal (an implicit heat step's C / dt) and with its
