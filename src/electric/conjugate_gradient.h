@@ -25,6 +25,7 @@ struct SolveReport {
   double seconds = 0.0;        // the whole solve, setup included
   double setup_seconds = 0.0;  // of which preconditioner setup or factorisation
   std::string failure;    // why it did not converge, empty otherwise
+  double relaxation = 0.0;  // ssor-cg: the relaxation factor it used (0 for the other solvers)
 };
 
 struct CgSettings {

@@ -30,7 +30,7 @@ void with_head_length(std::size_t head, F&& f) {
 }  // namespace
 
 SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t block_rows, std::size_t head)
-    : n_(K.size()), halo_(K.halo()) {
+    : n_(K.size()), omega_(omega), halo_(K.halo()) {
   block_rows = std::max<std::size_t>(1, block_rows);
   if (!(omega > 0.0 && omega < 2.0))
     throw InputError("ssor-cg: relaxation = " + std::to_string(omega) + " is outside (0, 2), where SSOR converges");
@@ -441,6 +441,7 @@ SolveReport ssor_cg(const SsorSystem& A, const NetworkLaplacian& K, const std::v
         return r;
       });
   report.solver = "ssor-cg";
+  report.relaxation = A.relaxation();
   report.setup_seconds = setup;
   report.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return report;

@@ -100,6 +100,8 @@ class SsorSystem final : public LinearOperator {
   std::size_t blocks() const { return block_first_.size() - 1; }
   // Couplings each row keeps in its fixed-length head (the rest follow it).
   std::size_t head_length() const { return head_slots_; }
+  // The relaxation factor omega.
+  double relaxation() const { return omega_; }
   // r = (D~ + L) r^: maps a residual of the transformed system to K's.
   const LinearOperator& original_residual() const { return original_residual_; }
 
@@ -147,6 +149,7 @@ class SsorSystem final : public LinearOperator {
   static std::size_t choose_head_length(const std::vector<RowCounts>& counts);
 
   std::size_t n_ = 0;                     // this rank's rows
+  double omega_ = 1.0;
   const Halo* halo_ = nullptr;            // several ranks: K's ghosts
   std::vector<std::size_t> block_first_;  // first local row of each block, then n_
   Couplings lower_, upper_, between_;

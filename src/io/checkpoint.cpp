@@ -124,6 +124,7 @@ void write_electric(h5::File& f, const ElectricModel& e) {
   f.attribute(s, "residual", r.report.residual);
   f.attribute(s, "seconds", r.report.seconds);
   f.attribute(s, "setup_seconds", r.report.setup_seconds);
+  f.attribute(s, "relaxation", r.report.relaxation);
 }
 
 void write_thermal(h5::File& f, const ThermalModel& m) {
@@ -364,6 +365,7 @@ ElectricModel read_electric(const Reader& in, const Domain& d) {
   r.report.residual = in.number(s, "residual");
   r.report.seconds = in.number(s, "seconds");
   r.report.setup_seconds = in.number(s, "setup_seconds");
+  r.report.relaxation = in.number(s, "relaxation", 0.0);  // absent from checkpoints before 2026-12-17
   e.solution = std::move(r);
   return e;
 }

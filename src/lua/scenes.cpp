@@ -559,7 +559,7 @@ int scene_solve(lua_State* L) {
     std::fprintf(stderr, "%s electric: %s; dropped from the solve (elements %s): potential NaN, no current\n",
                  where(L).c_str(), r.floating_message.c_str(), ids.c_str());
   }
-  lua_createtable(L, 0, 12);
+  lua_createtable(L, 0, 13);
   set_number(L, "resistance", r.resistance);
   set_boolean(L, "open_circuit", r.open_circuit);
   set_number(L, "current", r.electrode_current.empty() ? 0.0 : r.electrode_current[0]);
@@ -569,6 +569,7 @@ int scene_solve(lua_State* L) {
   set_number(L, "seconds", r.report.seconds);
   set_string(L, "solver", r.report.solver);
   set_boolean(L, "converged", r.report.converged);
+  if (r.report.relaxation > 0) set_number(L, "relaxation", r.report.relaxation);  // ssor-cg's omega
   set_integer(L, "floating_elements", r.floating_elements);
   set_integer(L, "floating_components", r.floating_components);
   set_integer(L, "contacts", static_cast<long long>(s.electric->contacts));

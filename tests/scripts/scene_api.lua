@@ -13,8 +13,17 @@ for _, solver in ipairs{ "cg", "ssor-cg", "cholesky", "ldlt", "lu", "eigen-cg" }
   assert(r.converged and math.abs(r.resistance / expected - 1) < 1e-9,
     solver .. ": R = " .. tostring(r.resistance) .. ", expected " .. expected)
   assert(math.abs(r.current - 2.0 / expected) < 1e-9 * r.current, solver .. ": current")
+  assert(r.relaxation == (solver == "ssor-cg" and 1.4 or nil), solver .. ": relaxation " .. tostring(r.relaxation))
   local top, bottom = sim:electrode("top"), sim:electrode("bottom")
   assert(top.count == 12 and math.abs(top.current + bottom.current) < 1e-9 * top.current, "electrodes")
+end
+
+do  -- ssor-cg reports its automatic relaxation factor too
+  local sim = ohm.scene{ domain = d, electric = { solver = "ssor-cg" } }
+  sim:potential{ elements = d:face("zmin"), value = 1.0 }
+  sim:potential{ elements = d:face("zmax"), value = 0.0 }
+  local r = sim:solve()
+  assert(r.relaxation > 0 and r.relaxation < 2, "automatic relaxation " .. tostring(r.relaxation))
 end
 
 -- Potentials and currents: linear in z, every z bond carries I / 12.

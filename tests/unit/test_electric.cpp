@@ -363,6 +363,7 @@ TEST_CASE("SSOR's automatic relaxation factor is near the best one, on a shifted
       std::vector<double> x(n, 0.0);
       const SolveReport r = ssor_cg(K, rhs, x, s);
       CHECK(r.converged);
+      CHECK(r.relaxation == (omega > 0 ? omega : relaxation_for(K, SolverSettings{})));  // the omega it used
       return r.iterations;
     };
     int best = std::numeric_limits<int>::max();
