@@ -29,7 +29,8 @@
 //         (iterations, time on 1 and 2 threads), and on the packing saved in
 //         packing.h5 if given (solvers_packed's file); CSV electric_ssor.csv.
 //         Then the automatic factor on the ~10^5 lattice shifted and with
-//         random conductances; CSV electric_ssor_variants.csv.
+//         random conductances (if max_elements allows it); CSV
+//         electric_ssor_variants.csv.
 //         ./build/benchmarks/bench_electric heads [max_elements=1e5]:
 //         ssor-cg's padded heads, each length against the automatic one, on
 //         the 5000- and 20 000-element packings and the ~10^5 lattice (one
@@ -491,12 +492,12 @@ void ssor_choices(double max_elements, const std::string& packing) {
 // conductances spread log-uniformly over two decades (seed 7). Iterations
 // at omega = 1.0, 1.1 ... 1.9, at that rule's omega and at the automatic
 // one; manufactured solutions, 1 thread. CSV: electric_ssor_variants.csv.
-void ssor_relaxation_variants() {
+void ssor_relaxation_variants(double max_elements) {
+  ohm::Domain d;
+  if (!table1_domain(table1_cases[1], max_elements, 0, d)) return;
   const ohm::TableSurfaces surfaces(ohm::terreros_table());
   std::ofstream csv("benchmarks/results/electric_ssor_variants.csv");
   csv << "system,unknowns,relaxation,automatic,iterations\n";
-  ohm::Domain d;
-  table1_domain(table1_cases[1], 1e300, 0, d);
   ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
   const std::size_t n = d.count();
   std::vector<char> free(n, 1);
@@ -648,8 +649,9 @@ int main(int argc, char** argv) {
   else if (what == "solvers_packed")
     solvers(0, argc > 2 ? static_cast<std::size_t>(std::atof(argv[2])) : 100000, argc > 3 ? argv[3] : "");
   else if (what == "ssor") {
-    ssor_choices(argc > 2 ? std::atof(argv[2]) : 1e6, argc > 3 ? argv[3] : "");
-    ssor_relaxation_variants();
+    const double max_elements = argc > 2 ? std::atof(argv[2]) : 1e6;
+    ssor_choices(max_elements, argc > 3 ? argv[3] : "");
+    ssor_relaxation_variants(max_elements);
   }
   else if (what == "regions") regions(argc > 2 ? std::atof(argv[2]) : 1e5);
   else if (what == "heads") ssor_heads(argc > 2 ? std::atof(argv[2]) : 1e5);

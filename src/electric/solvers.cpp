@@ -20,7 +20,7 @@ struct NetworkSolver::Prepared {
   std::optional<JacobiPreconditioner> jacobi;
   std::unique_ptr<AmgPreconditioner> amg;
   std::unique_ptr<SsorSystem> ssor;
-  double relaxation = 0.0;  // ssor's omega
+  double requested_relaxation = 0.0;  // the setting ssor was built for (0: automatic)
 };
 
 namespace {
@@ -62,10 +62,11 @@ SolveReport multigrid_cg(const NetworkLaplacian& K, const std::vector<double>& r
 SolveReport ssor_preconditioned_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                                    const SolverSettings& s, Prepared& p) {
   const auto start = Clock::now();
-  const double omega = relaxation_for(K, s);
-  if (!p.ssor || p.relaxation != omega) {
-    p.ssor = std::make_unique<SsorSystem>(K, omega);
-    p.relaxation = omega;
+  // K is this solver's for good, so the automatic omega (a pass over K) is
+  // read once, with the split; a new setting builds the split again.
+  if (!p.ssor || p.requested_relaxation != s.relaxation) {
+    p.ssor = std::make_unique<SsorSystem>(K, relaxation_for(K, s));
+    p.requested_relaxation = s.relaxation;
   }
   const double setup = std::chrono::duration<double>(Clock::now() - start).count();
   SolveReport report = ssor_cg(*p.ssor, K, rhs, x, s);

@@ -29,7 +29,7 @@ struct SolverSettings {
   std::string name = "cg";
   double tolerance = 1e-10;  // relative residual, iterative solvers
   int max_iterations = 0;    // 0: solver default
-  double relaxation = 0.0;   // omega of "ssor-cg", in (0, 2); 0: from the unknown count (ssor_cg.h)
+  double relaxation = 0.0;   // omega of "ssor-cg", in (0, 2); 0: automatic, read from K (ssor_cg.h)
   // The ranks that share the solve (the operator is built over them); null:
   // this process alone. "cg", "ssor-cg" and "amg-cg" run on several ranks.
   const Communicator* communicator = nullptr;

@@ -332,13 +332,15 @@ double automatic_relaxation(std::size_t unknowns, double shift, double imbalance
 }
 
 namespace {
-// The two shares automatic_relaxation reads from K's free rows: s, the
-// diagonal not in couplings between unknowns over the whole diagonal, and
+// What automatic_relaxation reads from K's free rows: n, their count; s,
+// the diagonal not in couplings between unknowns over the whole diagonal;
 // v, the couplings' weighted mean of (f_i - 1/2)^2 (f_i: the share of row
-// i's couplings to later rows). Summed in the reduction blocks, then in
-// block order over the ranks (parallel/communicator.h), so every rank gets
-// one rank's bits.
+// i's couplings to later rows). One pass over this rank's rows, summed in
+// the reduction blocks, then in block order over the ranks
+// (parallel/communicator.h), so every rank gets one rank's bits (n is a
+// sum of integers, exact).
 struct RowSplit {
+  std::size_t unknowns = 0;
   double shift = 0.0, imbalance = 0.0;
 };
 RowSplit row_split(const NetworkLaplacian& K) {
@@ -347,12 +349,15 @@ RowSplit row_split(const NetworkLaplacian& K) {
   const std::vector<char>& free = K.free();
   const std::vector<double>& diagonal = K.diagonal();
   const std::size_t rows = K.size(), block = K.partition().block, blocks = (rows + block - 1) / block;
-  std::vector<double> partials(4 * blocks);  // the blocks' diagonal, shift, couplings, imbalance
+  constexpr int series = 5;  // unknowns, diagonal, shift, couplings, imbalance
+  std::vector<double> partials(series * blocks);
   parallel_for(blocks, rows, [&](std::size_t b) {
-    double d = 0.0, s = 0.0, w = 0.0, v = 0.0;
+    double n = 0.0, d = 0.0, s = 0.0, w = 0.0, v = 0.0;
     for (std::size_t r = b * block; r < std::min(rows, (b + 1) * block); ++r) {
       const std::size_t i = K.row_element(r);
-      if (!free[i] || !(diagonal[r] > 0.0)) continue;
+      if (free[i] != 1) continue;
+      n += 1.0;
+      if (!(diagonal[r] > 0.0)) continue;
       // Without branches (the choices index two-entry tables): j > i is a
       // coin toss, and mispredicting it made this pass 3 % of a
       // 5000-element solve_electric.
@@ -373,13 +378,15 @@ RowSplit row_split(const NetworkLaplacian& K) {
         v += coupled * f * f;
       }
     }
-    partials[b] = d, partials[blocks + b] = s, partials[2 * blocks + b] = w, partials[3 * blocks + b] = v;
+    const double sums[series] = {n, d, s, w, v};
+    for (int q = 0; q < series; ++q) partials[q * blocks + b] = sums[q];
   });
-  double total[4];
-  K.communicator().ordered_sums(partials.data(), K.partition(), 4, total);
+  double total[series];
+  K.communicator().ordered_sums(partials.data(), K.partition(), series, total);
   RowSplit split;
-  if (total[0] > 0.0) split.shift = total[1] / total[0];
-  if (total[2] > 0.0) split.imbalance = total[3] / total[2];
+  split.unknowns = static_cast<std::size_t>(total[0]);
+  if (total[1] > 0.0) split.shift = total[2] / total[1];
+  if (total[3] > 0.0) split.imbalance = total[4] / total[3];
   return split;
 }
 }  // namespace
@@ -404,13 +411,7 @@ SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, s
 double relaxation_for(const NetworkLaplacian& K, const SolverSettings& settings) {
   if (settings.relaxation != 0.0) return settings.relaxation;
   const RowSplit split = row_split(K);
-  if (!K.on_share())
-    return automatic_relaxation(static_cast<std::size_t>(std::count(K.free().begin(), K.free().end(), 1)),
-                                split.shift, split.imbalance);
-  std::uint64_t unknowns = 0;  // a share's own free elements, summed over the ranks
-  for (std::size_t r = 0; r < K.size(); ++r) unknowns += K.free()[K.row_element(r)] == 1;
-  return automatic_relaxation(static_cast<std::size_t>(K.communicator().total(unknowns)), split.shift,
-                              split.imbalance);
+  return automatic_relaxation(split.unknowns, split.shift, split.imbalance);
 }
 
 SolveReport ssor_cg(const SsorSystem& A, const NetworkLaplacian& K, const std::vector<double>& rhs,
