@@ -1,6 +1,7 @@
 #pragma once
 // Errors that reach the user. Every one names what was wrong and where it came
 // from; the Lua layer adds the script's file:line in front.
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -23,5 +24,13 @@ class Interrupted : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// A number for a message, to 6 significant digits (std::to_string prints
+// %f: a tolerance of 1e-12 would read 0.000000).
+inline std::string number_text(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
 
 }  // namespace ohm

@@ -1,6 +1,7 @@
 #include "electric/conjugate_gradient.h"
 
 #include "core/block_sums.h"
+#include "core/error.h"
 #include "core/parallel_for.h"
 
 #include <algorithm>
@@ -123,7 +124,7 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
     const double pq = reduce.dot(p, q);
     if (!(pq > 0.0)) {
       report.iterations = k;
-      report.failure = "breakdown: p^T K p = " + std::to_string(pq) + " (the system is not positive definite)";
+      report.failure = "breakdown: p^T K p = " + number_text(pq) + " (the system is not positive definite)";
       return finish();
     }
     const double alpha = rz / pq;

@@ -294,7 +294,7 @@ ElectricSolution solve(const Domain& d, const ElectricalNetwork& net, const Elec
   out.report = solver.solve(rhs, x, settings.solver);
   if (!out.report.converged)
     throw InputError("electric: solver '" + out.report.solver + "' failed: " + out.report.failure + " (residual " +
-                     std::to_string(out.report.residual) + ", tolerance " + std::to_string(settings.solver.tolerance) +
+                     number_text(out.report.residual) + ", tolerance " + number_text(settings.solver.tolerance) +
                      ")");
 
   // 3-4. Potentials, branch currents, electrode currents and Kirchhoff's law

@@ -43,7 +43,7 @@ double check_number(lua_State* L, int index, const std::string& what) {
   if (lua_type(L, index) != LUA_TNUMBER)
     throw InputError(what + " must be a number, got " + type_of(L, index));
   const double v = lua_tonumber(L, index);
-  if (!std::isfinite(v)) throw InputError(what + " must be a finite number, got " + std::to_string(v));
+  if (!std::isfinite(v)) throw InputError(what + " must be a finite number, got " + number_text(v));
   return v;
 }
 
@@ -57,7 +57,7 @@ long long check_integer(lua_State* L, int index, const std::string& what, long l
   const double v = check_number(L, index, what);
   if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi))
     throw InputError(what + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                     "], got " + std::to_string(v));
+                     "], got " + number_text(v));
   return static_cast<long long>(v);
 }
 
@@ -90,7 +90,7 @@ double TableReader::number(const char* key, double fallback) {
     // material property is stored): refused wherever a number is read.
     if (!std::isfinite(v)) {
       lua_pop(L_, 1);
-      throw InputError(context(key) + " must be a finite number, got " + std::to_string(v));
+      throw InputError(context(key) + " must be a finite number, got " + number_text(v));
     }
   } else if (type != LUA_TNIL) {
     const std::string got = type_of(L_, -1);
@@ -110,7 +110,7 @@ double TableReader::positive(const char* key, double fallback) {
   const bool given = has(key);
   const double v = number(key, fallback);
   if (given && (!(v > 0.0) || !std::isfinite(v)))
-    throw InputError(context(key) + " must be positive and finite, got " + std::to_string(v));
+    throw InputError(context(key) + " must be positive and finite, got " + number_text(v));
   return v;
 }
 

@@ -89,7 +89,7 @@ double read_relaxation(TableReader& t, const std::string& solver) {
     throw InputError(t.context("relaxation") + " applies to solver = \"ssor-cg\" only (solver is \"" + solver + "\")");
   const double omega = t.number("relaxation", fallback);
   if (!(omega > 0 && omega < 2))
-    throw InputError(t.context("relaxation") + " must be in (0, 2), where SSOR converges, got " + std::to_string(omega));
+    throw InputError(t.context("relaxation") + " must be in (0, 2), where SSOR converges, got " + number_text(omega));
   return omega;
 }
 
@@ -129,7 +129,7 @@ ThermalModel read_thermal(lua_State* L, int index, DistributedDomain& d, Laguerr
   m.settings.initial = t.positive("initial", 293.15);
   m.settings.eta = t.number("eta", 1.0);
   if (!(m.settings.eta >= 0 && m.settings.eta <= 1))
-    throw InputError(t.context("eta") + " must be in [0, 1], got " + std::to_string(m.settings.eta));
+    throw InputError(t.context("eta") + " must be in [0, 1], got " + number_text(m.settings.eta));
   m.settings.stepping = parse_stepping(t.string("stepping", "explicit"));
   m.settings.solver.name = t.string("solver", "cg");
   m.settings.solver.tolerance = t.positive("tolerance", 1e-12);

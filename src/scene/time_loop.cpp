@@ -42,7 +42,7 @@ double run_duration(const Scene& s, const RunSettings& r) {
     duration = r.end_time - s.time;
   }
   if (!(duration > 0) || !std::isfinite(duration))
-    throw InputError("sim:run: duration must be positive, got " + std::to_string(duration));
+    throw InputError("sim:run: duration must be positive, got " + number_text(duration));
   return duration;
 }
 
@@ -157,7 +157,7 @@ RunReport run(Scene& s, const RunSettings& r) {
   if (!s.thermal && !s.mechanics)
     throw InputError("sim:run: the scene has no model that evolves in time (add thermal = {...} or mechanics = "
                      "{...}); for the electrical problem alone use sim:solve()");
-  if (!(r.dt >= 0) || !std::isfinite(r.dt)) throw InputError("sim:run: dt must be positive, got " + std::to_string(r.dt));
+  if (!(r.dt >= 0) || !std::isfinite(r.dt)) throw InputError("sim:run: dt must be positive, got " + number_text(r.dt));
   if (!s.mechanics && (r.record_every > 0 || r.thermal_every > 0))
     throw InputError(std::string("sim:run: ") + (r.record_every > 0 ? "record_every" : "thermal_every") +
                      " = needs a scene with mechanics (it counts mechanical steps)");
