@@ -42,6 +42,11 @@
 //         one thread (the default) against every loop shared (as before it),
 //         on 2 threads (on one, every loop runs on it either way),
 //         interleaved, best of 5; CSV electric_regions.csv.
+//         ./build/benchmarks/bench_electric warm [packing.h5]: the residual
+//         each solver reports against b - K u measured from its potentials,
+//         from zero and from far warm starts, on the 5000-element packing
+//         (or the one saved in packing.h5), and what measuring it costs;
+//         CSV electric_warm_starts.csv.
 #include <omp.h>
 
 #include <Eigen/IterativeLinearSolvers>
@@ -65,6 +70,7 @@
 #include "kept_rows.h"
 #include "electric/electric_solve.h"
 #include "electric/network_laplacian.h"
+#include "electric/residual_check.h"
 #include "electric/ssor_cg.h"
 #include "geometry/cylinder.h"
 #include "io/state_file.h"
@@ -639,6 +645,83 @@ void regions(double max_elements) {
       }
   }
 }
+
+// The residual the solvers report against b - K u computed here from the
+// returned potentials and the bonds (an independent sum: every free
+// element's net current, sum over its bonds of c (u_j - u_i), against the
+// current its imposed neighbours drive into it), from zero and from warm
+// starts of random potentials `scale` times the applied 1 V, on the packed
+// cylinder (Table 1's, or the one in `packing`). Then what the check costs:
+// check_residual against one product with K. CSV electric_warm_starts.csv.
+void warm_starts(const std::string& packing) {
+  ohm::Domain d;
+  table1_domain(table1_cases[0], 0, 5000, d, packing);
+  const ohm::TableSurfaces surfaces(ohm::terreros_table());
+  const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
+  const auto bc = end_faces(d);
+  std::vector<char> imposed(d.count(), 0);
+  for (const auto& p : bc.potentials)
+    for (ohm::index_t i : p.elements) imposed[i] = 1;
+  ohm::ElectricSettings direct;
+  direct.solver.name = "cholesky";
+  const double r_direct = ohm::solve_electric(d, net, bc, direct).resistance;
+  const ohm::BondGraph& g = d.bonds;
+  auto measured = [&](const std::vector<double>& u) {
+    double rr = 0.0, bb = 0.0;
+    for (std::size_t i = 0; i < d.count(); ++i) {
+      if (imposed[i] || !std::isfinite(u[i])) continue;
+      double net_current = 0.0, driven = 0.0;
+      for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {
+        const double c = net.conductance[g.bond[k]];
+        const auto j = g.neighbor[k];
+        if (c == 0.0 || !std::isfinite(u[j])) continue;
+        net_current += c * (u[j] - u[i]);
+        if (imposed[j]) driven += c * u[j];
+      }
+      rr += net_current * net_current;
+      bb += driven * driven;
+    }
+    return std::sqrt(rr / bb);
+  };
+  omp_set_num_threads(1);
+  std::filesystem::create_directories("benchmarks/results");
+  std::ofstream csv("benchmarks/results/electric_warm_starts.csv");
+  csv << "elements,tolerance,start_scale,solver,iterations,restarts,reported_residual,measured_residual,residual_floor,"
+         "resistance_error\n";
+  std::printf("%zu packed elements, 1 V, 1 thread; warm starts: random potentials of |u| up to scale x 1 V\n",
+              d.count());
+  std::printf("%9s %7s %8s %6s %8s %12s %12s %12s %10s\n", "tolerance", "scale", "solver", "iter", "restarts",
+              "reported", "measured", "floor", "R error");
+  for (double tolerance : {1e-10, 1e-12})
+    for (double scale : {0.0, 1e3, 1e6, 1e9})
+      for (const char* solver : {"cg", "ssor-cg", "amg-cg"}) {
+        ohm::ElectricSettings s;
+        s.solver.name = solver;
+        s.solver.tolerance = tolerance;
+        std::mt19937_64 random(1);
+        std::uniform_real_distribution<double> uniform(-scale, scale);
+        std::vector<double> start(d.count());
+        for (double& v : start) v = uniform(random);
+        const ohm::ElectricSolution r = ohm::solve_electric(d, net, bc, s, scale > 0 ? &start : nullptr);
+        const double error = r.resistance / r_direct - 1, residual = measured(r.potential);
+        std::printf("%9.0e %7.0e %8s %6d %8d %12.3e %12.3e %12.3e %+10.1e\n", tolerance, scale, solver,
+                    r.report.iterations, r.report.restarts, r.report.residual, residual, r.report.residual_floor, error);
+        csv << d.count() << "," << tolerance << "," << scale << "," << solver << "," << r.report.iterations << ","
+            << r.report.restarts << "," << r.report.residual << "," << residual << "," << r.report.residual_floor
+            << "," << error << "\n";
+      }
+  // The check's cost: one pass over the bonds, against one product with K.
+  std::vector<char> free(d.count(), 1);
+  for (std::size_t i = 0; i < d.count(); ++i) free[i] = !imposed[i];
+  const ohm::NetworkLaplacian K(d.bonds, net.conductance, free);
+  std::vector<double> u(d.count(), 0.5), b(d.count(), 1.0), y;
+  double sink = 0.0;
+  const double check = best_of(2000, [&] { sink += ohm::check_residual(K, b, u).residual; });
+  const double product = best_of(2000, [&] { K.apply(u, y); });
+  std::printf("check_residual %.1f us, one product with K %.1f us (best of 2000, 1 thread)\n", 1e6 * check,
+              1e6 * product);
+  if (!(sink > 0)) std::printf("(the checked residuals summed to %g)\n", sink);  // keeps the loop
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -655,8 +738,9 @@ int main(int argc, char** argv) {
   }
   else if (what == "regions") regions(argc > 2 ? std::atof(argv[2]) : 1e5);
   else if (what == "heads") ssor_heads(argc > 2 ? std::atof(argv[2]) : 1e5);
+  else if (what == "warm") warm_starts(argc > 2 ? argv[2] : "");
   else {
-    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] [min_count] | solvers [max_elements] | solvers_packed [count] [domain.h5] | ssor [max_elements] [packing.h5] | regions [max_elements] | heads [max_elements]\n");
+    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] [min_count] | solvers [max_elements] | solvers_packed [count] [domain.h5] | ssor [max_elements] [packing.h5] | regions [max_elements] | heads [max_elements] | warm [packing.h5]\n");
     return 2;
   }
 }

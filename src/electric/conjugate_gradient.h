@@ -21,7 +21,13 @@ struct SolveReport {
   std::string solver;
   bool converged = false;
   int iterations = 0;
-  double residual = 0.0;  // final relative residual ||b - A x|| / ||b||
+  // Final relative residual ||b - A x|| / ||b||: the CG's own (updated by
+  // recurrence) from conjugate_gradient; b - K x recomputed from x by
+  // solve_network and NetworkSolver (electric/residual_check.h), for every
+  // solver, where it exceeds the tolerance only up to round-off's floor.
+  double residual = 0.0;
+  double residual_floor = 0.0;  // that floor (NetworkSolver; 0 if the solve failed)
+  int restarts = 0;             // restarts from x because the recurrence had drifted (NetworkSolver)
   double seconds = 0.0;        // the whole solve, setup included
   double setup_seconds = 0.0;  // of which preconditioner setup or factorisation
   std::string failure;    // why it did not converge, empty otherwise

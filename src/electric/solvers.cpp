@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "electric/amg_preconditioner.h"
+#include "electric/residual_check.h"
 #include "electric/ssor_cg.h"
 
 namespace ohm {
@@ -75,8 +76,7 @@ SolveReport ssor_preconditioned_cg(const NetworkLaplacian& K, const std::vector<
   return report;
 }
 
-// Assemble, solve with an Eigen solver, scatter back, and measure the
-// residual the same way as the CG does.
+// Assemble, solve with an Eigen solver and scatter back.
 template <class EigenSolver>
 SolveReport with_eigen(const char* name, const NetworkLaplacian& K, const std::vector<double>& rhs,
                        std::vector<double>& x, EigenSolver& solver) {
@@ -101,8 +101,7 @@ SolveReport with_eigen(const char* name, const NetworkLaplacian& K, const std::v
   if (report.converged)
     for (std::size_t i = 0; i < compact.size(); ++i)
       if (compact[i] >= 0) x[i] = u[compact[i]];
-  const double b_norm = b.norm();
-  report.residual = report.converged ? (b_norm > 0 ? (b - A * u).norm() / b_norm : 0.0) : NAN;
+  report.residual = NAN;  // measured by NetworkSolver::solve, as for every solver
   report.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return report;
 }
@@ -143,11 +142,16 @@ struct SolverEntry {
   SolveFunction solve;
   bool iterative;    // stops at a tolerance
   bool distributed;  // runs on several ranks
+  bool recurrence;   // stops on a residual updated by recurrence: restarted where x fails (residual_check.h)
 };
 const SolverEntry registry[] = {
-    {"cg", matrix_free_cg, true, true},   {"amg-cg", multigrid_cg, true, true}, {"ssor-cg", ssor_preconditioned_cg, true, true},
-    {"cholesky", cholesky, false, false},
-    {"ldlt", ldlt, false, false},         {"lu", lu, false, false},             {"eigen-cg", eigen_cg, true, false},
+    {"cg", matrix_free_cg, true, true, true},
+    {"amg-cg", multigrid_cg, true, true, true},
+    {"ssor-cg", ssor_preconditioned_cg, true, true, true},
+    {"cholesky", cholesky, false, false, false},
+    {"ldlt", ldlt, false, false, false},
+    {"lu", lu, false, false, false},
+    {"eigen-cg", eigen_cg, true, false, false},  // Eigen's own stopping test
 };
 
 const SolverEntry* find_solver(const std::string& name) {
@@ -208,7 +212,41 @@ SolveReport NetworkSolver::solve(const std::vector<double>& rhs, std::vector<dou
   if (settings.name != name_)
     throw std::logic_error("NetworkSolver '" + name_ + "' asked to solve as '" + settings.name + "'");
   x.resize(K_.free().size(), 0.0);
-  return find_solver(name_)->solve(K_, rhs, x, settings, *prepared_);
+  const SolverEntry& solver = *find_solver(name_);
+  SolveReport report = solver.solve(K_, rhs, x, settings, *prepared_);
+  // Every solver's residual is b - K x, measured here on the x it returns.
+  // Our CGs' own is a recurrence, whose steps lose accuracy once it has
+  // fallen by ~1e16 from where it started (a warm start far from the
+  // answer): it can then meet the tolerance while b - K x does not. There,
+  // above round-off's floor, the solve starts again from x (its residual
+  // recomputed: a warm start), at most max_restarts times.
+  constexpr int max_restarts = 2;
+  while (report.converged) {
+    const auto start = Clock::now();
+    const ResidualCheck check = check_residual(K_, rhs, x);
+    report.seconds += std::chrono::duration<double>(Clock::now() - start).count();
+    report.residual = check.residual;
+    report.residual_floor = check.floor;
+    if (!solver.recurrence || check.residual <= settings.tolerance || check.residual <= check.floor) break;
+    if (report.restarts == max_restarts) {
+      report.converged = false;
+      report.failure = "the residual of x, ||b - K x|| / ||b|| = " + number_text(check.residual) +
+                       ", stays above the tolerance and round-off's floor (" + number_text(check.floor) +
+                       ") although the CG's own residual met the tolerance, after " + std::to_string(max_restarts) +
+                       " restarts from x";
+      break;
+    }
+    const SolveReport again = solver.solve(K_, rhs, x, settings, *prepared_);
+    ++report.restarts;
+    report.iterations += again.iterations;
+    report.seconds += again.seconds;
+    report.setup_seconds += again.setup_seconds;
+    report.converged = again.converged;
+    report.failure = again.failure;
+    report.residual = again.residual;
+    report.residual_floor = 0.0;
+  }
+  return report;
 }
 
 SolveReport solve_network(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,

@@ -125,6 +125,8 @@ void write_electric(h5::File& f, const ElectricModel& e) {
   f.attribute(s, "seconds", r.report.seconds);
   f.attribute(s, "setup_seconds", r.report.setup_seconds);
   f.attribute(s, "relaxation", r.report.relaxation);
+  f.attribute(s, "residual_floor", r.report.residual_floor);
+  f.attribute(s, "restarts", static_cast<double>(r.report.restarts));
 }
 
 void write_thermal(h5::File& f, const ThermalModel& m) {
@@ -366,6 +368,8 @@ ElectricModel read_electric(const Reader& in, const Domain& d) {
   r.report.seconds = in.number(s, "seconds");
   r.report.setup_seconds = in.number(s, "setup_seconds");
   r.report.relaxation = in.number(s, "relaxation", 0.0);  // absent from checkpoints before 2026-12-17
+  r.report.residual_floor = in.number(s, "residual_floor", 0.0);  // these two absent from older checkpoints
+  r.report.restarts = static_cast<int>(in.number(s, "restarts", 0.0));
   e.solution = std::move(r);
   return e;
 }

@@ -559,12 +559,14 @@ int scene_solve(lua_State* L) {
     std::fprintf(stderr, "%s electric: %s; dropped from the solve (elements %s): potential NaN, no current\n",
                  where(L).c_str(), r.floating_message.c_str(), ids.c_str());
   }
-  lua_createtable(L, 0, 13);
+  lua_createtable(L, 0, 15);
   set_number(L, "resistance", r.resistance);
   set_boolean(L, "open_circuit", r.open_circuit);
   set_number(L, "current", r.electrode_current.empty() ? 0.0 : r.electrode_current[0]);
   set_integer(L, "iterations", r.report.iterations);
   set_number(L, "residual", r.report.residual);
+  set_number(L, "residual_floor", r.report.residual_floor);
+  set_integer(L, "restarts", r.report.restarts);
   set_number(L, "kirchhoff_residual", r.kirchhoff_residual);
   set_number(L, "seconds", r.report.seconds);
   set_string(L, "solver", r.report.solver);

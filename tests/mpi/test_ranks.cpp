@@ -173,6 +173,8 @@ void check_share_cg(const Domain& d, const std::string& name) {
   check(t.converged && same_bits_at(u, x, s.element),
         name + ": cg on the shares gives the one-rank potentials, ghosts included, bit for bit");
   check(t.iterations == a.iterations, name + ": cg on the shares takes the one-rank iterations");
+  check(same_bits({t.residual, t.residual_floor}, {a.residual, a.residual_floor}),
+        name + ": b - K x and its round-off floor, measured on the shares: the one-rank figures, bit for bit");
   // ssor-cg and amg-cg: their blocks and hierarchy follow the ranks, so the
   // shares give the bits each gives on the whole domain's rows on the same
   // ranks (hypre gets the same rows, numbered over the ranks).
@@ -496,6 +498,8 @@ void check_domain(const Domain& d, const std::string& name) {
   compare(t.electrode_current, a.electrode_current, name + ": electrode currents");
   compare({t.resistance}, {a.resistance}, name + ": resistance");
   check(t.report.iterations == a.report.iterations, name + ": the same CG iterations");
+  check(same_bits({t.report.residual, t.report.residual_floor}, {a.report.residual, a.report.residual_floor}),
+        name + ": b - K x and its round-off floor, summed over the ranks: the one-rank figures, bit for bit");
   // Multigrid across the ranks: its hierarchy follows the ranks, so the
   // answer agrees to the tolerance, not to the bit. Both solved to 1e-12;
   // the potentials (of order 1 V) agree to 1e-9.

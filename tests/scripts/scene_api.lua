@@ -14,6 +14,9 @@ for _, solver in ipairs{ "cg", "ssor-cg", "cholesky", "ldlt", "lu", "eigen-cg" }
     solver .. ": R = " .. tostring(r.resistance) .. ", expected " .. expected)
   assert(math.abs(r.current - 2.0 / expected) < 1e-9 * r.current, solver .. ": current")
   assert(r.relaxation == (solver == "ssor-cg" and 1.4 or nil), solver .. ": relaxation " .. tostring(r.relaxation))
+  -- From zero nothing restarts, and round-off's floor is far below 1e-12.
+  assert(r.residual <= 1e-12 and r.restarts == 0 and r.residual_floor > 0 and r.residual_floor < 1e-14,
+    solver .. ": residual " .. r.residual .. ", restarts " .. tostring(r.restarts) .. ", floor " .. tostring(r.residual_floor))
   local top, bottom = sim:electrode("top"), sim:electrode("bottom")
   assert(top.count == 12 and math.abs(top.current + bottom.current) < 1e-9 * top.current, "electrodes")
 end
@@ -24,6 +27,18 @@ do  -- ssor-cg reports its automatic relaxation factor too
   sim:potential{ elements = d:face("zmax"), value = 0.0 }
   local r = sim:solve()
   assert(r.relaxation > 0 and r.relaxation < 2, "automatic relaxation " .. tostring(r.relaxation))
+end
+
+do  -- a tolerance past double precision: converged at round-off's floor, the residual the real one
+  for _, solver in ipairs{ "cg", "ssor-cg", "amg-cg" } do
+    local sim = ohm.scene{ domain = d, electric = { solver = solver, tolerance = 1e-20 } }
+    sim:potential{ elements = d:face("zmin"), value = 1.0 }
+    sim:potential{ elements = d:face("zmax"), value = 0.0 }
+    local r = sim:solve()
+    assert(r.converged and r.residual > 1e-20 and r.residual <= r.residual_floor and r.residual_floor < 1e-13,
+      solver .. ": residual " .. r.residual .. ", floor " .. r.residual_floor)
+    assert(math.abs(r.resistance / expected - 1) < 1e-12, solver .. ": R at 1e-20")
+  end
 end
 
 -- Potentials and currents: linear in z, every z bond carries I / 12.
@@ -50,6 +65,9 @@ assert(not ok and err:match("unknown key 'solvr' %(did you mean 'solver'%?%)"), 
 ok, err = pcall(ohm.scene, { domain = d, electric = { solver = "magic" } })
 assert(not ok and err:match("unknown solver 'magic'"), err)
 -- SSOR converges for a relaxation factor in (0, 2) only.
+-- A small number is printed as given, not as %f's -0.000000.
+ok, err = pcall(ohm.scene, { domain = d, electric = { tolerance = -1e-20 } })
+assert(not ok and err:match("electric: key 'tolerance' must be positive and finite, got %-1e%-20"), err)
 ok, err = pcall(ohm.scene, { domain = d, electric = { solver = "ssor-cg", relaxation = 2 } })
 assert(not ok and err:match("electric: key 'relaxation' must be in %(0, 2%)"), err)
 ok, err = pcall(ohm.scene, { domain = d, thermal = { solver = "ssor-cg", relaxation = 0 } })

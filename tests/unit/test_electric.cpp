@@ -426,6 +426,65 @@ TEST_CASE("a solver set up once solves again as a fresh one would, bit for bit")
   CHECK_THROWS_WITH(NetworkSolver(K, "jacobi"), Catch::Contains("unknown solver 'jacobi'"));
 }
 
+TEST_CASE("an iterative solve reports b - K x of the x it returns: a far warm start restarts, a tolerance past round-off stops at its floor") {
+  // The CGs stop on a residual updated by recurrence. From potentials 10^6
+  // times the answer's it drifts from b - K x and met 1e-12 where b - K x
+  // was ~1e-9 (electric/residual_check.h); NetworkSolver recomputes b - K x
+  // and starts again from x. The residuals are checked against Eigen's
+  // product with the assembled K, an independent sum: the two differ only
+  // by round-off, which the floor bounds.
+  const Domain d = test::packed_cylinder(603);
+  const ElectricalNetwork net = build_network(d, terreros);
+  const auto bc = between_faces(d, Face::zmin, Face::zmax);
+  const std::vector<char> free = free_elements(d, bc, solve_electric(d, net, bc, with_solver("lu")));
+  const NetworkLaplacian K(d.bonds, net.conductance, free);
+  std::vector<double> rhs(d.count(), 0.0);
+  for (std::size_t i = 0; i < d.count(); ++i) rhs[i] = free[i] ? std::cos(0.23 * static_cast<double>(i)) : 0.0;
+  std::vector<std::int64_t> compact;
+  const Eigen::SparseMatrix<double> A = K.assemble(compact);
+  auto eigen_residual = [&](const std::vector<double>& x) {
+    Eigen::VectorXd b(A.rows()), u(A.rows());
+    for (std::size_t i = 0; i < compact.size(); ++i)
+      if (compact[i] >= 0) b[compact[i]] = rhs[i], u[compact[i]] = x[i];
+    return (b - A * u).norm() / b.norm();
+  };
+  for (const char* name : {"cg", "ssor-cg", "amg-cg"}) {
+    INFO(name);
+    SolverSettings s;
+    s.name = name;
+    s.tolerance = 1e-12;
+    // From zero the recurrence holds: no restart, and the residual is b - K x.
+    std::vector<double> x(d.count(), 0.0);
+    SolveReport r = solve_network(K, rhs, x, s);
+    CHECK(r.converged);
+    CHECK(r.restarts == 0);
+    CHECK(r.residual <= 1e-12);
+    CHECK(r.residual_floor > 0.0);
+    CHECK(r.residual_floor < 1e-13);
+    CHECK(std::abs(eigen_residual(x) - r.residual) <= r.residual_floor);
+    // From 10^6 times the answer's scale: restarted, and b - K x meets 1e-12.
+    std::mt19937_64 random(7);
+    std::uniform_real_distribution<double> uniform(-1e6, 1e6);
+    for (std::size_t i = 0; i < d.count(); ++i) x[i] = free[i] ? uniform(random) : 0.0;
+    r = solve_network(K, rhs, x, s);
+    CHECK(r.converged);
+    CHECK(r.restarts >= 1);
+    CHECK(r.residual <= 1e-12);
+    CHECK(eigen_residual(x) <= 1e-12);
+    // A tolerance no double can meet: converged at round-off's floor, which
+    // is reported, and the residual is the real one, not the recurrence's
+    // (1e-19 and below before this check).
+    s.tolerance = 1e-20;
+    std::fill(x.begin(), x.end(), 0.0);
+    r = solve_network(K, rhs, x, s);
+    CHECK(r.converged);
+    CHECK(r.residual > 1e-20);
+    CHECK(r.residual <= r.residual_floor);
+    CHECK(r.residual_floor < 1e-13);
+    CHECK(std::abs(eigen_residual(x) - r.residual) <= r.residual_floor);
+  }
+}
+
 TEST_CASE("floating components are detected, dropped by default or refused") {
   // Two blocks side by side with a gap: only the first touches the electrodes.
   LatticeParameters p;
