@@ -505,14 +505,18 @@ int scene_run(lua_State* L) {
   return 1;
 }
 
-// sim:steady() -> {iterations =, residual =, seconds =}: the thermal steady state.
+// sim:steady() -> {iterations =, residual =, residual_floor =, restarts =,
+// seconds =}: the thermal steady state (the residual measured as for
+// sim:solve(), electric/residual_check.h).
 int scene_steady(lua_State* L) {
   Scene& s = *check_scene(L, 1, "sim:steady");
   thermal_of(s, "sim:steady");
   const SolveReport r = SceneHeat(s).steady();
-  lua_createtable(L, 0, 3);
+  lua_createtable(L, 0, 5);
   set_integer(L, "iterations", r.iterations);
   set_number(L, "residual", r.residual);
+  set_number(L, "residual_floor", r.residual_floor);
+  set_integer(L, "restarts", r.restarts);
   set_number(L, "seconds", r.seconds);
   return 1;
 }

@@ -27,6 +27,8 @@ sim:temperature{ elements = d:face("zmin"), value = 300, name = "cold top" }
 sim:temperature{ elements = d:face("zmax"), value = 300, name = "cold bottom" }
 local st = sim:steady()
 assert(st.residual < 1e-11, "steady residual")
+assert(st.restarts == 0 and st.residual_floor > 0 and st.residual_floor < 1e-12,
+  "steady: restarts " .. tostring(st.restarts) .. ", floor " .. tostring(st.residual_floor))
 assert(sim:temperature_at(0) == 300, "held")
 local peak = sim:thermal_state().max - 300
 -- Middle layer of 6 bonds along z: (V/6)^2 (s / rho_e) per bond, parabola peak q N^2 / (8 g).
