@@ -40,10 +40,11 @@ struct SolverSettings {
 // elements that are not free are left at zero. rhs and x are whole vectors
 // (every element) on every rank; a distributed K solves on each rank's slice
 // and gathers the solution, so every rank ends with all of x. Throws InputError for an
-// unknown solver name (listing the known ones). After cg, ssor-cg and
-// amg-cg, report.residual is b - K x recomputed from x, and a solve whose
-// own (recurrence) residual met the tolerance while b - K x did not starts
-// again from x (electric/residual_check.h).
+// unknown solver name (listing the known ones). After every solver
+// report.residual is b - K x recomputed from x, with its round-off floor;
+// a cg, ssor-cg or amg-cg solve whose own (recurrence) residual met the
+// tolerance while b - K x did not starts again from x
+// (electric/residual_check.h).
 SolveReport solve_network(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                           const SolverSettings& settings);
 

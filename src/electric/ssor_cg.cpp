@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/parallel_for.h"
+#include "electric/free_row_sums.h"
 
 namespace ohm {
 
@@ -335,10 +336,9 @@ namespace {
 // What automatic_relaxation reads from K's free rows: n, their count; s,
 // the diagonal not in couplings between unknowns over the whole diagonal;
 // v, the couplings' weighted mean of (f_i - 1/2)^2 (f_i: the share of row
-// i's couplings to later rows). One pass over this rank's rows, summed in
-// the reduction blocks, then in block order over the ranks
-// (parallel/communicator.h), so every rank gets one rank's bits (n is a
-// sum of integers, exact).
+// i's couplings to later rows). One pass over this rank's rows
+// (free_row_sums.h), so every rank gets one rank's bits (n is a sum of
+// integers, exact).
 struct RowSplit {
   std::size_t unknowns = 0;
   double shift = 0.0, imbalance = 0.0;
@@ -348,41 +348,30 @@ RowSplit row_split(const NetworkLaplacian& K) {
   const std::vector<double>& c = K.conductance();
   const std::vector<char>& free = K.free();
   const std::vector<double>& diagonal = K.diagonal();
-  const std::size_t rows = K.size(), block = K.partition().block, blocks = (rows + block - 1) / block;
-  constexpr int series = 5;  // unknowns, diagonal, shift, couplings, imbalance
-  std::vector<double> partials(series * blocks);
-  parallel_for(blocks, rows, [&](std::size_t b) {
-    double n = 0.0, d = 0.0, s = 0.0, w = 0.0, v = 0.0;
-    for (std::size_t r = b * block; r < std::min(rows, (b + 1) * block); ++r) {
-      const std::size_t i = K.row_element(r);
-      if (free[i] != 1) continue;
-      n += 1.0;
-      if (!(diagonal[r] > 0.0)) continue;
-      // Without branches (the choices index two-entry tables): j > i is a
-      // coin toss, and mispredicting it made this pass 3 % of a
-      // 5000-element solve_electric.
-      double later = 0.0, coupled = 0.0;
-      for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {
-        const auto j = static_cast<std::size_t>(g.neighbor[k]);
-        const double coupling[2] = {0.0, c[g.bond[k]]};
-        const double to_unknown = coupling[free[j] == 1];
-        const double forward[2] = {0.0, to_unknown};
-        coupled += to_unknown;
-        later += forward[j > i];
-      }
-      d += diagonal[r];
-      s += diagonal[r] - coupled;
-      if (coupled > 0.0) {
-        const double f = later / coupled - 0.5;
-        w += coupled;
-        v += coupled * f * f;
-      }
+  // unknowns, diagonal, shift, couplings, imbalance
+  const auto total = free_row_sums<5>(K, [&](std::size_t r, std::size_t i, std::array<double, 5>& sums) {
+    sums[0] += 1.0;
+    if (!(diagonal[r] > 0.0)) return;
+    // Without branches (the choices index two-entry tables): j > i is a
+    // coin toss, and mispredicting it made this pass 3 % of a 5000-element
+    // solve_electric.
+    double later = 0.0, coupled = 0.0;
+    for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {
+      const auto j = static_cast<std::size_t>(g.neighbor[k]);
+      const double coupling[2] = {0.0, c[g.bond[k]]};
+      const double to_unknown = coupling[free[j] == 1];
+      const double forward[2] = {0.0, to_unknown};
+      coupled += to_unknown;
+      later += forward[j > i];
     }
-    const double sums[series] = {n, d, s, w, v};
-    for (int q = 0; q < series; ++q) partials[q * blocks + b] = sums[q];
+    sums[1] += diagonal[r];
+    sums[2] += diagonal[r] - coupled;
+    if (coupled > 0.0) {
+      const double f = later / coupled - 0.5;
+      sums[3] += coupled;
+      sums[4] += coupled * f * f;
+    }
   });
-  double total[series];
-  K.communicator().ordered_sums(partials.data(), K.partition(), series, total);
   RowSplit split;
   split.unknowns = static_cast<std::size_t>(total[0]);
   if (total[1] > 0.0) split.shift = total[2] / total[1];

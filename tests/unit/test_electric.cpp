@@ -428,9 +428,9 @@ TEST_CASE("a solver set up once solves again as a fresh one would, bit for bit")
 
 TEST_CASE("an iterative solve reports b - K x of the x it returns: a far warm start restarts, a tolerance past round-off stops at its floor") {
   // The CGs stop on a residual updated by recurrence. From potentials 10^6
-  // times the answer's it drifts from b - K x and met 1e-12 where b - K x
-  // was ~1e-9 (electric/residual_check.h); NetworkSolver recomputes b - K x
-  // and starts again from x. The residuals are checked against Eigen's
+  // times the answer's it drifts from b - K x, and met 1e-12 where b - K x
+  // was 3.5e-7 before this check (electric/residual_check.h); NetworkSolver
+  // recomputes b - K x and starts again from x. The residuals are checked against Eigen's
   // product with the assembled K, an independent sum: the two differ only
   // by round-off, which the floor bounds.
   const Domain d = test::packed_cylinder(603);
