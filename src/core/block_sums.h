@@ -30,6 +30,7 @@ class BlockSums {
   }
   std::size_t size() const { return n_; }
   std::size_t blocks() const { return blocks_; }
+  std::size_t block() const { return block_; }
   std::size_t begin(std::size_t c) const { return c * block_; }
   std::size_t end(std::size_t c) const { return std::min(n_, (c + 1) * block_); }
 

@@ -119,27 +119,52 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
   }
   M.apply(r, p);
   double rz = reduce.dot(r, p);
+  // With a diagonal M, an operator that can fold the passes over p into its
+  // product (linear_operator.h) makes them: x += alpha p and the next p
+  // in the product's first pass, p . q in its last. The same bits.
+  const bool jacobi = diagonal != nullptr;
+  const bool fused = jacobi && A.fuses_direction(sums.block());
+  DirectionPasses passes;
+  passes.x = x.data();
+  passes.r = r.data();
+  passes.d = jacobi ? diagonal->data() : nullptr;
+  passes.sum_block = sums.block();
+  passes.partials = sums.a.data();
+  double alpha = 0.0;
+  auto take_last_step = [&]() {  // x += alpha p, where the next product was to make it
+    if (!fused || !passes.pending) return;
+    double* xs = x.data();
+    const double* ps = p.data();
+    parallel_for(n, [&](std::size_t i) { xs[i] += alpha * ps[i]; });
+    passes.pending = false;
+  };
   for (int k = 1; k <= max_iterations; ++k) {
-    A.apply(p, q);
-    const double pq = reduce.dot(p, q);
+    double pq;
+    if (fused) {
+      A.apply_with_direction(passes, p, q);
+      passes.pending = false;
+      pq = reduce.total(sums.a);
+    } else {
+      A.apply(p, q);
+      pq = reduce.dot(p, q);
+    }
     if (!(pq > 0.0)) {
       report.iterations = k;
       report.failure = "breakdown: p^T K p = " + number_text(pq) + " (the system is not positive definite)";
       return finish();
     }
-    const double alpha = rz / pq;
-    // One pass: x += alpha p, r -= alpha q, and the sums r.r and, for a
-    // diagonal M, r.z (z = M r, not stored).
+    alpha = rz / pq;
+    // One pass: x += alpha p (unless the next product makes it), r -= alpha
+    // q, and the sums r.r and, for a diagonal M, r.z (z = M r, not stored).
     double *xs = x.data(), *rs = r.data(), *sa = sums.a.data(), *sb = sums.b.data();
     const double *ps = p.data(), *qs = q.data(), *ds = diagonal ? diagonal->data() : nullptr;
     // Which path, from the preconditioner, not from ds: a rank that owns no
     // rows has an empty diagonal (data() may be null) and must still take
     // the same collective reductions as the others.
-    const bool jacobi = diagonal != nullptr;
     parallel_for(sums.blocks(), n, [&](std::size_t c) {
       double rr = 0.0, rzs = 0.0;
       for (std::size_t i = sums.begin(c); i < sums.end(c); ++i) {
-        xs[i] += alpha * ps[i];
+        if (!fused) xs[i] += alpha * ps[i];
         const double ri = rs[i] - alpha * qs[i];
         rs[i] = ri;
         rr += ri * ri;
@@ -153,7 +178,9 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
     else rr = reduce.total(sums.a);
     r_norm = std::sqrt(rr);
     report.iterations = k;
+    passes.pending = fused;
     if (converged(r_norm)) {
+      take_last_step();
       report.converged = true;
       return finish();
     }
@@ -161,7 +188,8 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
     if (jacobi) {
       const double beta = rz_next / rz;
       rz = rz_next;
-      parallel_for(n, [&](std::size_t i) { pw[i] = ds[i] * rs[i] + beta * pw[i]; });
+      if (fused) passes.alpha = alpha, passes.beta = beta;
+      else parallel_for(n, [&](std::size_t i) { pw[i] = ds[i] * rs[i] + beta * pw[i]; });
     } else {
       M.apply(r, z);
       rz_next = reduce.dot(r, z);
@@ -171,6 +199,7 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
       parallel_for(n, [&](std::size_t i) { pw[i] = zs[i] + beta * pw[i]; });
     }
   }
+  take_last_step();
   report.failure = "no convergence in " + std::to_string(max_iterations) + " iterations";
   return finish();
 }

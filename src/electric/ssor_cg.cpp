@@ -202,25 +202,39 @@ void SsorSystem::forward_sweep(const std::vector<double>& b, std::vector<double>
 
 void SsorSystem::backward_sweep(const std::vector<double>& x_hat, std::vector<double>& x) const {
   if (x.size() < n_) x.resize(n_);  // t_ keeps its ghost slots after the rows
-  const Rows k = rows();
-  const double* in = x_hat.data();
-  double* t = x.data();
   if (&x_hat == &x) throw std::logic_error("SsorSystem::backward_sweep: the output must not be the input");
-  with_head_length(head_slots_, [&](auto head) {
-    parallel_for(blocks(), n_, [&](std::size_t block) {
-      std::int64_t e = k.upper.block_start[block + 1];
-      if (k.last(block) > k.first(block)) t[k.last(block) - 1] = 0.0;  // what the last row's padding reads
-      for (std::size_t i = k.last(block); i-- > k.first(block);) {
-        double s = in[i];
-        for (const std::int64_t begin = e - k.counts[i].upper; e > begin;) {  // the row in reverse
-          --e;
-          s += k.upper.conductance[e] * t[k.upper.column[e]];
-        }
-        e -= head;
-        for (std::size_t h = head; h-- > 0;) s += k.upper.conductance[e + h] * t[k.upper.column[e + h]];
-        t[i] = s * k.inverse[i];
+  backward_rows(x_hat.data(), x.data(), nullptr, nullptr);
+}
+
+void SsorSystem::backward_rows(const double* in, double* t, const DirectionPasses* passes, double* p) const {
+  const Rows k = rows();
+  auto sweep = [&]<std::size_t head, bool update>(std::size_t block) {
+    std::int64_t e = k.upper.block_start[block + 1];
+    if (k.last(block) > k.first(block)) t[k.last(block) - 1] = 0.0;  // what the last row's padding reads
+    for (std::size_t i = k.last(block); i-- > k.first(block);) {
+      double s;
+      if constexpr (update) {  // the CG's x += alpha p, p = d r + beta p, as it makes them apart
+        const double pi = p[i];
+        passes->x[i] += passes->alpha * pi;
+        s = passes->d[i] * passes->r[i] + passes->beta * pi;
+        p[i] = s;
+      } else {
+        s = in[i];
       }
-    });
+      for (const std::int64_t begin = e - k.counts[i].upper; e > begin;) {  // the row in reverse
+        --e;
+        s += k.upper.conductance[e] * t[k.upper.column[e]];
+      }
+      e -= head;
+      for (std::size_t h = head; h-- > 0;) s += k.upper.conductance[e + h] * t[k.upper.column[e + h]];
+      t[i] = s * k.inverse[i];
+    }
+  };
+  with_head_length(head_slots_, [&](auto head) {
+    if (passes && passes->pending)
+      parallel_for(blocks(), n_, [&](std::size_t block) { sweep.template operator()<head, true>(block); });
+    else
+      parallel_for(blocks(), n_, [&](std::size_t block) { sweep.template operator()<head, false>(block); });
   });
 }
 
@@ -255,9 +269,29 @@ void SsorSystem::LowerProduct::apply(const std::vector<double>& r_hat, std::vect
 
 void SsorSystem::apply(const std::vector<double>& v, std::vector<double>& out) const {
   out.resize(n_);
+  product(v.data(), out.data(), nullptr, nullptr);
+}
+
+bool SsorSystem::fuses_direction(std::size_t sum_block) const {
+  if (sum_block == 0) return false;
+  for (std::size_t b = 0; b < blocks(); ++b)  // each reduction block inside one sweep block
+    if (block_first_[b] % sum_block != 0) return false;
+  return true;
+}
+
+void SsorSystem::apply_with_direction(const DirectionPasses& passes, std::vector<double>& p,
+                                      std::vector<double>& q) const {
+  if (!fuses_direction(passes.sum_block))
+    throw std::logic_error("SsorSystem: reduction blocks of " + std::to_string(passes.sum_block) +
+                           " rows cut a sweep block");
+  q.resize(n_);
+  product(p.data(), q.data(), &passes, p.data());
+}
+
+void SsorSystem::product(const double* v, double* out, const DirectionPasses* passes, double* p) const {
   // t = (D~ + U)^-1 v, block by block; on several ranks, the ghosts' t
   // from their owners (E reaches them).
-  backward_sweep(v, t_);
+  backward_rows(v, t_.data(), passes, p);
   const double* t_between = t_.data();  // where E's columns point
   if (halo_ && on_share_) {
     std::copy(t_.begin(), t_.begin() + static_cast<std::ptrdiff_t>(n_),
@@ -272,33 +306,49 @@ void SsorSystem::apply(const std::vector<double>& v, std::vector<double>& out) c
   // y = (D~ + L)^-1 (v + (D - 2 D~) t + E t), and A^ v = y + t. E reaches
   // other blocks' t, all known after the first sweep.
   const Rows k = rows();
-  const double* in = v.data();
+  const double* in = v;
   const double* t = t_.data();
   double* y = y_.data();
-  double* o = out.data();
+  double* o = out;
+  const std::size_t sum_block = passes ? passes->sum_block : n_ + 1;
   // Without couplings between blocks (one block on one rank) the row loop
   // has no E part at all (5000 elements: 21.2 against 22.7 us per product).
-  auto sweep = [&]<bool between, std::size_t head>(std::size_t block) {
+  auto sweep = [&]<bool between, std::size_t head, bool dot>(std::size_t block) {
     std::int64_t e = k.lower.block_start[block], f = k.between.block_start[block];
     if (k.last(block) > k.first(block)) y[k.first(block)] = 0.0;  // what the first row's padding reads
-    for (std::size_t i = k.first(block); i < k.last(block); ++i) {
-      double s = in[i] + k.shift[i] * t[i];
-      if constexpr (between)
-        for (const std::int64_t end = f + k.counts[i].between; f < end; ++f)
-          s -= k.between.conductance[f] * t_between[k.between.column[f]];
-      for (std::size_t h = 0; h < head; ++h) s += k.lower.conductance[e + h] * y[k.lower.column[e + h]];
-      e += head;
-      for (const std::int64_t end = e + k.counts[i].lower; e < end; ++e) s += k.lower.conductance[e] * y[k.lower.column[e]];
-      const double yi = s * k.inverse[i];
-      y[i] = yi;
-      o[i] = yi + t[i];
+    for (std::size_t c = k.first(block); c < k.last(block);) {  // reduction block by reduction block
+      const std::size_t c_end = std::min(k.last(block), (c / sum_block + 1) * sum_block);
+      double pq = 0.0;
+      for (std::size_t i = c; i < c_end; ++i) {
+        double s = in[i] + k.shift[i] * t[i];
+        if constexpr (between)
+          for (const std::int64_t end = f + k.counts[i].between; f < end; ++f)
+            s -= k.between.conductance[f] * t_between[k.between.column[f]];
+        for (std::size_t h = 0; h < head; ++h) s += k.lower.conductance[e + h] * y[k.lower.column[e + h]];
+        e += head;
+        for (const std::int64_t end = e + k.counts[i].lower; e < end; ++e) s += k.lower.conductance[e] * y[k.lower.column[e]];
+        const double yi = s * k.inverse[i];
+        y[i] = yi;
+        const double qi = yi + t[i];
+        o[i] = qi;
+        if constexpr (dot) pq += in[i] * qi;
+      }
+      if constexpr (dot) passes->partials[c / sum_block] = pq;
+      c = c_end;
     }
   };
   with_head_length(head_slots_, [&](auto head) {
-    if (between_.column.empty())
-      parallel_for(blocks(), n_, [&](std::size_t block) { sweep.template operator()<false, head>(block); });
-    else
-      parallel_for(blocks(), n_, [&](std::size_t block) { sweep.template operator()<true, head>(block); });
+    auto run = [&]<bool between, bool dot>() {
+      parallel_for(blocks(), n_, [&](std::size_t block) { sweep.template operator()<between, head, dot>(block); });
+    };
+    const bool between = !between_.column.empty();
+    if (passes) {
+      if (between) run.template operator()<true, true>();
+      else run.template operator()<false, true>();
+    } else {
+      if (between) run.template operator()<true, false>();
+      else run.template operator()<false, false>();
+    }
   });
 }
 

@@ -87,6 +87,12 @@ class SsorSystem final : public LinearOperator {
   std::size_t size() const override { return n_; }
   // y = A^ v.
   void apply(const std::vector<double>& v, std::vector<double>& y) const override;
+  // The CG's update of its direction in the backward sweep, p . A^ p in the
+  // forward one (linear_operator.h), where each block holds whole reduction
+  // blocks (5000 packed elements: 35.7 us per iteration against 37.5).
+  bool fuses_direction(std::size_t sum_block) const override;
+  void apply_with_direction(const DirectionPasses& passes, std::vector<double>& p,
+                            std::vector<double>& q) const override;
 
   // b^ = (D~ + L)^-1 b, and x = (D~ + U)^-1 x^ (the output another vector
   // than the input).
@@ -116,6 +122,10 @@ class SsorSystem final : public LinearOperator {
     const SsorSystem& s_;
   };
 
+  // out = A^ v; with passes, v is updated first and the partials summed.
+  void product(const double* v, double* out, const DirectionPasses* passes, double* p) const;
+  // t = (D~ + U)^-1 in, and with passes in = p, updated row by row before it is read.
+  void backward_rows(const double* in, double* t, const DirectionPasses* passes, double* p) const;
   // out = (D~ + L) x (lower) or (D~ + U) x.
   void triangle_product(bool lower, const std::vector<double>& x, std::vector<double>& out) const;
   struct Rows;

@@ -16,15 +16,18 @@
 #include "core/error.h"
 #include "dem/bond_detection.h"
 #include "electric/components.h"
+#include "electric/conjugate_gradient.h"
 #include "electric/electric_solve.h"
 #include "electric/network.h"
 #include "electric/network_laplacian.h"
+#include "electric/preconditioner.h"
 #include "electric/ssor_cg.h"
 #include "geometry/box.h"
 #include "geometry/csg.h"
 #include "geometry/cylinder.h"
 #include "packing/compaction.h"
 #include "packing/lattice.h"
+#include "parallel/partition.h"
 
 #include "test_domains.h"
 
@@ -335,6 +338,83 @@ TEST_CASE("SSOR-preconditioned CG (Eisenstat's trick): the direct solution in fe
   CHECK_THROWS_WITH(ssor_cg(K, rhs, x1, settings), Catch::Contains("relaxation = 2.0") && Catch::Contains("(0, 2)"));
 }
 
+namespace {
+// K on the free elements of the 603-element packing, between its end faces.
+struct PackedLaplacian {
+  Domain d = test::packed_cylinder(603);
+  ElectricalNetwork net = build_network(d, terreros);
+  ElectricalConditions bc = between_faces(d, Face::zmin, Face::zmax);
+  std::vector<char> free = free_elements(d, bc, solve_electric(d, net, bc, with_solver("lu")));
+  NetworkLaplacian K{d.bonds, net.conductance, free};
+};
+
+// Forwards the products only, so that conjugate_gradient makes its passes
+// over the direction itself.
+class ProductsOnly final : public LinearOperator {
+ public:
+  explicit ProductsOnly(const LinearOperator& a) : a_(a) {}
+  std::size_t size() const override { return a_.size(); }
+  void apply(const std::vector<double>& x, std::vector<double>& y) const override { a_.apply(x, y); }
+
+ private:
+  const LinearOperator& a_;
+};
+}  // namespace
+
+TEST_CASE("ssor-cg folds the CG's passes over its direction into the sweeps: the same bits as making them apart") {
+  const PackedLaplacian packed;
+  const Domain& d = packed.d;
+  const std::vector<char>& free = packed.free;
+  const NetworkLaplacian& K = packed.K;
+  std::vector<double> truth(d.count(), 0.0), rhs;
+  for (std::size_t i = 0; i < d.count(); ++i) truth[i] = free[i] ? 1.0 + std::cos(0.11 * static_cast<double>(i)) : 0.0;
+  K.apply(truth, rhs);
+  const std::size_t sum_block = reduction_block(d.count());  // 256 rows here
+  // One block, and blocks of one reduction block each (three, so that the
+  // couplings between blocks are exercised).
+  for (const std::size_t block_rows : {SsorSystem::default_block_rows, sum_block}) {
+    INFO("sweep blocks of " << block_rows << " rows");
+    const SsorSystem A(K, 1.3, block_rows);
+    REQUIRE(A.fuses_direction(sum_block));
+    const JacobiPreconditioner scaling(A.scaled_diagonal());
+    std::vector<double> b_hat;
+    A.forward_sweep(rhs, b_hat);
+    CgSettings cg;
+    cg.tolerance = 1e-12;
+    cg.residual_map = &A.original_residual();
+    for (const int limit : {0, 5}) {  // to the tolerance, and stopped by the iteration limit
+      INFO("iteration limit " << limit);
+      cg.max_iterations = limit;
+      std::vector<double> fused(d.count(), 0.0), apart(d.count(), 0.0);
+      const SolveReport f = conjugate_gradient(A, b_hat, fused, scaling, cg);
+      const SolveReport a = conjugate_gradient(ProductsOnly(A), b_hat, apart, scaling, cg);
+      CHECK(f.converged == (limit == 0));
+      CHECK(f.converged == a.converged);
+      CHECK(f.iterations == a.iterations);
+      CHECK(f.residual == a.residual);
+      CHECK(std::memcmp(fused.data(), apart.data(), fused.size() * sizeof(double)) == 0);
+    }
+    // The whole solve, 1 and 2 threads (three blocks: each thread sweeps its own).
+    SolverSettings settings;
+    settings.tolerance = 1e-12;
+    std::vector<double> x1(d.count(), 0.0), x2(d.count(), 0.0);
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    const SolveReport r1 = ssor_cg(K, rhs, x1, settings, block_rows);
+    omp_set_num_threads(2);
+    const SolveReport r2 = ssor_cg(K, rhs, x2, settings, block_rows);
+    omp_set_num_threads(threads);
+    CHECK(r1.converged);
+    CHECK(r1.iterations == r2.iterations);
+    CHECK(std::memcmp(x1.data(), x2.data(), x1.size() * sizeof(double)) == 0);
+    for (std::size_t i = 0; i < d.count(); ++i) CHECK(std::abs(x1[i] - truth[i]) <= 1e-7);
+  }
+  // Sweep blocks that cut a reduction block cannot sum its partial: the
+  // CG then makes the passes itself (the test above, blocks of 64 rows).
+  CHECK_FALSE(SsorSystem(K, 1.3, 64).fuses_direction(sum_block));
+  CHECK_FALSE(K.fuses_direction(sum_block));
+}
+
 TEST_CASE("SSOR's automatic relaxation factor is near the best one, on a shifted lattice and on random conductances") {
   // The 95 511-element simple-cubic lattice of the paper's cylinder, faces
   // zmin and zmax imposed. The rule before the shift and imbalance terms
@@ -433,11 +513,10 @@ TEST_CASE("an iterative solve reports b - K x of the x it returns: a far warm st
   // recomputes b - K x and starts again from x. The residuals are checked against Eigen's
   // product with the assembled K, an independent sum: the two differ only
   // by round-off, which the floor bounds.
-  const Domain d = test::packed_cylinder(603);
-  const ElectricalNetwork net = build_network(d, terreros);
-  const auto bc = between_faces(d, Face::zmin, Face::zmax);
-  const std::vector<char> free = free_elements(d, bc, solve_electric(d, net, bc, with_solver("lu")));
-  const NetworkLaplacian K(d.bonds, net.conductance, free);
+  const PackedLaplacian packed;
+  const Domain& d = packed.d;
+  const std::vector<char>& free = packed.free;
+  const NetworkLaplacian& K = packed.K;
   std::vector<double> rhs(d.count(), 0.0);
   for (std::size_t i = 0; i < d.count(); ++i) rhs[i] = free[i] ? std::cos(0.23 * static_cast<double>(i)) : 0.0;
   std::vector<std::int64_t> compact;
