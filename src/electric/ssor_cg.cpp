@@ -34,7 +34,7 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
     : n_(K.size()), omega_(omega), halo_(K.halo()) {
   block_rows = std::max<std::size_t>(1, block_rows);
   if (!(omega > 0.0 && omega < 2.0))
-    throw InputError("ssor-cg: relaxation = " + std::to_string(omega) + " is outside (0, 2), where SSOR converges");
+    throw InputError("ssor-cg: relaxation = " + number_text(omega) + " is outside (0, 2), where SSOR converges");
   static_assert(max_head_length == 6, "with_head_length has a case for each length");
   if (head > max_head_length) throw std::logic_error("SsorSystem: a head of " + std::to_string(head) + " couplings");
   const BondGraph& g = K.graph();

@@ -334,8 +334,8 @@ TEST_CASE("SSOR-preconditioned CG (Eisenstat's trick): the direct solution in fe
   for (std::size_t i = 0; i < d.count(); ++i) CHECK(std::abs(x1[i] - truth[i]) <= 1e-8);
 
   // Relaxation outside (0, 2), where SSOR diverges, is refused by name.
-  settings.relaxation = 2.0;
-  CHECK_THROWS_WITH(ssor_cg(K, rhs, x1, settings), Catch::Contains("relaxation = 2.0") && Catch::Contains("(0, 2)"));
+  settings.relaxation = 2.0;  // the bound itself
+  CHECK_THROWS_WITH(ssor_cg(K, rhs, x1, settings), Catch::Contains("relaxation = 2 is outside") && Catch::Contains("(0, 2)"));
 }
 
 namespace {
