@@ -65,6 +65,13 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
     return coupled ? part : 3;
   };
   counts_.assign(n_, RowCounts{});
+  // A row whose bonds are all couplings within its block is plain: its
+  // neighbours are sorted (BondGraph), so its lower couplings are its first
+  // `lower` bonds and its upper ones the rest, copied below without sorting
+  // each bond into its kind (5000 packed elements: this set-up in 185 us
+  // against 220). Rows next to imposed potentials, block and rank edges are
+  // not: -1.
+  std::vector<std::int16_t> plain_lower(n_, -1);
   for (std::size_t block = 0; block < blocks(); ++block) {
     const std::size_t begin = g0 + block_first_[block], end = g0 + block_first_[block + 1];
     parallel_for(end - begin, [&](std::size_t r) {
@@ -73,6 +80,8 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
       for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) packed += std::uint64_t{1} << (16 * kind(i, k, begin, end));
       counts_[i - g0] = {static_cast<std::uint16_t>(packed), static_cast<std::uint16_t>(packed >> 16),
                          static_cast<std::uint16_t>(packed >> 32)};
+      if ((packed >> 32) == 0 && g.offset[i + 1] > g.offset[i])
+        plain_lower[i - g0] = static_cast<std::int16_t>(packed & 0xffff);
     });
   }
   head_slots_ = head ? head : choose_head_length(counts_);
@@ -121,7 +130,8 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
     // so their own padding reads 0, and every later row a written value.
     const index_t pad_column[2] = {static_cast<index_t>(block_first_[block]),
                                    static_cast<index_t>(block_first_[block + 1] - 1)};
-    for (std::size_t i = begin; i < end; ++i) {
+    // Any other row: each bond sorted into its kind.
+    auto copy_sorted = [&](std::size_t i) {
       // Every row has a head: pad it first, its couplings then overwrite
       // the padding (without a loop that exits at the row's count).
       const std::int64_t row_start[2] = {next[0], next[1]};
@@ -139,6 +149,36 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
         next[p] += p < 3;
       }
       for (int p = 0; p < 2; ++p) next[p] = std::max(next[p], row_start[p] + static_cast<std::int64_t>(head_slots_));
+    };
+    // A plain row's m couplings of one kind from bond `from` on: the head
+    // (its first m, then padding) in a loop of fixed length, the rest after.
+    auto copy_plain = [&](int p, std::int64_t from, std::int64_t m, std::int64_t any_bond) {
+      index_t* to_column = column[p] + next[p];
+      double* to_conductance = conductance[p] + next[p];
+      for (std::int64_t h = 0; h < static_cast<std::int64_t>(head_slots_); ++h) {
+        // Without branches (h < m changes from row to row): a padding slot
+        // reads a bond that exists and keeps none of it.
+        const std::int64_t real = h < m;
+        const std::int64_t k = real * (from + h) + (1 - real) * any_bond;
+        const auto column_k = static_cast<index_t>(static_cast<std::size_t>(neighbor[k]) - g0);
+        to_column[h] = static_cast<index_t>(pad_column[p] + real * (column_k - pad_column[p]));
+        to_conductance[h] = static_cast<double>(real) * conductance_of[bond[k]];
+      }
+      for (std::int64_t h = static_cast<std::int64_t>(head_slots_); h < m; ++h) {
+        to_column[h] = static_cast<index_t>(static_cast<std::size_t>(neighbor[from + h]) - g0);
+        to_conductance[h] = conductance_of[bond[from + h]];
+      }
+      next[p] += std::max(m, static_cast<std::int64_t>(head_slots_));
+    };
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::int64_t lower_count = plain_lower[i - g0];
+      if (lower_count >= 0) {
+        const std::int64_t k0 = g.offset[i], k1 = g.offset[i + 1];
+        copy_plain(0, k0, lower_count, k0);
+        copy_plain(1, k0 + lower_count, k1 - k0 - lower_count, k0);
+      } else {
+        copy_sorted(i);
+      }
       const double d = diagonal[i - g0];
       if (free[i] && d > 0.0) {
         scaled_diagonal_[i - g0] = d / omega;
