@@ -74,8 +74,16 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
     throw std::logic_error("conjugate_gradient: a distributed solve needs the partition");
   Reductions reduce(n, settings);
   BlockSums& sums = reduce.sums;
-  A.apply(x, q);
-  parallel_for(n, [&](std::size_t i) { r[i] = b[i] - q[i]; });
+  // From x = 0 (a cold start) r = b without a product: the same bits, one
+  // product fewer. On several ranks the product exchanges ghosts, so every
+  // rank makes it.
+  const bool distributed = settings.communicator && settings.communicator->distributed();
+  if (!distributed && std::all_of(x.begin(), x.end(), [](double v) { return v == 0.0; })) {
+    std::copy_n(b.begin(), n, r.begin());
+  } else {
+    A.apply(x, q);
+    parallel_for(n, [&](std::size_t i) { r[i] = b[i] - q[i]; });
+  }
   const double b_norm = std::sqrt(reduce.dot(b, b));
   // The stopping test: ||r|| <= threshold, and with a residual map also
   // ||S r|| <= tolerance ||S b||, the threshold tightened when it is not.

@@ -513,7 +513,10 @@ SolveReport ssor_cg(const SsorSystem& A, const NetworkLaplacian& K, const std::v
       K, rhs, x, settings, [&](const std::vector<double>& b, std::vector<double>& u, const CgSettings& ranks) {
         std::vector<double> b_hat, u_hat;
         A.forward_sweep(b, b_hat);
-        A.upper_product(u, u_hat);
+        if (std::all_of(u.begin(), u.end(), [](double v) { return v == 0.0; }))
+          u_hat.assign(A.size(), 0.0);  // (D~ + U) 0, without the pass
+        else
+          A.upper_product(u, u_hat);
         CgSettings cg = ranks;
         cg.residual_map = &A.original_residual();
         const SolveReport r = conjugate_gradient(A, b_hat, u_hat, scaling, cg);
