@@ -2,7 +2,9 @@
 // Preconditioned conjugate gradient on a LinearOperator (Hestenes & Stiefel;
 // Saad, Iterative Methods, alg. 9.1) with any symmetric positive definite
 // preconditioner (electric/preconditioner.h); a diagonal one is folded into
-// the vector updates.
+// the vector updates, and those into the product where the operator offers
+// it (LinearOperator::fuses_direction). From x = 0 the first residual is b,
+// without a product.
 // Stops when ||b - A x|| <= tolerance ||b|| (relative residual; see
 // CgSettings::residual_map for a transformed system). Dot products
 // are summed in fixed blocks, so iterates are the same for any thread count.
