@@ -57,6 +57,10 @@ class Reductions {
 };
 }  // namespace
 
+bool all_zero(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double e) { return e == 0.0; });
+}
+
 SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double>& b, std::vector<double>& x,
                                const Preconditioner& M, const CgSettings& settings) {
   const auto start = std::chrono::steady_clock::now();
@@ -78,7 +82,7 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
   // product fewer. On several ranks the product exchanges ghosts, so every
   // rank makes it.
   const bool distributed = settings.communicator && settings.communicator->distributed();
-  if (!distributed && std::all_of(x.begin(), x.end(), [](double v) { return v == 0.0; })) {
+  if (!distributed && all_zero(x)) {
     std::copy_n(b.begin(), n, r.begin());
   } else {
     A.apply(x, q);
@@ -139,18 +143,17 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
   passes.sum_block = sums.block();
   passes.partials = sums.a.data();
   double alpha = 0.0;
-  auto take_last_step = [&]() {  // x += alpha p, where the next product was to make it
-    if (!fused || !passes.pending) return;
+  auto take_last_step = [&]() {  // x += alpha p, which the next product would have made
+    if (!fused) return;
     double* xs = x.data();
     const double* ps = p.data();
     parallel_for(n, [&](std::size_t i) { xs[i] += alpha * ps[i]; });
-    passes.pending = false;
   };
   for (int k = 1; k <= max_iterations; ++k) {
     double pq;
     if (fused) {
+      passes.pending = k > 1;  // the first direction is M r, made above
       A.apply_with_direction(passes, p, q);
-      passes.pending = false;
       pq = reduce.total(sums.a);
     } else {
       A.apply(p, q);
@@ -186,7 +189,6 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
     else rr = reduce.total(sums.a);
     r_norm = std::sqrt(rr);
     report.iterations = k;
-    passes.pending = fused;
     if (converged(r_norm)) {
       take_last_step();
       report.converged = true;

@@ -51,6 +51,9 @@ struct CgSettings {
   const LinearOperator* residual_map = nullptr;
 };
 
+// Whether v is all zeros (a cold start, whose first residual needs no product).
+bool all_zero(const std::vector<double>& v);
+
 // x holds the starting guess (warm start) on entry and the iterate on exit.
 SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double>& b, std::vector<double>& x,
                                const Preconditioner& M, const CgSettings& settings);

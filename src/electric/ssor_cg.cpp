@@ -513,7 +513,7 @@ SolveReport ssor_cg(const SsorSystem& A, const NetworkLaplacian& K, const std::v
       K, rhs, x, settings, [&](const std::vector<double>& b, std::vector<double>& u, const CgSettings& ranks) {
         std::vector<double> b_hat, u_hat;
         A.forward_sweep(b, b_hat);
-        if (std::all_of(u.begin(), u.end(), [](double v) { return v == 0.0; }))
+        if (all_zero(u))
           u_hat.assign(A.size(), 0.0);  // (D~ + U) 0, without the pass
         else
           A.upper_product(u, u_hat);
