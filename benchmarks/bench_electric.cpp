@@ -646,6 +646,66 @@ void regions(double max_elements) {
   }
 }
 
+// ssor-cg's sweeps in slabs across the field (the default, sweep_order.h)
+// against the element order (the Morton curve: levels all equal, so the
+// slabs are declined), whole solve_electric calls taking turns, one thread,
+// relative residual 1e-10. The 20 000-element packing is read from or
+// saved to `cache`. CSV electric_ssor_sweeps.csv.
+void ssor_sweeps(double max_elements, const std::string& cache) {
+  const ohm::TableSurfaces surfaces(ohm::terreros_table());
+  std::filesystem::create_directories("benchmarks/results");
+  std::ofstream csv("benchmarks/results/electric_ssor_sweeps.csv");
+  csv << "domain,elements,order,iterations,relaxation,setup_ms,solve_ms,total_ms,total_ratio_to_curve\n";
+  std::printf("ssor-cg: sweeps in slabs across the field against the curve order; whole solve_electric, 1 thread, "
+              "relative residual 1e-10, best of the rounds taken in turns\n");
+  struct Case {
+    const char* name;
+    std::size_t packed;  // elements of a packing, or 0: the 95 511-element lattice
+  };
+  const int threads = omp_get_max_threads();
+  for (const Case c : {Case{"packed cylinder", 5000}, Case{"packed cylinder", 20000}, Case{"cubic lattice", 0}}) {
+    omp_set_num_threads(threads);
+    ohm::Domain d;
+    if (c.packed > max_elements ||
+        !table1_domain(c.packed ? table1_cases[0] : table1_cases[1], max_elements, c.packed, d,
+                       c.packed == 20000 ? cache : ""))
+      break;
+    omp_set_num_threads(1);  // after the packing, which uses every thread
+    const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
+    const auto bc = end_faces(d);
+    const std::vector<std::int32_t> same_level(d.count(), 0);
+    const int rounds = d.count() > 50000 ? 4 : 10, solves = d.count() > 50000 ? 2 : d.count() > 10000 ? 5 : 30;
+    ohm::ElectricSolution last[2];
+    double total[2] = {1e300, 1e300}, solve[2] = {1e300, 1e300}, setup[2] = {1e300, 1e300};
+    for (int round = 0; round < rounds; ++round)
+      for (int k = 0; k < 2; ++k) {  // 0: slabs, 1: the curve
+        ohm::ElectricSettings s;
+        s.solver.name = "ssor-cg";
+        s.solver.tolerance = 1e-10;
+        if (k == 1) s.solver.sweep_levels = &same_level;
+        for (int r = 0; r < solves; ++r) {
+          const auto t0 = Clock::now();
+          last[k] = ohm::solve_electric(d, net, bc, s);
+          total[k] = std::min(total[k], since(t0));
+          solve[k] = std::min(solve[k], last[k].report.seconds - last[k].report.setup_seconds);
+          setup[k] = std::min(setup[k], last[k].report.setup_seconds);
+        }
+      }
+    std::printf("\n%s: %zu elements (R %.9e against %.9e along the curve)\n", c.name, d.count(), last[0].resistance,
+                last[1].resistance);
+    std::printf("%8s %6s %8s %10s %10s %10s %8s\n", "order", "iter", "omega", "setup ms", "solve ms", "total ms", "ratio");
+    for (int k = 0; k < 2; ++k) {
+      const char* order = k == 0 ? "slabs" : "curve";
+      std::printf("%8s %6d %8.3f %10.3f %10.3f %10.3f %8.2f\n", order, last[k].report.iterations,
+                  last[k].report.relaxation, 1e3 * setup[k], 1e3 * solve[k], 1e3 * total[k], total[k] / total[1]);
+      csv << c.name << "," << d.count() << "," << order << "," << last[k].report.iterations << ","
+          << last[k].report.relaxation << "," << 1e3 * setup[k] << "," << 1e3 * solve[k] << "," << 1e3 * total[k] << ","
+          << total[k] / total[1] << "\n";
+    }
+  }
+  omp_set_num_threads(threads);
+}
+
 // The residual the solvers report against b - K u computed here from the
 // returned potentials and the bonds (an independent sum: every free
 // element's net current, sum over its bonds of c (u_j - u_i), against the
@@ -739,8 +799,9 @@ int main(int argc, char** argv) {
   else if (what == "regions") regions(argc > 2 ? std::atof(argv[2]) : 1e5);
   else if (what == "heads") ssor_heads(argc > 2 ? std::atof(argv[2]) : 1e5);
   else if (what == "warm") warm_starts(argc > 2 ? argv[2] : "");
+  else if (what == "sweeps") ssor_sweeps(argc > 2 ? std::atof(argv[2]) : 1e5, argc > 3 ? argv[3] : "");
   else {
-    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] [min_count] | solvers [max_elements] | solvers_packed [count] [domain.h5] | ssor [max_elements] [packing.h5] | regions [max_elements] | heads [max_elements] | warm [packing.h5]\n");
+    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] [min_count] | solvers [max_elements] | solvers_packed [count] [domain.h5] | ssor [max_elements] [packing.h5] | regions [max_elements] | heads [max_elements] | warm [packing.h5] | sweeps [max_elements] [packing_20000.h5]\n");
     return 2;
   }
 }

@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "core/parallel_for.h"
 #include "electric/components.h"
+#include "electric/sweep_order.h"
 #include "parallel/halo.h"
 
 namespace ohm {
@@ -290,8 +291,15 @@ ElectricSolution solve(const Domain& d, const ElectricalNetwork& net, const Elec
   if (warm_start && warm_start->size() == n)
     for (std::size_t i = 0; i < n; ++i)
       if (free[i] && std::isfinite((*warm_start)[i])) x[i] = (*warm_start)[i];
-  NetworkSolver solver(K, settings.solver.name);  // set up once for the refinement rounds too
-  out.report = solver.solve(rhs, x, settings.solver);
+  // ssor-cg sweeps in slabs across the field (sweep_order.h).
+  SolverSettings solver_settings = settings.solver;
+  std::vector<std::int32_t> levels;
+  if (solver_settings.name == "ssor-cg" && !solver_settings.sweep_levels) {
+    levels = field_sweep_levels(d, bc, *at.ranks);
+    solver_settings.sweep_levels = &levels;
+  }
+  NetworkSolver solver(K, solver_settings.name);  // set up once for the refinement rounds too
+  out.report = solver.solve(rhs, x, solver_settings);
   if (!out.report.converged)
     throw InputError("electric: solver '" + out.report.solver + "' failed: " + out.report.failure + " (residual " +
                      number_text(out.report.residual) + ", tolerance " + number_text(settings.solver.tolerance) +
@@ -388,7 +396,7 @@ ElectricSolution solve(const Domain& d, const ElectricalNetwork& net, const Elec
   // or until round-off stops the gain (each round must halve the imbalance).
   const bool iterative = is_iterative(settings.solver.name);
   const double target = 100 * settings.solver.tolerance;
-  SolverSettings tighter = settings.solver;
+  SolverSettings tighter = solver_settings;
   tighter.max_iterations = 2 * out.report.iterations + 100;
   for (int round = 0; iterative && round < 4 && out.kirchhoff_residual > target; ++round) {
     tighter.tolerance = std::max(1e-18, 0.1 * tighter.tolerance * target / out.kirchhoff_residual);

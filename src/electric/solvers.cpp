@@ -22,6 +22,7 @@ struct NetworkSolver::Prepared {
   std::unique_ptr<AmgPreconditioner> amg;
   std::unique_ptr<SsorSystem> ssor;
   double requested_relaxation = 0.0;  // the setting ssor was built for (0: automatic)
+  const std::vector<std::int32_t>* requested_levels = nullptr;  // and its sweep levels
 };
 
 namespace {
@@ -65,9 +66,11 @@ SolveReport ssor_preconditioned_cg(const NetworkLaplacian& K, const std::vector<
   const auto start = Clock::now();
   // K is this solver's for good, so the automatic omega (a pass over K) is
   // read once, with the split; a new setting builds the split again.
-  if (!p.ssor || p.requested_relaxation != s.relaxation) {
-    p.ssor = std::make_unique<SsorSystem>(K, relaxation_for(K, s));
+  if (!p.ssor || p.requested_relaxation != s.relaxation || p.requested_levels != s.sweep_levels) {
+    const SsorSetup chosen = ssor_setup(K, s);
+    p.ssor = std::make_unique<SsorSystem>(K, chosen.relaxation, SsorSystem::default_block_rows, 0, chosen.levels);
     p.requested_relaxation = s.relaxation;
+    p.requested_levels = s.sweep_levels;
   }
   const double setup = std::chrono::duration<double>(Clock::now() - start).count();
   SolveReport report = ssor_cg(*p.ssor, K, rhs, x, s);

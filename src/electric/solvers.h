@@ -6,7 +6,7 @@
 //               (hypre BoomerAMG on the assembled K): far fewer iterations,
 //               a setup to pay; pays off on one thread from ~10^5 elements
 //   "ssor-cg"   the same CG preconditioned by SSOR through Eisenstat's trick
-//               (ssor_cg.h): 2.7 to 4.8 times fewer iterations than "cg",
+//               (ssor_cg.h): 3.3 to 4.8 times fewer iterations than "cg",
 //               each about one product with K, a setup of one pass over
 //               the bonds
 //   "cholesky"  Eigen SimplicialLLT on the assembled K
@@ -15,6 +15,7 @@
 //   "eigen-cg"  Eigen ConjugateGradient (diagonal preconditioner) on the assembled K
 // The last four assemble K from the same graph, for checking and for the
 // timing comparison of the paper's Table 1.
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -30,6 +31,10 @@ struct SolverSettings {
   double tolerance = 1e-10;  // relative residual, iterative solvers
   int max_iterations = 0;    // 0: solver default
   double relaxation = 0.0;   // omega of "ssor-cg", in (0, 2); 0: automatic, read from K (ssor_cg.h)
+  // "ssor-cg": the order of its sweeps, one level per element of K's graph
+  // (sweep_order.h); each block's rows are swept by increasing level, ties
+  // in element order. Null: in element order.
+  const std::vector<std::int32_t>* sweep_levels = nullptr;
   // The ranks that share the solve (the operator is built over them); null:
   // this process alone. "cg", "ssor-cg" and "amg-cg" run on several ranks.
   const Communicator* communicator = nullptr;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -28,40 +29,67 @@ void with_head_length(std::size_t head, F&& f) {
     default: return f(std::integral_constant<std::size_t, 6>{});
   }
 }
+
+// The rows of each block in the order the sweeps take them: by level, ties
+// in row order (a stable counting sort, one pass; a level range far wider
+// than the block falls back to a stable sort). row[k] is the local row
+// swept k-th.
+std::vector<index_t> sweep_rows(const std::vector<std::int32_t>& levels, std::size_t g0,
+                                const std::vector<std::size_t>& block_first) {
+  std::vector<index_t> row(block_first.back());
+  std::vector<std::size_t> count;
+  for (std::size_t block = 0; block + 1 < block_first.size(); ++block) {
+    const std::size_t begin = block_first[block], end = block_first[block + 1];
+    if (begin == end) continue;
+    auto level = [&](std::size_t r) { return static_cast<std::int64_t>(levels[g0 + r]); };
+    std::int64_t low = level(begin), high = low;
+    for (std::size_t r = begin; r < end; ++r) low = std::min(low, level(r)), high = std::max(high, level(r));
+    if (static_cast<std::uint64_t>(high - low) > 4 * (end - begin) + 1024) {
+      std::iota(row.begin() + static_cast<std::ptrdiff_t>(begin), row.begin() + static_cast<std::ptrdiff_t>(end),
+                static_cast<index_t>(begin));
+      std::stable_sort(row.begin() + static_cast<std::ptrdiff_t>(begin), row.begin() + static_cast<std::ptrdiff_t>(end),
+                       [&](index_t a, index_t b) { return level(a) < level(b); });
+      continue;
+    }
+    count.assign(static_cast<std::size_t>(high - low) + 2, 0);
+    for (std::size_t r = begin; r < end; ++r) ++count[static_cast<std::size_t>(level(r) - low) + 1];
+    for (std::size_t l = 1; l < count.size(); ++l) count[l] += count[l - 1];
+    for (std::size_t r = begin; r < end; ++r)
+      row[begin + count[static_cast<std::size_t>(level(r) - low)]++] = static_cast<index_t>(r);
+  }
+  return row;
+}
 }  // namespace
 
-SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t block_rows, std::size_t head)
-    : n_(K.size()), omega_(omega), halo_(K.halo()) {
-  block_rows = std::max<std::size_t>(1, block_rows);
-  if (!(omega > 0.0 && omega < 2.0))
-    throw InputError("ssor-cg: relaxation = " + number_text(omega) + " is outside (0, 2), where SSOR converges");
-  static_assert(max_head_length == 6, "with_head_length has a case for each length");
-  if (head > max_head_length) throw std::logic_error("SsorSystem: a head of " + std::to_string(head) + " couplings");
+// The split of K's couplings into the sweeps' parts, rows in sweep order
+// (permuted: compared by sweep position, else by row).
+template <bool permuted>
+void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t head, std::size_t g0) {
   const BondGraph& g = K.graph();
   const std::vector<double>& c = K.conductance();
   const std::vector<char>& free = K.free();
-  const std::size_t first = K.first_row();  // global index of local row 0
-  const std::size_t g0 = K.row_element(0);  // its element in K's graph (first, except on a share)
-  on_share_ = K.on_share();
-  // This rank's rows cut at the global multiples of block_rows.
-  block_first_.push_back(0);
-  for (std::size_t i = (first / block_rows + 1) * block_rows; i < first + n_; i += block_rows)
-    block_first_.push_back(i - first);
-  block_first_.push_back(n_);
-  if (n_ == 0) block_first_.assign(1, 0);  // a rank with no rows has no block
   // Which kind the coupling k of global row i (in the block of global rows
-  // [begin, end)) is: 0 lower, 1 upper, 2 between blocks (or ranks), 3 not
-  // a coupling of the system. Without branches: j < i is a coin toss, and
-  // mispredicting it made this set-up as slow as five iterations.
+  // [begin, end)) is: 0 lower, 1 upper (swept before or after row i), 2
+  // between blocks (or ranks), 3 not a coupling of the system. Without
+  // branches: j before i is a coin toss, and mispredicting it made this
+  // set-up as slow as five iterations.
   const index_t* neighbor = g.neighbor.data();
   const index_t* bond = g.bond.data();
   const double* conductance_of = c.data();
   const char* is_free = free.data();
+  const index_t* position = sweep_position_.data();
   auto kind = [=](std::size_t i, std::int64_t k, std::size_t begin, std::size_t end) {
     const auto j = static_cast<std::size_t>(neighbor[k]);
     const bool coupled = is_free[i] & is_free[j] & (conductance_of[bond[k]] != 0.0);
-    const int inside = j > i ? 1 : 0;
-    const int part = (j < begin) | (j >= end) ? 2 : inside;
+    const bool outside = (j < begin) | (j >= end);
+    int inside;
+    if constexpr (permuted) {
+      const std::size_t j_here = outside ? i : j;  // a row of this block, whose position exists
+      inside = position[j_here - g0] > position[i - g0] ? 1 : 0;
+    } else {
+      inside = j > i ? 1 : 0;
+    }
+    const int part = outside ? 2 : inside;
     return coupled ? part : 3;
   };
   counts_.assign(n_, RowCounts{});
@@ -70,18 +98,27 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
   // `lower` bonds and its upper ones the rest, copied below without sorting
   // each bond into its kind (5000 packed elements: this set-up in 185 us
   // against 220). Rows next to imposed potentials, block and rank edges are
-  // not: -1.
+  // not: -1. Swept out of row order, no row is plain: each bond's kind is
+  // kept from this pass for the copy instead (5000 packed elements: the
+  // set-up in 320 us against 350 computing it again).
   std::vector<std::int16_t> plain_lower(n_, -1);
+  const std::int64_t first_bond = g.offset[g0];
+  std::vector<std::uint8_t> kept_kind(permuted ? static_cast<std::size_t>(g.offset[g0 + n_] - first_bond) : 0);
   for (std::size_t block = 0; block < blocks(); ++block) {
     const std::size_t begin = g0 + block_first_[block], end = g0 + block_first_[block + 1];
     parallel_for(end - begin, [&](std::size_t r) {
-      const std::size_t i = begin + r;
+      const std::size_t i = begin + r;  // in row order, each row's counts where it is swept
       std::uint64_t packed = 0;  // four 16-bit counters, one per kind
-      for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) packed += std::uint64_t{1} << (16 * kind(i, k, begin, end));
-      counts_[i - g0] = {static_cast<std::uint16_t>(packed), static_cast<std::uint16_t>(packed >> 16),
-                         static_cast<std::uint16_t>(packed >> 32)};
-      if ((packed >> 32) == 0 && g.offset[i + 1] > g.offset[i])
-        plain_lower[i - g0] = static_cast<std::int16_t>(packed & 0xffff);
+      for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {
+        const int p = kind(i, k, begin, end);
+        if constexpr (permuted) kept_kind[static_cast<std::size_t>(k - first_bond)] = static_cast<std::uint8_t>(p);
+        packed += std::uint64_t{1} << (16 * p);
+      }
+      const std::size_t at = static_cast<std::size_t>(position[i - g0]);
+      counts_[at] = {static_cast<std::uint16_t>(packed), static_cast<std::uint16_t>(packed >> 16),
+                     static_cast<std::uint16_t>(packed >> 32)};
+      if (!permuted && (packed >> 32) == 0 && g.offset[i + 1] > g.offset[i])
+        plain_lower[at] = static_cast<std::int16_t>(packed & 0xffff);
     });
   }
   head_slots_ = head ? head : choose_head_length(counts_);
@@ -106,9 +143,10 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
     parts[p]->column.resize(static_cast<std::size_t>(total[p]));
     parts[p]->conductance.resize(static_cast<std::size_t>(total[p]));
   }
-  // Columns are local: rows of this rank for the sweeps' own couplings, and
-  // for those between blocks the slot in t_ (this rank's rows, then ghosts;
-  // on a share, its element in the share, read from shared_t_).
+  // Columns are local: sweep positions of this rank's rows for the sweeps'
+  // own couplings, and on several ranks for those between blocks the slot
+  // in exchanged_t_ (this rank's rows, then ghosts; on a share, its element
+  // in the share).
   auto slot = [&](index_t j) { return static_cast<index_t>(halo_ ? halo_->local(j) : j); };
   scaled_diagonal_.assign(n_, 0.0);
   inverse_scaled_.assign(n_, 0.0);
@@ -141,10 +179,20 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
           conductance[p][next[p] + static_cast<std::int64_t>(h)] = 0.0;
         }
       for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {  // CSR order inside each kind
-        const int p = kind(i, k, begin, end);
+        int p;
+        if constexpr (permuted)
+          p = kept_kind[static_cast<std::size_t>(k - first_bond)];
+        else
+          p = kind(i, k, begin, end);
         const index_t j = neighbor[k];
-        column[p][next[p]] = p == 2 && halo_ ? (on_share_ ? j : slot(j))
-                                             : static_cast<index_t>(static_cast<std::size_t>(j) - g0);
+        // A row of this rank (p < 2, or p = 2 on one rank) by its sweep
+        // position; kind 3 reads row i's, whose position exists.
+        index_t own;
+        if constexpr (permuted)
+          own = position[p < 2 || (p == 2 && !halo_) ? static_cast<std::size_t>(j) - g0 : i - g0];
+        else
+          own = static_cast<index_t>(static_cast<std::size_t>(j) - g0);
+        column[p][next[p]] = p == 2 && halo_ ? (on_share_ ? j : slot(j)) : own;
         conductance[p][next[p]] = conductance_of[bond[k]];
         next[p] += p < 3;
       }
@@ -170,8 +218,9 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
       }
       next[p] += std::max(m, static_cast<std::int64_t>(head_slots_));
     };
-    for (std::size_t i = begin; i < end; ++i) {
-      const std::int64_t lower_count = plain_lower[i - g0];
+    for (std::size_t at = block_first_[block]; at < block_first_[block + 1]; ++at) {  // in sweep order
+      const std::size_t i = g0 + static_cast<std::size_t>(sweep_row_[at]);
+      const std::int64_t lower_count = plain_lower[at];
       if (lower_count >= 0) {
         const std::int64_t k0 = g.offset[i], k1 = g.offset[i + 1];
         copy_plain(0, k0, lower_count, k0);
@@ -181,15 +230,56 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
       }
       const double d = diagonal[i - g0];
       if (free[i] && d > 0.0) {
-        scaled_diagonal_[i - g0] = d / omega;
-        inverse_scaled_[i - g0] = omega / d;
-        diagonal_shift_[i - g0] = d - 2.0 * scaled_diagonal_[i - g0];
+        scaled_diagonal_[at] = d / omega_;
+        inverse_scaled_[at] = omega_ / d;
+        diagonal_shift_[at] = d - 2.0 * scaled_diagonal_[at];
       }
     }
   });
-  share_slot_ = g0;
-  if (halo_ && on_share_) shared_t_.assign(free.size(), 0.0);
-  t_.assign(n_ + (halo_ && !on_share_ ? halo_->ghosts() : 0), 0.0);
+}
+
+SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t block_rows, std::size_t head,
+                       const std::vector<std::int32_t>* levels)
+    : n_(K.size()), omega_(omega), halo_(K.halo()) {
+  block_rows = std::max<std::size_t>(1, block_rows);
+  if (!(omega > 0.0 && omega < 2.0))
+    throw InputError("ssor-cg: relaxation = " + number_text(omega) + " is outside (0, 2), where SSOR converges");
+  static_assert(max_head_length == 6, "with_head_length has a case for each length");
+  if (head > max_head_length) throw std::logic_error("SsorSystem: a head of " + std::to_string(head) + " couplings");
+  const std::vector<char>& free = K.free();
+  const std::size_t first = K.first_row();  // global index of local row 0
+  const std::size_t g0 = K.row_element(0);  // its element in K's graph (first, except on a share)
+  on_share_ = K.on_share();
+  // This rank's rows cut at the global multiples of block_rows.
+  block_first_.push_back(0);
+  for (std::size_t i = (first / block_rows + 1) * block_rows; i < first + n_; i += block_rows)
+    block_first_.push_back(i - first);
+  block_first_.push_back(n_);
+  if (n_ == 0) block_first_.assign(1, 0);  // a rank with no rows has no block
+  if (levels && levels->size() != free.size())
+    throw std::logic_error("SsorSystem: " + std::to_string(levels->size()) + " sweep levels for " +
+                           std::to_string(free.size()) + " elements");
+  if (levels) sweep_row_ = sweep_rows(*levels, g0, block_first_);
+  permuted_ = false;
+  for (std::size_t k = 0; k < sweep_row_.size(); ++k) permuted_ |= sweep_row_[k] != static_cast<index_t>(k);
+  if (!permuted_) {
+    sweep_row_.resize(n_);
+    std::iota(sweep_row_.begin(), sweep_row_.end(), index_t{0});
+  }
+  sweep_position_.resize(n_);
+  for (std::size_t k = 0; k < n_; ++k) sweep_position_[static_cast<std::size_t>(sweep_row_[k])] = static_cast<index_t>(k);
+  if (permuted_)
+    split_couplings<true>(K, head, g0);
+  else
+    split_couplings<false>(K, head, g0);
+  // On several ranks the couplings between blocks read t in K's numbering
+  // (this rank's rows from exchange_slot_, then its ghosts), where the halo
+  // exchanges it.
+  if (halo_) {
+    exchange_slot_ = on_share_ ? g0 : 0;
+    exchanged_t_.assign(on_share_ ? free.size() : n_ + halo_->ghosts(), 0.0);
+  }
+  t_.assign(n_, 0.0);
   y_.assign(n_, 0.0);
 }
 
@@ -219,12 +309,19 @@ SsorSystem::Rows SsorSystem::rows() const {
           scaled_diagonal_.data(), inverse_scaled_.data(), diagonal_shift_.data(), block_first_.data()};
 }
 
+void SsorSystem::to_sweep_order(const std::vector<double>& local, std::vector<double>& swept) const {
+  swept.resize(n_);
+  for (std::size_t at = 0; at < n_; ++at) swept[at] = local[static_cast<std::size_t>(sweep_row_[at])];
+}
+
 void SsorSystem::forward_sweep(const std::vector<double>& b, std::vector<double>& b_hat) const {
+  if (&b == &b_hat) throw std::logic_error("SsorSystem::forward_sweep: the output must not be the input");
   b_hat.resize(n_);
   const Rows k = rows();
-  const double* in = b.data();
+  std::vector<double> swept;
+  if (permuted_) to_sweep_order(b, swept);
+  const double* in = permuted_ ? swept.data() : b.data();
   double* y = b_hat.data();
-  if (&b == &b_hat) throw std::logic_error("SsorSystem::forward_sweep: the output must not be the input");
   with_head_length(head_slots_, [&](auto head) {
     parallel_for(blocks(), n_, [&](std::size_t block) {
       std::int64_t e = k.lower.block_start[block];
@@ -241,9 +338,12 @@ void SsorSystem::forward_sweep(const std::vector<double>& b, std::vector<double>
 }
 
 void SsorSystem::backward_sweep(const std::vector<double>& x_hat, std::vector<double>& x) const {
-  if (x.size() < n_) x.resize(n_);  // t_ keeps its ghost slots after the rows
   if (&x_hat == &x) throw std::logic_error("SsorSystem::backward_sweep: the output must not be the input");
-  backward_rows(x_hat.data(), x.data(), nullptr, nullptr);
+  if (x.size() < n_) x.resize(n_);
+  if (!permuted_) return backward_rows(x_hat.data(), x.data(), nullptr, nullptr);
+  std::vector<double> swept(n_);
+  backward_rows(x_hat.data(), swept.data(), nullptr, nullptr);
+  for (std::size_t at = 0; at < n_; ++at) x[static_cast<std::size_t>(sweep_row_[at])] = swept[at];
 }
 
 void SsorSystem::backward_rows(const double* in, double* t, const DirectionPasses* passes, double* p) const {
@@ -300,7 +400,10 @@ void SsorSystem::triangle_product(bool lower, const std::vector<double>& x, std:
 }
 
 void SsorSystem::upper_product(const std::vector<double>& x, std::vector<double>& x_hat) const {
-  triangle_product(false, x, x_hat);
+  if (!permuted_) return triangle_product(false, x, x_hat);
+  std::vector<double> swept;
+  to_sweep_order(x, swept);
+  triangle_product(false, swept, x_hat);
 }
 
 void SsorSystem::LowerProduct::apply(const std::vector<double>& r_hat, std::vector<double>& r) const {
@@ -333,15 +436,12 @@ void SsorSystem::product(const double* v, double* out, const DirectionPasses* pa
   // from their owners (E reaches them).
   backward_rows(v, t_.data(), passes, p);
   const double* t_between = t_.data();  // where E's columns point
-  if (halo_ && on_share_) {
-    std::copy(t_.begin(), t_.begin() + static_cast<std::ptrdiff_t>(n_),
-              shared_t_.begin() + static_cast<std::ptrdiff_t>(share_slot_));
-    halo_->begin_exchange(shared_t_);
-    halo_->finish_exchange(shared_t_);
-    t_between = shared_t_.data();
-  } else if (halo_) {
-    halo_->begin_exchange(t_);
-    halo_->finish_exchange(t_);
+  if (halo_) {
+    double* local = exchanged_t_.data() + exchange_slot_;
+    for (std::size_t at = 0; at < n_; ++at) local[sweep_row_[at]] = t_[at];
+    halo_->begin_exchange(exchanged_t_);
+    halo_->finish_exchange(exchanged_t_);
+    t_between = exchanged_t_.data();
   }
   // y = (D~ + L)^-1 (v + (D - 2 D~) t + E t), and A^ v = y + t. E reaches
   // other blocks' t, all known after the first sweep.
@@ -426,46 +526,54 @@ namespace {
 // What automatic_relaxation reads from K's free rows: n, their count; s,
 // the diagonal not in couplings between unknowns over the whole diagonal;
 // v, the couplings' weighted mean of (f_i - 1/2)^2 (f_i: the share of row
-// i's couplings to later rows). One pass over this rank's rows
-// (free_row_sums.h), so every rank gets one rank's bits (n is a sum of
-// integers, exact).
+// i's couplings to rows swept later), in element order and, where levels
+// are given, in the order by (level, element), which is the sweep order
+// inside a block. One pass over this rank's rows (free_row_sums.h), so
+// every rank gets one rank's bits (n is a sum of integers, exact).
 struct RowSplit {
   std::size_t unknowns = 0;
-  double shift = 0.0, imbalance = 0.0;
+  double shift = 0.0, imbalance = 0.0, leveled_imbalance = 0.0;
 };
-RowSplit row_split(const NetworkLaplacian& K) {
+RowSplit row_split(const NetworkLaplacian& K, const std::vector<std::int32_t>* levels) {
   const BondGraph& g = K.graph();
   const std::vector<double>& c = K.conductance();
   const std::vector<char>& free = K.free();
   const std::vector<double>& diagonal = K.diagonal();
-  // unknowns, diagonal, shift, couplings, imbalance
-  const auto total = free_row_sums<5>(K, [&](std::size_t r, std::size_t i, std::array<double, 5>& sums) {
-    sums[0] += 1.0;
-    if (!(diagonal[r] > 0.0)) return;
-    // Without branches (the choices index two-entry tables): j > i is a
-    // coin toss, and mispredicting it made this pass 3 % of a 5000-element
-    // solve_electric.
-    double later = 0.0, coupled = 0.0;
-    for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {
-      const auto j = static_cast<std::size_t>(g.neighbor[k]);
-      const double coupling[2] = {0.0, c[g.bond[k]]};
-      const double to_unknown = coupling[free[j] == 1];
-      const double forward[2] = {0.0, to_unknown};
-      coupled += to_unknown;
-      later += forward[j > i];
-    }
-    sums[1] += diagonal[r];
-    sums[2] += diagonal[r] - coupled;
-    if (coupled > 0.0) {
-      const double f = later / coupled - 0.5;
-      sums[3] += coupled;
-      sums[4] += coupled * f * f;
-    }
-  });
+  const std::int32_t* level = levels ? levels->data() : nullptr;
+  // unknowns, diagonal, shift, couplings, imbalance, imbalance by level
+  auto sums_of = [&]<bool leveled>() {
+    return free_row_sums<6>(K, [&](std::size_t r, std::size_t i, std::array<double, 6>& sums) {
+      sums[0] += 1.0;
+      if (!(diagonal[r] > 0.0)) return;
+      // Without branches (the choices index two-entry tables): j > i is a
+      // coin toss, and mispredicting it made this pass 3 % of a
+      // 5000-element solve_electric.
+      double later = 0.0, later_by_level = 0.0, coupled = 0.0;
+      for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {
+        const auto j = static_cast<std::size_t>(g.neighbor[k]);
+        const double coupling[2] = {0.0, c[g.bond[k]]};
+        const double to_unknown = coupling[free[j] == 1];
+        const double forward[2] = {0.0, to_unknown};
+        coupled += to_unknown;
+        later += forward[j > i];
+        if constexpr (leveled)
+          later_by_level += forward[(level[j] > level[i]) | ((level[j] == level[i]) & (j > i))];
+      }
+      sums[1] += diagonal[r];
+      sums[2] += diagonal[r] - coupled;
+      if (coupled > 0.0) {
+        const double f = later / coupled - 0.5, f_by_level = later_by_level / coupled - 0.5;
+        sums[3] += coupled;
+        sums[4] += coupled * f * f;
+        sums[5] += coupled * f_by_level * f_by_level;
+      }
+    });
+  };
+  const auto total = level ? sums_of.template operator()<true>() : sums_of.template operator()<false>();
   RowSplit split;
   split.unknowns = static_cast<std::size_t>(total[0]);
   if (total[1] > 0.0) split.shift = total[2] / total[1];
-  if (total[3] > 0.0) split.imbalance = total[4] / total[3];
+  if (total[3] > 0.0) split.imbalance = total[4] / total[3], split.leveled_imbalance = total[5] / total[3];
   return split;
 }
 }  // namespace
@@ -479,7 +587,8 @@ SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, s
                     const SolverSettings& settings, std::size_t block_rows) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
-  const SsorSystem A(K, relaxation_for(K, settings), block_rows);
+  const SsorSetup chosen = ssor_setup(K, settings);
+  const SsorSystem A(K, chosen.relaxation, block_rows, 0, chosen.levels);
   const double setup = std::chrono::duration<double>(Clock::now() - start).count();
   SolveReport report = ssor_cg(A, K, rhs, x, settings);
   report.setup_seconds += setup;
@@ -487,10 +596,23 @@ SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, s
   return report;
 }
 
+SsorSetup ssor_setup(const NetworkLaplacian& K, const SolverSettings& settings) {
+  SsorSetup chosen{settings.relaxation, nullptr};
+  if (chosen.relaxation != 0.0 && !settings.sweep_levels) return chosen;
+  const RowSplit split = row_split(K, settings.sweep_levels);
+  double imbalance = split.imbalance;
+  // Clearly more even (packings: 0.019 against 0.040); on a lattice the two
+  // are the same bits, and round-off in the levels must not tip it.
+  if (settings.sweep_levels && split.leveled_imbalance < 0.75 * split.imbalance) {
+    chosen.levels = settings.sweep_levels;
+    imbalance = split.leveled_imbalance;
+  }
+  if (chosen.relaxation == 0.0) chosen.relaxation = automatic_relaxation(split.unknowns, split.shift, imbalance);
+  return chosen;
+}
+
 double relaxation_for(const NetworkLaplacian& K, const SolverSettings& settings) {
-  if (settings.relaxation != 0.0) return settings.relaxation;
-  const RowSplit split = row_split(K);
-  return automatic_relaxation(split.unknowns, split.shift, split.imbalance);
+  return ssor_setup(K, settings).relaxation;
 }
 
 SolveReport ssor_cg(const SsorSystem& A, const NetworkLaplacian& K, const std::vector<double>& rhs,

@@ -18,7 +18,7 @@
 // r = b - K x = (D~ + L) r^.
 //
 // Blocks are a fixed number of rows (block_rows), not one per thread: each
-// block is swept by one thread in row order, so the iterates are the same
+// block is swept by one thread in its order, so the iterates are the same
 // bits for any thread count. Below block_rows there is one block (plain
 // SSOR). Fewer blocks take fewer iterations, more blocks use more threads:
 // on the 974 400-element lattice, 119 iterations as one block, 144 in two
@@ -26,6 +26,25 @@
 // in 0.72 s against 1.11 s as one. 2^19 rows is that balance. Elements are
 // numbered along the Morton curve, so a block is a compact cluster and E is
 // small.
+//
+// Inside a block the rows are swept by increasing level where the caller
+// gives levels (SolverSettings::sweep_levels; ties in element order) and
+// they split the couplings more evenly than the element order (a smaller
+// imbalance v, below: ssor_setup), else in element order. solve_electric
+// gives slabs across the imposed field (sweep_order.h): a forward sweep
+// then carries a correction from one electrode's side to the other's in
+// one pass, where the Morton curve turns back at every cell. On the
+// packings of the paper's cylinder (1 thread, tolerance 1e-10) 41
+// iterations instead of 49 at 5000 elements, 62 instead of 73 at 20 000,
+// 101 instead of 127 at 10^5 (v 0.019 against 0.040 at 5000); whole
+// solve_electric calls 0.89 and 0.84 of the curve's time at 5000 and
+// 20 000 (benchmarks/README.md, "Sweeps across the field"). On a
+// simple-cubic lattice the Morton curve already runs every bond from its
+// lower to its higher coordinate, as the slabs do: L and U hold the same
+// couplings, M is the same matrix, v the same bits, and the curve is kept.
+// The transformed system numbers its rows in sweep order (sweep_row):
+// apply, scaled_diagonal, the output of forward_sweep and upper_product
+// and the input of backward_sweep; their other vectors are in K's order.
 //
 // The relaxation factor, unless given: omega = 2 / (1 + 2 sqrt(X)), after
 // Axelsson's optimal omega 2 / (1 + 2 sqrt((1/2 + delta) mu)) for SSOR-PCG
@@ -39,9 +58,10 @@
 //                 implicit heat step's C / dt), which raises mu;
 //   1.5 v         v the imbalance of the split: the coupling-weighted mean
 //                 of (f_i - 1/2)^2, f_i the share of row i's couplings that
-//                 go to later rows. 0 on a lattice in curve order (half of
-//                 each row's bonds go forward); ~0.04 on a random packing,
-//                 whose best omega stays near 1.35 at every size.
+//                 go to rows swept later. 0 on a lattice in curve order
+//                 (half of each row's bonds go forward); ~0.04 on a random
+//                 packing along the curve, whose best omega there stays
+//                 near 1.35 at every size, and ~0.02 in slabs.
 // 16 was fitted on the lattices and 1.5 on the packings of the paper's
 // cylinder (1 thread, tolerance 1e-10); the shift term was checked on
 // shifted systems, not fitted (benchmarks/README.md, "Relaxation factor").
@@ -80,8 +100,10 @@ class SsorSystem final : public LinearOperator {
   // head: couplings in each row's fixed-length head, 1 to 6, or 0 to choose
   // it from the rows (another value only to test or measure the layout:
   // every head length gives the same bits).
+  // levels: null, or one per element of K's graph: each block's rows
+  // swept by increasing level (ties in row order).
   SsorSystem(const NetworkLaplacian& K, double omega, std::size_t block_rows = default_block_rows,
-             std::size_t head = 0);
+             std::size_t head = 0, const std::vector<std::int32_t>* levels = nullptr);
   SsorSystem(const SsorSystem&) = delete;  // original_residual_ refers to this object
   SsorSystem& operator=(const SsorSystem&) = delete;
   std::size_t size() const override { return n_; }
@@ -108,6 +130,8 @@ class SsorSystem final : public LinearOperator {
   std::size_t head_length() const { return head_slots_; }
   // The relaxation factor omega.
   double relaxation() const { return omega_; }
+  // The local row swept at-th (the transformed system's row at).
+  std::size_t sweep_row(std::size_t at) const { return static_cast<std::size_t>(sweep_row_[at]); }
   // r = (D~ + L) r^: maps a residual of the transformed system to K's.
   const LinearOperator& original_residual() const { return original_residual_; }
 
@@ -128,8 +152,12 @@ class SsorSystem final : public LinearOperator {
   void backward_rows(const double* in, double* t, const DirectionPasses* passes, double* p) const;
   // out = (D~ + L) x (lower) or (D~ + U) x.
   void triangle_product(bool lower, const std::vector<double>& x, std::vector<double>& out) const;
+  template <bool permuted>
+  void split_couplings(const NetworkLaplacian& K, std::size_t head, std::size_t g0);
   struct Rows;
   Rows rows() const;
+  // swept[at] = local[sweep_row(at)].
+  void to_sweep_order(const std::vector<double>& local, std::vector<double>& swept) const;
 
   // Couplings of one kind, conductances c > 0 (K's entries are -c), row
   // after row in row order: each sweep streams the parts it needs once.
@@ -160,6 +188,9 @@ class SsorSystem final : public LinearOperator {
 
   std::size_t n_ = 0;                     // this rank's rows
   double omega_ = 1.0;
+  std::vector<index_t> sweep_row_;        // the local row swept at-th
+  std::vector<index_t> sweep_position_;   // where local row r is swept
+  bool permuted_ = false;                 // any row swept out of row order
   const Halo* halo_ = nullptr;            // several ranks: K's ghosts
   std::vector<std::size_t> block_first_;  // first local row of each block, then n_
   Couplings lower_, upper_, between_;
@@ -168,12 +199,12 @@ class SsorSystem final : public LinearOperator {
   std::vector<double> scaled_diagonal_;   // D~ = D / omega, 0 outside the system
   std::vector<double> inverse_scaled_;    // 1 / D~, 0 outside the system
   std::vector<double> diagonal_shift_;    // D - 2 D~
-  mutable std::vector<double> t_, y_;     // sweep buffers of apply()
-  // On a share: t in the share's numbering (this rank's rows from
-  // share_slot_), where the ghosts arrive.
+  mutable std::vector<double> t_, y_;     // sweep buffers of apply(), in sweep order
+  // Several ranks: t in K's numbering (this rank's rows from
+  // exchange_slot_, then its ghosts), where the halo exchanges it.
   bool on_share_ = false;
-  std::size_t share_slot_ = 0;
-  mutable std::vector<double> shared_t_;
+  std::size_t exchange_slot_ = 0;
+  mutable std::vector<double> exchanged_t_;
   LowerProduct original_residual_{*this};
 };
 
@@ -189,8 +220,18 @@ SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, s
 // The same with blocks of block_rows rows.
 SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                     const SolverSettings& settings, std::size_t block_rows);
-// The omega ssor_cg uses: settings.relaxation, or the automatic one for K's
-// free elements (the same on every rank, and the same bits as on one).
+// What ssor_cg sets up on K: the relaxation factor, settings.relaxation or
+// the automatic one for K's free elements; and the sweep levels it uses,
+// settings.sweep_levels where they split K's rows clearly more evenly
+// than the element order (an imbalance v below three quarters of the
+// element order's, above), else null. Both are the
+// same on every rank, and the same bits as on one.
+struct SsorSetup {
+  double relaxation = 0.0;
+  const std::vector<std::int32_t>* levels = nullptr;
+};
+SsorSetup ssor_setup(const NetworkLaplacian& K, const SolverSettings& settings);
+// ssor_setup(K, settings).relaxation.
 double relaxation_for(const NetworkLaplacian& K, const SolverSettings& settings);
 // The same solve on a system built before (for several solves on one K).
 SolveReport ssor_cg(const SsorSystem& A, const NetworkLaplacian& K, const std::vector<double>& rhs,

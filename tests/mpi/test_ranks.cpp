@@ -274,6 +274,21 @@ void check_share_electric(const Domain& d, const std::string& name, bool face) {
   check(t.report.iterations == a.report.iterations && t.refinements == a.refinements,
         what + ": the same iterations and refinement rounds on the shares");
   if (face) check(same_bits_at(t.contact_power, a.contact_power, s.element), what + ": contact power on the shares");
+  // ssor-cg sweeps in slabs across the field (sweep_order.h), placed from
+  // minima and maxima over the ranks: the shares give the bits of the whole
+  // domain's rows on the same ranks, and its order is the one chosen there.
+  ElectricSettings ssor = cg, ssor_on_rows = cg;
+  ssor.solver.name = ssor_on_rows.solver.name = "ssor-cg";
+  ssor_on_rows.solver.communicator = &all;
+  const ElectricSolution on_rows = solve_electric(d, net, bc, ssor_on_rows);
+  const ElectricSolution on_shares = solve_electric(s, local, bc, ssor, all);
+  check(same_bits_at(on_shares.potential, on_rows.potential, s.element) &&
+            on_shares.report.iterations == on_rows.report.iterations &&
+            same_bits({on_shares.report.relaxation}, {on_rows.report.relaxation}),
+        what + ": ssor-cg on the shares gives the bits of the whole domain's rows (" +
+            std::to_string(on_shares.report.iterations) + " iterations)");
+  check(std::abs(on_shares.resistance - a.resistance) <= 1e-8 * a.resistance,
+        what + ": ssor-cg's R on the shares agrees with cg's to the tolerance");
   // The share's fields made whole on every rank: the one-rank fields.
   check(same_bits(whole_element_field(s, t.potential, all), a.potential) &&
             same_bits(whole_bond_field(s, t.current, all), a.current) &&

@@ -7,8 +7,10 @@
 #include <catch2/catch.hpp>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 #include <limits>
+#include <numeric>
 #include <numbers>
 #include <random>
 
@@ -22,6 +24,7 @@
 #include "electric/network_laplacian.h"
 #include "electric/preconditioner.h"
 #include "electric/ssor_cg.h"
+#include "electric/sweep_order.h"
 #include "geometry/box.h"
 #include "geometry/csg.h"
 #include "geometry/cylinder.h"
@@ -339,9 +342,10 @@ TEST_CASE("SSOR-preconditioned CG (Eisenstat's trick): the direct solution in fe
 }
 
 namespace {
-// K on the free elements of the 603-element packing, between its end faces.
+// K on the free elements of a packing (603 elements unless said), between its end faces.
 struct PackedLaplacian {
-  Domain d = test::packed_cylinder(603);
+  explicit PackedLaplacian(std::size_t count = 603) : d(test::packed_cylinder(count)) {}
+  Domain d;
   ElectricalNetwork net = build_network(d, terreros);
   ElectricalConditions bc = between_faces(d, Face::zmin, Face::zmax);
   std::vector<char> free = free_elements(d, bc, solve_electric(d, net, bc, with_solver("lu")));
@@ -413,6 +417,137 @@ TEST_CASE("ssor-cg folds the CG's passes over its direction into the sweeps: the
   // CG then makes the passes itself (the test above, blocks of 64 rows).
   CHECK_FALSE(SsorSystem(K, 1.3, 64).fuses_direction(sum_block));
   CHECK_FALSE(K.fuses_direction(sum_block));
+}
+
+namespace {
+// Whether levels never decrease along coordinate x.
+bool levels_follow(const std::vector<std::int32_t>& levels, const std::vector<double>& x) {
+  std::vector<std::size_t> by_x(x.size());
+  std::iota(by_x.begin(), by_x.end(), std::size_t{0});
+  std::sort(by_x.begin(), by_x.end(), [&](std::size_t a, std::size_t b) { return x[a] < x[b]; });
+  for (std::size_t k = 1; k < by_x.size(); ++k)
+    if (levels[by_x[k]] < levels[by_x[k - 1]]) return false;
+  return true;
+}
+}  // namespace
+
+TEST_CASE("the field's sweep levels are slabs across the axis joining the electrodes, else the longest one") {
+  const Domain d = block(12, 5, 4);  // 1.2 x 0.5 x 0.4 mm
+  const Communicator& one = Communicator::self();
+  CHECK(levels_follow(field_sweep_levels(d, between_faces(d, Face::zmin, Face::zmax), one), d.z));
+  CHECK(levels_follow(field_sweep_levels(d, between_faces(d, Face::ymax, Face::ymin), one), d.y));
+  CHECK(levels_follow(field_sweep_levels(d, between_faces(d, Face::xmin, Face::xmax), one), d.x));
+  // One potential (a ground and an imposed current): the longest extent, x.
+  ElectricalConditions grounded = between_faces(d, Face::zmin, Face::zmax);
+  grounded.potentials.pop_back();
+  const std::vector<std::int32_t> longest = field_sweep_levels(d, grounded, one);
+  CHECK(levels_follow(longest, d.x));
+  CHECK_FALSE(levels_follow(longest, d.z));
+  // Slabs of half the smallest radius: the lattice's planes 4 levels apart.
+  const std::vector<std::int32_t> z = field_sweep_levels(d, between_faces(d, Face::zmin, Face::zmax), one);
+  CHECK(*std::max_element(z.begin(), z.end()) - *std::min_element(z.begin(), z.end()) >= 4 * 3 - 1);
+}
+
+TEST_CASE("ssor-cg sweeps a packing in slabs across the field: the system of the domain renumbered in that order, in fewer iterations") {
+  const PackedLaplacian p(2000);  // 603 elements take 36 iterations against 37: too few to tell
+  const std::size_t n = p.d.count();
+  const std::vector<std::int32_t> levels = field_sweep_levels(p.d, p.bc, Communicator::self());
+  SolverSettings slabs, curve;
+  slabs.tolerance = curve.tolerance = 1e-12;
+  slabs.sweep_levels = &levels;
+  // The slabs split the couplings more evenly than the Morton curve, so
+  // they are chosen.
+  const SsorSetup chosen = ssor_setup(p.K, slabs);
+  REQUIRE(chosen.levels == &levels);
+  const SsorSystem A(p.K, chosen.relaxation, SsorSystem::default_block_rows, 0, &levels);
+  std::vector<std::int64_t> order(n);
+  for (std::size_t at = 0; at < n; ++at) order[at] = static_cast<std::int64_t>(A.sweep_row(at));
+  for (std::size_t at = 1; at < n; ++at) CHECK(levels[order[at - 1]] <= levels[order[at]]);
+
+  // The same system in element order on the domain renumbered in sweep
+  // order: A^ v to round-off (each row sums its couplings in another
+  // order), and the same solve.
+  Domain renumbered = p.d;
+  permute_elements(renumbered, order);
+  const ElectricalNetwork net = build_network(renumbered, terreros);
+  std::vector<char> free(n);
+  for (std::size_t k = 0; k < n; ++k) free[k] = p.free[order[k]];
+  const NetworkLaplacian K(renumbered.bonds, net.conductance, free);
+  const SsorSystem B(K, chosen.relaxation);
+  CHECK(B.head_length() == A.head_length());
+  std::vector<double> v(n), ya, yb;
+  for (std::size_t k = 0; k < n; ++k) v[k] = free[k] ? std::sin(0.37 * static_cast<double>(k)) : 0.0;
+  A.apply(v, ya);
+  B.apply(v, yb);
+  double scale = 0.0;
+  for (double y : yb) scale = std::max(scale, std::abs(y));
+  for (std::size_t k = 0; k < n; ++k) CHECK(std::abs(ya[k] - yb[k]) <= 1e-13 * scale);
+  std::vector<double> truth(n, 0.0), rhs, rhs_renumbered(n);
+  for (std::size_t i = 0; i < n; ++i) truth[i] = p.free[i] ? 1.0 + std::cos(0.11 * static_cast<double>(i)) : 0.0;
+  p.K.apply(truth, rhs);
+  for (std::size_t k = 0; k < n; ++k) rhs_renumbered[k] = rhs[order[k]];
+  std::vector<double> xa(n, 0.0), xb(n, 0.0), xc(n, 0.0);
+  const SolveReport ra = ssor_cg(A, p.K, rhs, xa, slabs);
+  const SolveReport rb = ssor_cg(B, K, rhs_renumbered, xb, curve);
+  CHECK(ra.converged);
+  CHECK(std::abs(ra.iterations - rb.iterations) <= 1);
+  for (std::size_t k = 0; k < n; ++k) CHECK(std::abs(xa[order[k]] - xb[k]) <= 1e-10);
+  for (std::size_t i = 0; i < n; ++i) CHECK(std::abs(xa[i] - truth[i]) <= 1e-8);
+
+  // Fewer iterations than along the curve: 45 against 49 (3000 elements:
+  // 49 against 55; 5000: 41 against 49).
+  const SolveReport rc = ssor_cg(p.K, rhs, xc, curve);
+  INFO("slabs " << ra.iterations << ", curve " << rc.iterations << " iterations");
+  CHECK(ra.iterations < 0.95 * rc.iterations);
+  CHECK(rc.relaxation == relaxation_for(p.K, curve));
+
+  // Blocks of 64 rows on 1 and 2 threads: the same bits; and levels
+  // spread far wider than the rows (sorted, not counted) give the same
+  // order, so the same bits again.
+  std::vector<std::int32_t> wide(levels);
+  for (std::int32_t& l : wide) l *= 100000;
+  SolverSettings wide_slabs = slabs;
+  wide_slabs.sweep_levels = &wide;
+  std::vector<double> x1(n, 0.0), x2(n, 0.0), x3(n, 0.0);
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const SolveReport r1 = ssor_cg(p.K, rhs, x1, slabs, 64);
+  omp_set_num_threads(2);
+  const SolveReport r2 = ssor_cg(p.K, rhs, x2, slabs, 64);
+  const SolveReport r3 = ssor_cg(p.K, rhs, x3, wide_slabs, 64);
+  omp_set_num_threads(threads);
+  CHECK(r1.converged);
+  CHECK(r1.iterations == r2.iterations);
+  CHECK(r3.iterations == r2.iterations);
+  CHECK(std::memcmp(x1.data(), x2.data(), n * sizeof(double)) == 0);
+  CHECK(std::memcmp(x3.data(), x2.data(), n * sizeof(double)) == 0);
+  for (std::size_t i = 0; i < n; ++i) CHECK(std::abs(x1[i] - truth[i]) <= 1e-8);
+}
+
+TEST_CASE("ssor-cg keeps a lattice in its curve order: slabs orient every coupling alike, so SSOR is the same") {
+  // Along the Morton curve as in slabs, every bond of a simple-cubic
+  // lattice runs from its lower to its higher coordinate: L and U hold the
+  // same couplings, so M is the same matrix, the split's imbalance is the
+  // same bits and the slabs are not taken.
+  const Domain d = block(8, 7, 16);
+  const ElectricalNetwork net = build_network(d, terreros);
+  const ElectricalConditions bc = between_faces(d, Face::zmin, Face::zmax);
+  const std::vector<char> free = free_elements(d, bc, solve_electric(d, net, bc, with_solver("lu")));
+  const NetworkLaplacian K(d.bonds, net.conductance, free);
+  const std::vector<std::int32_t> levels = field_sweep_levels(d, bc, Communicator::self());
+  SolverSettings slabs;
+  slabs.tolerance = 1e-12;
+  slabs.sweep_levels = &levels;
+  const SsorSetup chosen = ssor_setup(K, slabs);
+  CHECK(chosen.levels == nullptr);
+  const SsorSystem curve(K, chosen.relaxation), forced(K, chosen.relaxation, SsorSystem::default_block_rows, 0, &levels);
+  std::vector<double> truth(d.count(), 0.0), rhs, x_curve(d.count(), 0.0), x_forced(d.count(), 0.0);
+  for (std::size_t i = 0; i < d.count(); ++i) truth[i] = free[i] ? 1.0 + std::cos(0.11 * static_cast<double>(i)) : 0.0;
+  K.apply(truth, rhs);
+  const SolveReport a = ssor_cg(curve, K, rhs, x_curve, slabs), b = ssor_cg(forced, K, rhs, x_forced, slabs);
+  CHECK(a.converged);
+  CHECK(a.iterations == b.iterations);
+  for (std::size_t i = 0; i < d.count(); ++i) CHECK(std::abs(x_curve[i] - x_forced[i]) <= 1e-10);
 }
 
 TEST_CASE("SSOR's automatic relaxation factor is near the best one, on a shifted lattice and on random conductances") {
