@@ -37,7 +37,7 @@
 // packings of the paper's cylinder (1 thread, tolerance 1e-10) 41
 // iterations instead of 49 at 5000 elements, 62 instead of 73 at 20 000,
 // 101 instead of 127 at 10^5 (v 0.019 against 0.040 at 5000); whole
-// solve_electric calls 0.89 and 0.84 of the curve's time at 5000 and
+// solve_electric calls 0.89 and 0.87 of the curve's time at 5000 and
 // 20 000 (benchmarks/README.md, "Sweeps across the field"). On a
 // simple-cubic lattice the Morton curve already runs every bond from its
 // lower to its higher coordinate, as the slabs do: L and U hold the same
