@@ -259,6 +259,8 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
   if (levels && levels->size() != free.size())
     throw std::logic_error("SsorSystem: " + std::to_string(levels->size()) + " sweep levels for " +
                            std::to_string(free.size()) + " elements");
+  // The order of the sweeps inside each block: by level where levels are
+  // given, else (or where they change nothing) the rows' own.
   if (levels) sweep_row_ = sweep_rows(*levels, g0, block_first_);
   permuted_ = false;
   for (std::size_t k = 0; k < sweep_row_.size(); ++k) permuted_ |= sweep_row_[k] != static_cast<index_t>(k);
@@ -267,7 +269,8 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
     std::iota(sweep_row_.begin(), sweep_row_.end(), index_t{0});
   }
   sweep_position_.resize(n_);
-  for (std::size_t k = 0; k < n_; ++k) sweep_position_[static_cast<std::size_t>(sweep_row_[k])] = static_cast<index_t>(k);
+  for (std::size_t at = 0; at < n_; ++at)
+    sweep_position_[static_cast<std::size_t>(sweep_row_[at])] = static_cast<index_t>(at);
   if (permuted_)
     split_couplings<true>(K, head, g0);
   else

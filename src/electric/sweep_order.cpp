@@ -21,11 +21,11 @@ Box bounding_box(const Domain& d, const std::vector<index_t>* of, const Communic
   for (int a = 0; a < 3; ++a) {
     const std::vector<double>& x = *coordinate[a];
     double low = std::numeric_limits<double>::infinity(), high = -low;
-    if (of) {
-      for (const index_t i : *of) low = std::min(low, x[static_cast<std::size_t>(i)]), high = std::max(high, x[static_cast<std::size_t>(i)]);
-    } else {
-      for (const double v : x) low = std::min(low, v), high = std::max(high, v);
-    }
+    auto take = [&](double v) { low = std::min(low, v), high = std::max(high, v); };
+    if (of)
+      for (const index_t i : *of) take(x[static_cast<std::size_t>(i)]);
+    else
+      for (const double v : x) take(v);
     box.low[a] = -ranks.largest(-low);
     box.high[a] = ranks.largest(high);
   }

@@ -540,7 +540,8 @@ TEST_CASE("ssor-cg keeps a lattice in its curve order: slabs orient every coupli
   slabs.sweep_levels = &levels;
   const SsorSetup chosen = ssor_setup(K, slabs);
   CHECK(chosen.levels == nullptr);
-  const SsorSystem curve(K, chosen.relaxation), forced(K, chosen.relaxation, SsorSystem::default_block_rows, 0, &levels);
+  const SsorSystem curve(K, chosen.relaxation);
+  const SsorSystem forced(K, chosen.relaxation, SsorSystem::default_block_rows, 0, &levels);
   std::vector<double> truth(d.count(), 0.0), rhs, x_curve(d.count(), 0.0), x_forced(d.count(), 0.0);
   for (std::size_t i = 0; i < d.count(); ++i) truth[i] = free[i] ? 1.0 + std::cos(0.11 * static_cast<double>(i)) : 0.0;
   K.apply(truth, rhs);
