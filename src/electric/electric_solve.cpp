@@ -291,10 +291,11 @@ ElectricSolution solve(const Domain& d, const ElectricalNetwork& net, const Elec
   if (warm_start && warm_start->size() == n)
     for (std::size_t i = 0; i < n; ++i)
       if (free[i] && std::isfinite((*warm_start)[i])) x[i] = (*warm_start)[i];
-  // ssor-cg sweeps in slabs across the field (sweep_order.h).
+  // A solver that sweeps rows in order (ssor-cg) sweeps in slabs across
+  // the field (sweep_order.h).
   SolverSettings solver_settings = settings.solver;
   std::vector<std::int32_t> levels;
-  if (solver_settings.name == "ssor-cg" && !solver_settings.sweep_levels) {
+  if (uses_sweep_levels(solver_settings.name) && !solver_settings.sweep_levels) {
     levels = field_sweep_levels(d, bc, *at.ranks);
     solver_settings.sweep_levels = &levels;
   }

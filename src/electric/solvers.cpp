@@ -146,15 +146,16 @@ struct SolverEntry {
   bool iterative;    // stops at a tolerance
   bool distributed;  // runs on several ranks
   bool recurrence;   // stops on a residual updated by recurrence: restarted where x fails (residual_check.h)
+  bool leveled;      // sweeps the rows in the order of SolverSettings::sweep_levels
 };
 const SolverEntry registry[] = {
-    {"cg", matrix_free_cg, true, true, true},
-    {"amg-cg", multigrid_cg, true, true, true},
-    {"ssor-cg", ssor_preconditioned_cg, true, true, true},
-    {"cholesky", cholesky, false, false, false},
-    {"ldlt", ldlt, false, false, false},
-    {"lu", lu, false, false, false},
-    {"eigen-cg", eigen_cg, true, false, false},  // Eigen's own stopping test
+    {"cg", matrix_free_cg, true, true, true, false},
+    {"amg-cg", multigrid_cg, true, true, true, false},
+    {"ssor-cg", ssor_preconditioned_cg, true, true, true, true},
+    {"cholesky", cholesky, false, false, false, false},
+    {"ldlt", ldlt, false, false, false, false},
+    {"lu", lu, false, false, false, false},
+    {"eigen-cg", eigen_cg, true, false, false, false},  // Eigen's own stopping test
 };
 
 const SolverEntry* find_solver(const std::string& name) {
@@ -194,6 +195,11 @@ void check_runs_on(const std::string& name, const Communicator& ranks) {
 bool is_iterative(const std::string& name) {
   const SolverEntry* e = find_solver(name);
   return e && e->iterative;
+}
+
+bool uses_sweep_levels(const std::string& name) {
+  const SolverEntry* e = find_solver(name);
+  return e && e->leveled;
 }
 
 void check_solver_name(const std::string& name) {

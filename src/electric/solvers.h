@@ -90,6 +90,8 @@ SolveReport solve_on_this_rank(const NetworkLaplacian& K, const std::vector<doub
 void check_runs_on(const std::string& name, const Communicator& ranks);
 // Iterative solvers stop at a tolerance (and can be tightened); direct ones do not.
 bool is_iterative(const std::string& name);
+// Whether the solver sweeps rows in the order of SolverSettings::sweep_levels ("ssor-cg").
+bool uses_sweep_levels(const std::string& name);
 
 // Throws InputError naming the known solvers if `name` is not one of them.
 void check_solver_name(const std::string& name);

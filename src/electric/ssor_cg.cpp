@@ -64,7 +64,8 @@ std::vector<index_t> sweep_rows(const std::vector<std::int32_t>& levels, std::si
 // The split of K's couplings into the sweeps' parts, rows in sweep order
 // (permuted: compared by sweep position, else by row).
 template <bool permuted>
-void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t head, std::size_t g0) {
+void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t head, std::size_t g0,
+                                 const std::vector<index_t>& sweep_position) {
   const BondGraph& g = K.graph();
   const std::vector<double>& c = K.conductance();
   const std::vector<char>& free = K.free();
@@ -77,7 +78,7 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t head, st
   const index_t* bond = g.bond.data();
   const double* conductance_of = c.data();
   const char* is_free = free.data();
-  const index_t* position = sweep_position_.data();
+  const index_t* position = sweep_position.data();
   auto kind = [=](std::size_t i, std::int64_t k, std::size_t begin, std::size_t end) {
     const auto j = static_cast<std::size_t>(neighbor[k]);
     const bool coupled = is_free[i] & is_free[j] & (conductance_of[bond[k]] != 0.0);
@@ -268,13 +269,13 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
     sweep_row_.resize(n_);
     std::iota(sweep_row_.begin(), sweep_row_.end(), index_t{0});
   }
-  sweep_position_.resize(n_);
+  std::vector<index_t> sweep_position(n_);  // where local row r is swept
   for (std::size_t at = 0; at < n_; ++at)
-    sweep_position_[static_cast<std::size_t>(sweep_row_[at])] = static_cast<index_t>(at);
+    sweep_position[static_cast<std::size_t>(sweep_row_[at])] = static_cast<index_t>(at);
   if (permuted_)
-    split_couplings<true>(K, head, g0);
+    split_couplings<true>(K, head, g0, sweep_position);
   else
-    split_couplings<false>(K, head, g0);
+    split_couplings<false>(K, head, g0, sweep_position);
   // On several ranks the couplings between blocks read t in K's numbering
   // (this rank's rows from exchange_slot_, then its ghosts), where the halo
   // exchanges it.
@@ -317,6 +318,10 @@ void SsorSystem::to_sweep_order(const std::vector<double>& local, std::vector<do
   for (std::size_t at = 0; at < n_; ++at) swept[at] = local[static_cast<std::size_t>(sweep_row_[at])];
 }
 
+void SsorSystem::from_sweep_order(const double* swept, double* local) const {
+  for (std::size_t at = 0; at < n_; ++at) local[static_cast<std::size_t>(sweep_row_[at])] = swept[at];
+}
+
 void SsorSystem::forward_sweep(const std::vector<double>& b, std::vector<double>& b_hat) const {
   if (&b == &b_hat) throw std::logic_error("SsorSystem::forward_sweep: the output must not be the input");
   b_hat.resize(n_);
@@ -346,7 +351,7 @@ void SsorSystem::backward_sweep(const std::vector<double>& x_hat, std::vector<do
   if (!permuted_) return backward_rows(x_hat.data(), x.data(), nullptr, nullptr);
   std::vector<double> swept(n_);
   backward_rows(x_hat.data(), swept.data(), nullptr, nullptr);
-  for (std::size_t at = 0; at < n_; ++at) x[static_cast<std::size_t>(sweep_row_[at])] = swept[at];
+  from_sweep_order(swept.data(), x.data());
 }
 
 void SsorSystem::backward_rows(const double* in, double* t, const DirectionPasses* passes, double* p) const {
@@ -440,8 +445,7 @@ void SsorSystem::product(const double* v, double* out, const DirectionPasses* pa
   backward_rows(v, t_.data(), passes, p);
   const double* t_between = t_.data();  // where E's columns point
   if (halo_) {
-    double* local = exchanged_t_.data() + exchange_slot_;
-    for (std::size_t at = 0; at < n_; ++at) local[sweep_row_[at]] = t_[at];
+    from_sweep_order(t_.data(), exchanged_t_.data() + exchange_slot_);
     halo_->begin_exchange(exchanged_t_);
     halo_->finish_exchange(exchanged_t_);
     t_between = exchanged_t_.data();

@@ -153,11 +153,13 @@ class SsorSystem final : public LinearOperator {
   // out = (D~ + L) x (lower) or (D~ + U) x.
   void triangle_product(bool lower, const std::vector<double>& x, std::vector<double>& out) const;
   template <bool permuted>
-  void split_couplings(const NetworkLaplacian& K, std::size_t head, std::size_t g0);
+  void split_couplings(const NetworkLaplacian& K, std::size_t head, std::size_t g0,
+                       const std::vector<index_t>& sweep_position);
   struct Rows;
   Rows rows() const;
-  // swept[at] = local[sweep_row(at)].
+  // swept[at] = local[sweep_row(at)], and back.
   void to_sweep_order(const std::vector<double>& local, std::vector<double>& swept) const;
+  void from_sweep_order(const double* swept, double* local) const;
 
   // Couplings of one kind, conductances c > 0 (K's entries are -c), row
   // after row in row order: each sweep streams the parts it needs once.
@@ -189,7 +191,6 @@ class SsorSystem final : public LinearOperator {
   std::size_t n_ = 0;                     // this rank's rows
   double omega_ = 1.0;
   std::vector<index_t> sweep_row_;        // the local row swept at-th
-  std::vector<index_t> sweep_position_;   // where local row r is swept
   bool permuted_ = false;                 // any row swept out of row order
   const Halo* halo_ = nullptr;            // several ranks: K's ghosts
   std::vector<std::size_t> block_first_;  // first local row of each block, then n_
