@@ -31,10 +31,10 @@
 //         Then the automatic factor on the ~10^5 lattice shifted and with
 //         random conductances (if max_elements allows it); CSV
 //         electric_ssor_variants.csv.
-//         ./build/benchmarks/bench_electric heads [max_elements=1e5]:
-//         ssor-cg's padded heads, each length against the automatic one, on
-//         the 5000- and 20 000-element packings and the ~10^5 lattice (one
-//         thread, taking turns); CSV electric_ssor_heads.csv.
+//         ./build/benchmarks/bench_electric lanes [max_elements=1e5]:
+//         ssor-cg's sweeps in 256-bit vectors against lane by lane, on the
+//         5000- and 20 000-element packings and the ~10^5 lattice (one
+//         thread, taking turns); CSV electric_ssor_lanes.csv.
 //         ./build/benchmarks/bench_electric regions [max_elements=1e5]: what
 //         entering an OpenMP region costs (an empty parallel loop, 1 and 2
 //         threads), and whole solves of cg and ssor-cg on the Table 1
@@ -72,6 +72,7 @@
 #include "electric/network_laplacian.h"
 #include "electric/residual_check.h"
 #include "electric/ssor_cg.h"
+#include "electric/sweep_order.h"
 #include "geometry/cylinder.h"
 #include "io/state_file.h"
 #include "packing/compaction.h"
@@ -543,17 +544,17 @@ void ssor_relaxation_variants(double max_elements) {
   scan("lattice, conductances over two decades", ohm::NetworkLaplacian(d.bonds, net.conductance, free));
 }
 
-// ssor-cg's padded heads (ssor_cg.h): each head length and the automatic
-// choice, on packings of 5000 and 20 000 elements and the ~10^5 lattice,
-// one thread, the lengths taking turns (best of rounds x solves), since
-// this machine's speed drifts. Every length gives the same bits; head 1 is
-// nearly the loop without padding (each row's first coupling in place).
-void ssor_heads(double max_elements) {
+// ssor-cg's sweeps four rows at a time (ssor_cg.h): the 256-bit vectors
+// (AVX2) against the same chunks lane by lane, on packings of 5000 and
+// 20 000 elements and the ~10^5 lattice, one thread, the two taking turns
+// (best of rounds x solves), since this machine's speed drifts. Both give
+// the same bits; the padding is the stored couplings over the couplings.
+void ssor_lanes(double max_elements) {
   const ohm::TableSurfaces surfaces(ohm::terreros_table());
   std::filesystem::create_directories("benchmarks/results");
-  std::ofstream csv("benchmarks/results/electric_ssor_heads.csv");
-  csv << "domain,elements,head,chosen,iterations,setup_seconds,solve_seconds,ratio_to_chosen\n";
-  std::printf("ssor-cg: couplings in each row's fixed head; 1 thread, relative residual 1e-10, solves from zero\n");
+  std::ofstream csv("benchmarks/results/electric_ssor_lanes.csv");
+  csv << "domain,elements,rows_per_chunk,padding,lanes,iterations,setup_seconds,solve_seconds,ratio_to_plain\n";
+  std::printf("ssor-cg: sweeps in 256-bit vectors against lane by lane; 1 thread, relative residual 1e-10, solves from zero\n");
   struct Case {
     const char* name;
     std::size_t packed;  // elements of a packing, or 0: the 10^5 lattice
@@ -566,36 +567,47 @@ void ssor_heads(double max_elements) {
       break;
     omp_set_num_threads(1);  // after the packing, which uses every thread
     const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
-    const FreeSystem system(d, net, end_faces(d));
+    const ohm::ElectricalConditions bc = end_faces(d);
+    const FreeSystem system(d, net, bc);
     const ohm::NetworkLaplacian K(d.bonds, net.conductance, system.free);
     const std::size_t n = d.count();
-    const double omega = ohm::relaxation_for(K, ohm::SolverSettings{});
+    const std::vector<std::int32_t> levels = ohm::field_sweep_levels(d, bc, ohm::Communicator::self());
     ohm::SolverSettings s;
     s.tolerance = 1e-10;
-    const std::size_t chosen = ohm::SsorSystem(K, omega).head_length();
+    s.sweep_levels = &levels;
+    const ohm::SsorSetup chosen = ohm::ssor_setup(K, s);
     const int rounds = 5, solves = n > 50000 ? 2 : n > 10000 ? 5 : 40;
-    double setup[7], solve[7];
-    int iterations[7] = {};
-    std::fill(std::begin(setup), std::end(setup), 1e300);
-    std::fill(std::begin(solve), std::end(solve), 1e300);
+    double setup[2] = {1e300, 1e300}, solve[2] = {1e300, 1e300};
+    int iterations[2] = {};
+    std::vector<double> x[2];
+    std::size_t chunks = 0, stored = 0;
     for (int round = 0; round < rounds; ++round)
-      for (std::size_t head = 0; head <= 6; ++head) {  // 0: the automatic choice
+      for (int wide = 0; wide < 2; ++wide) {
         const auto t0 = Clock::now();
-        const ohm::SsorSystem A(K, omega, ohm::SsorSystem::default_block_rows, head);
-        setup[head] = std::min(setup[head], since(t0));
-        solve[head] = std::min(solve[head], best_of(solves, [&] {
-                                 std::vector<double> x(n, 0.0);
-                                 iterations[head] = ohm::ssor_cg(A, K, system.rhs, x, s).iterations;
+        const ohm::SsorSystem A(K, chosen.relaxation, ohm::SsorSystem::default_block_rows, chosen.levels, wide == 1);
+        setup[wide] = std::min(setup[wide], since(t0));
+        chunks = A.chunks(), stored = A.stored_couplings();
+        solve[wide] = std::min(solve[wide], best_of(solves, [&] {
+                                 x[wide].assign(n, 0.0);
+                                 iterations[wide] = ohm::ssor_cg(A, K, system.rhs, x[wide], s).iterations;
                                }));
       }
-    std::printf("\n%s: %zu elements, head chosen: %zu couplings\n", c.name, n, chosen);
-    std::printf("%6s %6s %10s %10s %8s\n", "head", "iter", "setup us", "solve ms", "ratio");
-    for (std::size_t head = 0; head <= 6; ++head) {
-      const std::size_t shown = head ? head : chosen;
-      std::printf("%6s %6d %10.1f %10.3f %8.2f\n", head ? std::to_string(head).c_str() : "auto", iterations[head],
-                  1e6 * setup[head], 1e3 * solve[head], solve[head] / solve[0]);
-      csv << c.name << "," << n << "," << shown << "," << (head == 0 || head == chosen) << "," << iterations[head] << ","
-          << setup[head] << "," << solve[head] << "," << solve[head] / solve[0] << "\n";
+    std::size_t couplings = 0;  // between free elements, each counted in L and in U
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::int64_t k = d.bonds.offset[i]; k < d.bonds.offset[i + 1]; ++k)
+        couplings += system.free[i] && system.free[static_cast<std::size_t>(d.bonds.neighbor[k])];
+    const bool same = std::memcmp(x[0].data(), x[1].data(), n * sizeof(double)) == 0;
+    const double per_chunk = static_cast<double>(n) / static_cast<double>(chunks);
+    const double padding = static_cast<double>(stored) / static_cast<double>(couplings);
+    std::printf("\n%s: %zu elements (%s), %.2f rows per chunk, stored couplings %.3f x the couplings; same bits: %s\n",
+                c.name, n, chosen.levels ? "slabs" : "curve", per_chunk, padding, same ? "yes" : "NO");
+    std::printf("%8s %6s %10s %10s %8s\n", "lanes", "iter", "setup us", "solve ms", "ratio");
+    for (int wide = 1; wide >= 0; --wide) {
+      const char* name = wide ? "256-bit" : "plain";
+      std::printf("%8s %6d %10.1f %10.3f %8.2f\n", name, iterations[wide], 1e6 * setup[wide], 1e3 * solve[wide],
+                  solve[wide] / solve[0]);
+      csv << c.name << "," << n << "," << per_chunk << "," << padding << "," << name << "," << iterations[wide] << ","
+          << setup[wide] << "," << solve[wide] << "," << solve[wide] / solve[0] << "\n";
     }
   }
 }
@@ -797,11 +809,11 @@ int main(int argc, char** argv) {
     ssor_relaxation_variants(max_elements);
   }
   else if (what == "regions") regions(argc > 2 ? std::atof(argv[2]) : 1e5);
-  else if (what == "heads") ssor_heads(argc > 2 ? std::atof(argv[2]) : 1e5);
+  else if (what == "lanes") ssor_lanes(argc > 2 ? std::atof(argv[2]) : 1e5);
   else if (what == "warm") warm_starts(argc > 2 ? argv[2] : "");
   else if (what == "sweeps") ssor_sweeps(argc > 2 ? std::atof(argv[2]) : 1e5, argc > 3 ? argv[3] : "");
   else {
-    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] [min_count] | solvers [max_elements] | solvers_packed [count] [domain.h5] | ssor [max_elements] [packing.h5] | regions [max_elements] | heads [max_elements] | warm [packing.h5] | sweeps [max_elements] [packing_20000.h5]\n");
+    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] [min_count] | solvers [max_elements] | solvers_packed [count] [domain.h5] | ssor [max_elements] [packing.h5] | regions [max_elements] | lanes [max_elements] | warm [packing.h5] | sweeps [max_elements] [packing_20000.h5]\n");
     return 2;
   }
 }

@@ -68,7 +68,7 @@ SolveReport ssor_preconditioned_cg(const NetworkLaplacian& K, const std::vector<
   // read once, with the split; a new setting builds the split again.
   if (!p.ssor || p.requested_relaxation != s.relaxation || p.requested_levels != s.sweep_levels) {
     const SsorSetup chosen = ssor_setup(K, s);
-    p.ssor = std::make_unique<SsorSystem>(K, chosen.relaxation, SsorSystem::default_block_rows, 0, chosen.levels);
+    p.ssor = std::make_unique<SsorSystem>(K, chosen.relaxation, SsorSystem::default_block_rows, chosen.levels);
     p.requested_relaxation = s.relaxation;
     p.requested_levels = s.sweep_levels;
   }

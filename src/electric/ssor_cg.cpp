@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "core/error.h"
 #include "core/parallel_for.h"
@@ -15,27 +17,33 @@
 
 namespace ohm {
 
-namespace {
-// Calls f with the head length as a compile-time constant, so that the head
-// loop is unrolled.
-template <class F>
-void with_head_length(std::size_t head, F&& f) {
-  switch (head) {
-    case 1: return f(std::integral_constant<std::size_t, 1>{});
-    case 2: return f(std::integral_constant<std::size_t, 2>{});
-    case 3: return f(std::integral_constant<std::size_t, 3>{});
-    case 4: return f(std::integral_constant<std::size_t, 4>{});
-    case 5: return f(std::integral_constant<std::size_t, 5>{});
-    default: return f(std::integral_constant<std::size_t, 6>{});
-  }
-}
+// What the sweeps read, as raw pointers, so that the compiler keeps them in
+// registers inside the loops (through `this` it reloads them at every
+// coupling: 1.6 times slower).
+struct SweepView {
+  struct Part {
+    const index_t* column;
+    const double* conductance;
+    const std::int64_t* start;  // per chunk
+  };
+  Part lower, upper;
+  const index_t* between_column;
+  const double* between_conductance;
+  const std::int64_t* between_start;  // per row; null without couplings between blocks
+  const index_t* chunk_first;
+  const std::size_t* block_chunk;
+  const double *scaled, *inverse, *shift;
+};
 
-// The rows of each block in the order the sweeps take them: by level, ties
-// in row order (a stable counting sort, one pass; a level range far wider
+namespace {
+constexpr std::size_t lanes = SsorSystem::lanes;
+
+// The rows of each block in the order of their levels: by level, ties in
+// row order (a stable counting sort, one pass; a level range far wider
 // than the block falls back to a stable sort). row[k] is the local row
-// swept k-th.
-std::vector<index_t> sweep_rows(const std::vector<std::int32_t>& levels, std::size_t g0,
-                                const std::vector<std::size_t>& block_first) {
+// k-th in that order.
+std::vector<index_t> level_order(const std::vector<std::int32_t>& levels, std::size_t g0,
+                                 const std::vector<std::size_t>& block_first) {
   std::vector<index_t> row(block_first.back());
   std::vector<std::size_t> count;
   for (std::size_t block = 0; block + 1 < block_first.size(); ++block) {
@@ -59,91 +67,442 @@ std::vector<index_t> sweep_rows(const std::vector<std::int32_t>& levels, std::si
   }
   return row;
 }
+
+// out[k] for k in [begin, end): the entries of in stably sorted by key(in[k]) in [0, keys).
+template <class Key>
+void counting_sort(const std::vector<index_t>& in, std::vector<index_t>& out, std::size_t begin, std::size_t end,
+                   std::size_t keys, Key&& key, std::vector<std::size_t>& count) {
+  count.assign(keys + 1, 0);
+  for (std::size_t k = begin; k < end; ++k) ++count[key(in[k]) + 1];
+  for (std::size_t q = 1; q <= keys; ++q) count[q] += count[q - 1];
+  for (std::size_t k = begin; k < end; ++k) out[begin + count[key(in[k])]++] = in[k];
+}
+
+// Chunk c as one triangle stores it: its first row (sweep position), its
+// rows, its slots and their entries.
+struct Chunk {
+  std::size_t first, rows, slots;
+  const index_t* column;
+  const double* conductance;
+  Chunk(const SweepView& k, const SweepView::Part& part, std::size_t c)
+      : first(static_cast<std::size_t>(k.chunk_first[c])),
+        rows(static_cast<std::size_t>(k.chunk_first[c + 1]) - first),
+        slots(static_cast<std::size_t>(part.start[c + 1] - part.start[c]) / lanes),
+        column(part.column + part.start[c]),
+        conductance(part.conductance + part.start[c]) {}
+};
+
+// The sweeps without vectors take each chunk row by row, lane by lane
+// (for CPUs without AVX2): the same operations in the same order as the
+// vectors' lanes, so the same bits.
+struct RowByRow {};
+
+// The helpers below pass 256-bit vectors by value: they are always inlined
+// into the AVX2 sweeps, so the calling convention gcc warns of never applies.
+#pragma GCC diagnostic ignored "-Wpsabi"
+template <class P>
+[[gnu::always_inline]] inline P load(const double* a) {
+  P p;
+  std::memcpy(&p, a, sizeof p);
+  return p;
+}
+template <class P>
+[[gnu::always_inline]] inline void store(double* a, const P& p) {
+  std::memcpy(a, &p, sizeof p);
+}
+template <class P>
+[[gnu::always_inline]] inline P splat(double a) {
+  return P{a, a, a, a};
+}
+// x at four columns: four loads (AMD's gather instruction was slower here).
+template <class P>
+[[gnu::always_inline]] inline P gather(const double* x, const index_t* column) {
+  return P{x[column[0]], x[column[1]], x[column[2]], x[column[3]]};
+}
+
+// Stores lanes [0, w) of v (w < lanes: a chunk of fewer rows, whose other
+// lanes belong to rows of the next depth).
+#if defined(__x86_64__) || defined(__i386__)
+// Four doubles in one 256-bit vector, for the AVX2 sweeps below.
+using WideLanes = double __attribute__((vector_size(lanes * sizeof(double))));
+// Lanes [0, w) of v, the others of other (w < lanes: a chunk of fewer
+// rows, whose other lanes belong to rows of the next depth).
+[[gnu::always_inline]] inline WideLanes first_lanes(const WideLanes& v, const WideLanes& other, std::size_t w) {
+  using Mask = std::int64_t __attribute__((vector_size(lanes * sizeof(std::int64_t))));
+  const auto n = static_cast<std::int64_t>(w);
+  return (Mask{0, 1, 2, 3} < Mask{n, n, n, n}) ? v : other;
+}
+#endif
+// Stores lanes [0, w) of v, and only those: rewriting the others, rows of
+// the next depth, would make every later read of them wait for this
+// chunk (lanes by constant subscripts only: a subscript that varies, or
+// the vector's address taken, made gcc keep it on the stack).
+template <bool whole, class P>
+[[gnu::always_inline]] inline void put(double* a, const P& v, std::size_t w) {
+  if constexpr (whole) {
+    store(a, v);
+  } else {
+    a[0] = v[0];
+    if (w > 1) a[1] = v[1];
+    if (w > 2) a[2] = v[2];
+  }
+}
+// f(l, v[l]) for each lane (rows of the next depth in the lanes beyond a
+// short chunk's rows, whose results are not stored).
+template <class P, class F>
+[[gnu::always_inline]] inline P each_lane(const P& v, F&& f) {
+  static_assert(lanes == 4, "each_lane names four lanes");
+  return P{f(0, v[0]), f(1, v[1]), f(2, v[2]), f(3, v[3])};
+}
+
+// One chunk of the backward sweep in vectors (whole: all its lanes rows).
+template <class P, bool update, bool whole>
+[[gnu::always_inline]] inline void backward_chunk(const SweepView& k, const Chunk& ch, const double* in, double* t,
+                                                  const DirectionPasses* passes, double* p) {
+  const std::size_t a = ch.first, w = ch.rows;
+  P s;
+  if constexpr (update) {
+    const P pi = load<P>(p + a);
+    put<whole>(passes->x + a, load<P>(passes->x + a) + splat<P>(passes->alpha) * pi, w);
+    s = load<P>(passes->d + a) * load<P>(passes->r + a) + splat<P>(passes->beta) * pi;
+    put<whole>(p + a, s, w);
+  } else {
+    s = load<P>(in + a);
+  }
+  for (std::size_t h = 0; h < ch.slots; ++h)
+    s = s + load<P>(ch.conductance + lanes * h) * gather<P>(t, ch.column + lanes * h);
+  put<whole>(t + a, s * load<P>(k.inverse + a), w);
+}
+
+// t = (D~ + U)^-1 in over one block, its chunks last to first; with
+// passes, in = p, and each row's x += alpha p, p = d r + beta p made first.
+template <class P, bool update>
+[[gnu::always_inline]] inline void backward_block(const SweepView& k, std::size_t block, const double* in, double* t,
+                                                  const DirectionPasses* passes, double* p) {
+  // A short chunk near the block's end goes row by row (its lanes beyond its rows would leave the block).
+  const auto block_end = static_cast<std::size_t>(k.chunk_first[k.block_chunk[block + 1]]);
+  for (std::size_t c = k.block_chunk[block + 1]; c-- > k.block_chunk[block];) {
+    const Chunk ch(k, k.upper, c);
+    if constexpr (!std::is_same_v<P, RowByRow>) {
+      if (ch.rows == lanes || ch.first + lanes <= block_end) {  // a short chunk reads the lanes beyond its rows
+        if (ch.rows == lanes)
+          backward_chunk<P, update, true>(k, ch, in, t, passes, p);
+        else
+          backward_chunk<P, update, false>(k, ch, in, t, passes, p);
+        continue;
+      }
+    }
+    for (std::size_t l = 0; l < ch.rows; ++l) {  // row by row, lane by lane
+      const std::size_t i = ch.first + l;
+      double s;
+      if constexpr (update) {
+        const double pi = p[i];
+        passes->x[i] = passes->x[i] + passes->alpha * pi;
+        s = passes->d[i] * passes->r[i] + passes->beta * pi;
+        p[i] = s;
+      } else {
+        s = in[i];
+      }
+      for (std::size_t h = 0; h < ch.slots; ++h) s = s + ch.conductance[lanes * h + l] * t[ch.column[lanes * h + l]];
+      t[i] = s * k.inverse[i];
+    }
+  }
+}
+
+// s less row i's couplings to other blocks (E t).
+[[gnu::always_inline]] inline double between_terms(const SweepView& k, std::size_t i, double s, const double* t_between) {
+  for (std::int64_t f = k.between_start[i]; f < k.between_start[i + 1]; ++f)
+    s = s - k.between_conductance[f] * t_between[k.between_column[f]];
+  return s;
+}
+
+// p . A^ p in row order, one partial per reduction block (whole ones in a
+// sweep block), as the CG sums it apart.
+struct DirectionDot {
+  const DirectionPasses* passes;
+  std::size_t last, part, part_end;
+  double sum = 0.0;
+  DirectionDot(const DirectionPasses* p, std::size_t first, std::size_t last_row)
+      : passes(p), last(last_row), part(p ? first / p->sum_block : 0),
+        part_end(p ? std::min(last_row, (part + 1) * p->sum_block) : 0) {}
+  void add(std::size_t i, double term) {
+    if (i == part_end) {
+      passes->partials[part++] = sum;
+      sum = 0.0;
+      part_end = std::min(last, part_end + passes->sum_block);
+    }
+    sum += term;
+  }
+  void finish() { passes->partials[part] = sum; }
+};
+
+// One chunk of the forward sweep in vectors (whole: all its lanes rows).
+template <class P, bool product, bool between, bool dot, bool whole>
+[[gnu::always_inline]] inline void forward_chunk(const SweepView& k, const Chunk& ch, const double* in, const double* t,
+                                                 const double* t_between, double* y, double* out, DirectionDot& pq) {
+  const std::size_t a = ch.first, w = ch.rows;
+  P s = load<P>(in + a), ti{};
+  if constexpr (product) {
+    ti = load<P>(t + a);
+    s = s + load<P>(k.shift + a) * ti;
+  }
+  if constexpr (between)
+    s = each_lane(s, [&](std::size_t l, double sl) { return between_terms(k, a + l, sl, t_between); });
+  for (std::size_t h = 0; h < ch.slots; ++h)
+    s = s + load<P>(ch.conductance + lanes * h) * gather<P>(y, ch.column + lanes * h);
+  const P yi = s * load<P>(k.inverse + a);
+  put<whole>(y + a, yi, w);
+  if constexpr (product) {
+    const P qi = yi + ti;
+    put<whole>(out + a, qi, w);
+    if constexpr (dot) {
+      const P terms = load<P>(in + a) * qi;
+      if (pq.part_end < a + w) {  // a reduction block ends in the chunk
+        const double lane[lanes] = {terms[0], terms[1], terms[2], terms[3]};
+        for (std::size_t l = 0; l < w; ++l) pq.add(a + l, lane[l]);
+      } else {  // a short chunk adds 0 for the lanes beyond its rows
+        const P kept = whole ? terms : first_lanes(terms, P{}, w);
+        pq.sum += kept[0];
+        pq.sum += kept[1];
+        pq.sum += kept[2];
+        pq.sum += kept[3];
+      }
+    }
+  }
+}
+
+// y = (D~ + L)^-1 in over one block, its chunks first to last. With t (the
+// product A^ in): y = (D~ + L)^-1 (in + (D - 2 D~) t + E t) and out = y + t,
+// and with passes the partial sums of in . out per reduction block.
+template <class P, bool product, bool between, bool dot>
+[[gnu::always_inline]] inline void forward_block(const SweepView& k, std::size_t block, const double* in, const double* t,
+                                                 const double* t_between, double* y, double* out,
+                                                 const DirectionPasses* passes) {
+  const std::size_t first = static_cast<std::size_t>(k.chunk_first[k.block_chunk[block]]);
+  const std::size_t last = static_cast<std::size_t>(k.chunk_first[k.block_chunk[block + 1]]);
+  if (first == last) return;
+  DirectionDot pq(dot ? passes : nullptr, first, last);
+  // A short chunk near the block's end goes row by row (its lanes beyond its rows would leave the block).
+  const auto block_end = static_cast<std::size_t>(k.chunk_first[k.block_chunk[block + 1]]);
+  for (std::size_t c = k.block_chunk[block]; c < k.block_chunk[block + 1]; ++c) {
+    const Chunk ch(k, k.lower, c);
+    if constexpr (!std::is_same_v<P, RowByRow>) {
+      if (ch.rows == lanes || ch.first + lanes <= block_end) {  // a short chunk reads the lanes beyond its rows
+        if (ch.rows == lanes)
+          forward_chunk<P, product, between, dot, true>(k, ch, in, t, t_between, y, out, pq);
+        else
+          forward_chunk<P, product, between, dot, false>(k, ch, in, t, t_between, y, out, pq);
+        continue;
+      }
+    }
+    for (std::size_t l = 0; l < ch.rows; ++l) {  // row by row, lane by lane
+      const std::size_t i = ch.first + l;
+      double s = in[i];
+      if constexpr (product) s = s + k.shift[i] * t[i];
+      if constexpr (between) s = between_terms(k, i, s, t_between);
+      for (std::size_t h = 0; h < ch.slots; ++h) s = s + ch.conductance[lanes * h + l] * y[ch.column[lanes * h + l]];
+      const double yi = s * k.inverse[i];
+      y[i] = yi;
+      if constexpr (product) {
+        const double qi = yi + t[i];
+        out[i] = qi;
+        if constexpr (dot) pq.add(i, in[i] * qi);
+      }
+    }
+  }
+  if constexpr (dot) pq.finish();
+}
+
+// The variant of each sweep for what it is asked (each a loop without tests).
+template <class P>
+[[gnu::always_inline]] inline void backward_variant(const SweepView& k, std::size_t block, const double* in, double* t,
+                                                    const DirectionPasses* passes, double* p) {
+  if (passes && passes->pending)
+    backward_block<P, true>(k, block, in, t, passes, p);
+  else
+    backward_block<P, false>(k, block, in, t, passes, p);
+}
+template <class P>
+[[gnu::always_inline]] inline void forward_variant(const SweepView& k, std::size_t block, const double* in,
+                                                   const double* t, const double* t_between, double* y, double* out,
+                                                   const DirectionPasses* passes) {
+  const bool between = k.between_start != nullptr;
+  if (!t)
+    forward_block<P, false, false, false>(k, block, in, t, t_between, y, out, passes);
+  else if (between && passes)
+    forward_block<P, true, true, true>(k, block, in, t, t_between, y, out, passes);
+  else if (between)
+    forward_block<P, true, true, false>(k, block, in, t, t_between, y, out, passes);
+  else if (passes)
+    forward_block<P, true, false, true>(k, block, in, t, t_between, y, out, passes);
+  else
+    forward_block<P, true, false, false>(k, block, in, t, t_between, y, out, passes);
+}
+
+void backward_plain(const SweepView& k, std::size_t block, const double* in, double* t, const DirectionPasses* passes,
+                    double* p) {
+  backward_variant<RowByRow>(k, block, in, t, passes, p);
+}
+void forward_plain(const SweepView& k, std::size_t block, const double* in, const double* t, const double* t_between,
+                   double* y, double* out, const DirectionPasses* passes) {
+  forward_variant<RowByRow>(k, block, in, t, t_between, y, out, passes);
+}
+#if defined(__x86_64__) || defined(__i386__)
+// The same sweeps in AVX2's 256-bit vectors (5000 packed elements: A^ v in
+// 0.75 of the time lane by lane), chosen at run time, so that one build
+// runs on every x86-64 CPU. Without FMA: a multiply and an add, as lane by
+// lane.
+[[gnu::target("avx2")]] void backward_wide(const SweepView& k, std::size_t block, const double* in, double* t,
+                                           const DirectionPasses* passes, double* p) {
+  backward_variant<WideLanes>(k, block, in, t, passes, p);
+}
+[[gnu::target("avx2")]] void forward_wide(const SweepView& k, std::size_t block, const double* in, const double* t,
+                                          const double* t_between, double* y, double* out,
+                                          const DirectionPasses* passes) {
+  forward_variant<WideLanes>(k, block, in, t, t_between, y, out, passes);
+}
+bool cpu_has_wide_lanes() { return __builtin_cpu_supports("avx2"); }
+#else
+constexpr auto backward_wide = backward_plain;
+constexpr auto forward_wide = forward_plain;
+bool cpu_has_wide_lanes() { return false; }
+#endif
 }  // namespace
 
-// The split of K's couplings into the sweeps' parts, rows in sweep order
-// (permuted: compared by sweep position, else by row).
-template <bool permuted>
-void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t head, std::size_t g0,
-                                 const std::vector<index_t>& sweep_position) {
+// The split of K's couplings into the sweeps' parts. The rows of each
+// block are first taken in base_row's order (the levels', or the rows'),
+// which fixes L and U: a coupling is lower where its other row comes
+// first. Each row's depth is then one more than the deepest of the rows
+// its lower couplings reach (0 without any), so rows of one depth are not
+// coupled to each other. The sweeps take the rows by depth, ties in the
+// base order: every coupling keeps its side, so L, U and M stay those of
+// the base order, but consecutive rows of one depth are independent, and
+// the sweeps take them lanes at a time (the chunks). Within a depth, rows
+// with more lower couplings, then more upper ones, come first, so that a
+// chunk's rows have similar counts and pad little.
+void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, const std::vector<index_t>& base_row) {
   const BondGraph& g = K.graph();
   const std::vector<double>& c = K.conductance();
   const std::vector<char>& free = K.free();
-  // Which kind the coupling k of global row i (in the block of global rows
-  // [begin, end)) is: 0 lower, 1 upper (swept before or after row i), 2
-  // between blocks (or ranks), 3 not a coupling of the system. Without
-  // branches: j before i is a coin toss, and mispredicting it made this
-  // set-up as slow as five iterations.
+  std::vector<index_t> base_position(n_);  // where local row r is in the base order
+  for (std::size_t k = 0; k < n_; ++k) base_position[static_cast<std::size_t>(base_row[k])] = static_cast<index_t>(k);
+  // Which kind the coupling e of global row i (in the block of global rows
+  // [begin, end)) is: 0 lower, 1 upper (before or after row i in the base
+  // order), 2 between blocks (or ranks), 3 not a coupling of the system.
+  // Without branches: j before i is a coin toss, and mispredicting it made
+  // this set-up as slow as five iterations.
   const index_t* neighbor = g.neighbor.data();
   const index_t* bond = g.bond.data();
   const double* conductance_of = c.data();
   const char* is_free = free.data();
-  const index_t* position = sweep_position.data();
-  auto kind = [=](std::size_t i, std::int64_t k, std::size_t begin, std::size_t end) {
-    const auto j = static_cast<std::size_t>(neighbor[k]);
-    const bool coupled = is_free[i] & is_free[j] & (conductance_of[bond[k]] != 0.0);
+  const index_t* position = base_position.data();
+  auto kind = [=](std::size_t i, std::int64_t e, std::size_t begin, std::size_t end) {
+    const auto j = static_cast<std::size_t>(neighbor[e]);
+    const bool coupled = is_free[i] & is_free[j] & (conductance_of[bond[e]] != 0.0);
     const bool outside = (j < begin) | (j >= end);
-    int inside;
-    if constexpr (permuted) {
-      const std::size_t j_here = outside ? i : j;  // a row of this block, whose position exists
-      inside = position[j_here - g0] > position[i - g0] ? 1 : 0;
-    } else {
-      inside = j > i ? 1 : 0;
-    }
+    const std::size_t j_here = outside ? i : j;  // a row of this block, whose position exists
+    const int inside = position[j_here - g0] > position[i - g0] ? 1 : 0;
     const int part = outside ? 2 : inside;
     return coupled ? part : 3;
   };
-  counts_.assign(n_, RowCounts{});
-  // A row whose bonds are all couplings within its block is plain: its
-  // neighbours are sorted (BondGraph), so its lower couplings are its first
-  // `lower` bonds and its upper ones the rest, copied below without sorting
-  // each bond into its kind (5000 packed elements: this set-up in 185 us
-  // against 220). Rows next to imposed potentials, block and rank edges are
-  // not: -1. Swept out of row order, no row is plain: each bond's kind is
-  // kept from this pass for the copy instead (5000 packed elements: the
-  // set-up in 320 us against 350 computing it again).
-  std::vector<std::int16_t> plain_lower(n_, -1);
+  // One pass over the base order: each bond's kind, each row's counts and depth.
+  struct Counts {
+    std::uint16_t lower = 0, upper = 0, between = 0;
+  };
+  std::vector<Counts> counts(n_);   // by base position
+  std::vector<std::int32_t> depth(n_, 0);  // by base position
   const std::int64_t first_bond = g.offset[g0];
-  std::vector<std::uint8_t> kept_kind(permuted ? static_cast<std::size_t>(g.offset[g0 + n_] - first_bond) : 0);
-  for (std::size_t block = 0; block < blocks(); ++block) {
+  std::vector<std::uint8_t> kept_kind(static_cast<std::size_t>(g.offset[g0 + n_] - first_bond));
+  parallel_for(blocks(), n_, [&](std::size_t block) {
+    // Local copies of what the loop reads: its stores of bytes (kept_kind)
+    // could alias anything reached through a reference, which the compiler
+    // would then load again at every bond.
+    const auto kind_of = kind;
+    const std::int64_t* offset = g.offset.data();
+    const index_t* rows = base_row.data();
+    std::uint8_t* kinds = kept_kind.data() - first_bond;
+    std::int32_t* depth_at = depth.data();
+    Counts* counts_at = counts.data();
     const std::size_t begin = g0 + block_first_[block], end = g0 + block_first_[block + 1];
-    parallel_for(end - begin, [&](std::size_t r) {
-      const std::size_t i = begin + r;  // in row order, each row's counts where it is swept
+    for (std::size_t k = block_first_[block]; k < block_first_[block + 1]; ++k) {
+      const std::size_t i = g0 + static_cast<std::size_t>(rows[k]);
       std::uint64_t packed = 0;  // four 16-bit counters, one per kind
-      for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {
-        const int p = kind(i, k, begin, end);
-        if constexpr (permuted) kept_kind[static_cast<std::size_t>(k - first_bond)] = static_cast<std::uint8_t>(p);
+      std::int32_t deepest = 0;
+      for (std::int64_t e = offset[i], e_end = offset[i + 1]; e < e_end; ++e) {
+        const int p = kind_of(i, e, begin, end);
+        kinds[e] = static_cast<std::uint8_t>(p);
         packed += std::uint64_t{1} << (16 * p);
+        // Without branches: a lower coupling's row, else row i itself (read, not used).
+        const std::size_t lower = p == 0;
+        const std::size_t waits_for = i + lower * (static_cast<std::size_t>(neighbor[e]) - i);
+        deepest = std::max(deepest, static_cast<std::int32_t>(lower) * (depth_at[position[waits_for - g0]] + 1));
       }
-      const std::size_t at = static_cast<std::size_t>(position[i - g0]);
-      counts_[at] = {static_cast<std::uint16_t>(packed), static_cast<std::uint16_t>(packed >> 16),
-                     static_cast<std::uint16_t>(packed >> 32)};
-      if (!permuted && (packed >> 32) == 0 && g.offset[i + 1] > g.offset[i])
-        plain_lower[at] = static_cast<std::int16_t>(packed & 0xffff);
-    });
-  }
-  head_slots_ = head ? head : choose_head_length(counts_);
-  for (RowCounts& r : counts_) {  // from here on, the couplings beyond the head
-    r.lower = static_cast<std::uint16_t>(r.lower > head_slots_ ? r.lower - head_slots_ : 0);
-    r.upper = static_cast<std::uint16_t>(r.upper > head_slots_ ? r.upper - head_slots_ : 0);
-  }
-  // Each block's first entry of each kind (a running sum over the rows).
-  Couplings* parts[3] = {&lower_, &upper_, &between_};
-  for (Couplings* part : parts) part->block_start.assign(blocks() + 1, 0);
-  std::int64_t total[3] = {0, 0, 0};
+      depth_at[k] = deepest;
+      counts_at[k] = {static_cast<std::uint16_t>(packed), static_cast<std::uint16_t>(packed >> 16),
+                      static_cast<std::uint16_t>(packed >> 32)};
+    }
+  });
+  // The sweep order: each block's base positions by depth, then by their
+  // counts (two stable counting sorts), then its chunks.
+  std::vector<index_t> by_counts(n_), order(n_);  // base positions
+  std::iota(by_counts.begin(), by_counts.end(), index_t{0});
+  std::vector<std::size_t> count;
+  constexpr std::size_t most = 15;  // counts beyond are sorted as 15
+  auto counts_key = [&](index_t k) {
+    const Counts& r = counts[static_cast<std::size_t>(k)];
+    return (most - std::min<std::size_t>(r.lower, most)) * (most + 1) + (most - std::min<std::size_t>(r.upper, most));
+  };
+  auto depth_key = [&](index_t k) { return static_cast<std::size_t>(depth[static_cast<std::size_t>(k)]); };
+  sweep_row_.resize(n_);
+  chunk_first_.clear();
+  block_chunk_.assign(blocks() + 1, 0);
   for (std::size_t block = 0; block < blocks(); ++block) {
-    for (int p = 0; p < 3; ++p) parts[p]->block_start[block] = total[p];
-    for (std::size_t r = block_first_[block]; r < block_first_[block + 1]; ++r) {
-      total[0] += static_cast<std::int64_t>(head_slots_) + counts_[r].lower;
-      total[1] += static_cast<std::int64_t>(head_slots_) + counts_[r].upper;
-      total[2] += counts_[r].between;
+    const std::size_t begin = block_first_[block], end = block_first_[block + 1];
+    std::size_t deepest = 0;
+    for (std::size_t k = begin; k < end; ++k) deepest = std::max(deepest, depth_key(static_cast<index_t>(k)));
+    std::vector<index_t> tmp(by_counts);
+    counting_sort(tmp, by_counts, begin, end, (most + 1) * (most + 1), counts_key, count);
+    counting_sort(by_counts, order, begin, end, deepest + 1, depth_key, count);
+    block_chunk_[block] = chunk_first_.size();
+    for (std::size_t at = begin; at < end;) {
+      chunk_first_.push_back(static_cast<index_t>(at));
+      const std::size_t d = depth_key(order[at]);
+      const std::size_t chunk_end = std::min(end, at + lanes);
+      for (++at; at < chunk_end && depth_key(order[at]) == d; ++at) {}
     }
   }
-  for (int p = 0; p < 3; ++p) {
-    parts[p]->block_start[blocks()] = total[p];
-    parts[p]->column.resize(static_cast<std::size_t>(total[p]));
-    parts[p]->conductance.resize(static_cast<std::size_t>(total[p]));
+  block_chunk_[blocks()] = chunk_first_.size();
+  chunk_first_.push_back(static_cast<index_t>(n_));
+  std::vector<index_t> sweep_position(n_);  // where local row r is swept
+  for (std::size_t at = 0; at < n_; ++at) {
+    sweep_row_[at] = base_row[static_cast<std::size_t>(order[at])];
+    sweep_position[static_cast<std::size_t>(sweep_row_[at])] = static_cast<index_t>(at);
   }
+  // Each chunk's slots (its rows' most couplings of the kind), each row's couplings between blocks.
+  lower_.start.assign(chunks() + 1, 0);
+  upper_.start.assign(chunks() + 1, 0);
+  between_.row_start.assign(n_ + 1, 0);
+  for (std::size_t ch = 0; ch < chunks(); ++ch) {
+    // A block's last chunk has one slot more, of padding only: the fill
+    // below writes padding one slot past a row's last coupling.
+    const bool last_of_block = std::binary_search(block_chunk_.begin() + 1, block_chunk_.end(), ch + 1);
+    std::size_t lower = last_of_block, upper = last_of_block;
+    for (auto at = static_cast<std::size_t>(chunk_first_[ch]); at < static_cast<std::size_t>(chunk_first_[ch + 1]); ++at) {
+      const Counts& r = counts[static_cast<std::size_t>(order[at])];
+      lower = std::max<std::size_t>(lower, r.lower + last_of_block);
+      upper = std::max<std::size_t>(upper, r.upper + last_of_block);
+      between_.row_start[at + 1] = r.between;
+    }
+    lower_.start[ch + 1] = lower_.start[ch] + static_cast<std::int64_t>(lanes * lower);
+    upper_.start[ch + 1] = upper_.start[ch] + static_cast<std::int64_t>(lanes * upper);
+  }
+  for (std::size_t at = 0; at < n_; ++at) between_.row_start[at + 1] += between_.row_start[at];
+  for (Lanes* part : {&lower_, &upper_}) {
+    part->column.resize(static_cast<std::size_t>(part->start.back()));
+    part->conductance.resize(static_cast<std::size_t>(part->start.back()));
+  }
+  between_.column.resize(static_cast<std::size_t>(between_.row_start.back()));
+  between_.conductance.resize(static_cast<std::size_t>(between_.row_start.back()));
   // Columns are local: sweep positions of this rank's rows for the sweeps'
   // own couplings, and on several ranks for those between blocks the slot
   // in exchanged_t_ (this rank's rows, then ghosts; on a share, its element
@@ -154,99 +513,67 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t head, st
   diagonal_shift_.assign(n_, 0.0);
   const double* diagonal = K.diagonal().data();
   parallel_for(blocks(), n_, [&](std::size_t block) {
-    // Destinations by kind; kind 3 (not a coupling) writes into a scratch
-    // slot and does not advance, so the loop has no branch on the kind.
-    index_t scratch_column = 0;
-    double scratch_conductance = 0.0;
-    index_t* column[4] = {lower_.column.data(), upper_.column.data(), between_.column.data(), &scratch_column};
-    double* conductance[4] = {lower_.conductance.data(), upper_.conductance.data(), between_.conductance.data(),
-                              &scratch_conductance};
-    std::int64_t next[4] = {lower_.block_start[block], upper_.block_start[block], between_.block_start[block], 0};
-    const std::size_t begin = g0 + block_first_[block], end = g0 + block_first_[block + 1];
-    // Padding reads the row each sweep writes first: the block's first row
-    // going forward, its last going back. Those rows have no couplings of
-    // that kind; each sweep writes 0 into that row's slot before it starts,
-    // so their own padding reads 0, and every later row a written value.
+    const std::int64_t* offset = g.offset.data();
+    const std::uint8_t* kinds = kept_kind.data() - first_bond;
+    // Padding reads the row each sweep writes first, which has no coupling
+    // of that kind: the block's first row going forward, its last going back.
     const index_t pad_column[2] = {static_cast<index_t>(block_first_[block]),
                                    static_cast<index_t>(block_first_[block + 1] - 1)};
-    // Any other row: each bond sorted into its kind.
-    auto copy_sorted = [&](std::size_t i) {
-      // Every row has a head: pad it first, its couplings then overwrite
-      // the padding (without a loop that exits at the row's count).
-      const std::int64_t row_start[2] = {next[0], next[1]};
-      for (int p = 0; p < 2; ++p)
-        for (std::size_t h = 0; h < head_slots_; ++h) {
-          column[p][next[p] + static_cast<std::int64_t>(h)] = pad_column[p];
-          conductance[p][next[p] + static_cast<std::int64_t>(h)] = 0.0;
+    Lanes* parts[2] = {&lower_, &upper_};
+    for (int p = 0; p < 2; ++p) {  // every slot padding first, the couplings then written over it
+      const std::int64_t from = parts[p]->start[block_chunk_[block]], to = parts[p]->start[block_chunk_[block + 1]];
+      std::fill(parts[p]->column.begin() + from, parts[p]->column.begin() + to, pad_column[p]);
+      std::fill(parts[p]->conductance.begin() + from, parts[p]->conductance.begin() + to, 0.0);
+    }
+    for (std::size_t ch = block_chunk_[block]; ch < block_chunk_[block + 1]; ++ch) {
+      const auto chunk_begin = static_cast<std::size_t>(chunk_first_[ch]);
+      for (std::size_t at = chunk_begin; at < static_cast<std::size_t>(chunk_first_[ch + 1]); ++at) {
+        const std::size_t i = g0 + static_cast<std::size_t>(sweep_row_[at]), l = at - chunk_begin;
+        // Lane l of the chunk's slots. Each bond writes one slot of each
+        // triangle, the next free one of lane l: its coupling where it is
+        // of that kind and advances, else padding, which a later coupling
+        // overwrites or which stays padding (at most one slot past the
+        // row's last: in the next chunk of the block, or in the last
+        // chunk's extra slot). So the loop has no branch on the kind.
+        index_t* column[2] = {lower_.column.data() + lower_.start[ch] + l, upper_.column.data() + upper_.start[ch] + l};
+        double* conductance[2] = {lower_.conductance.data() + lower_.start[ch] + l,
+                                  upper_.conductance.data() + upper_.start[ch] + l};
+        std::int64_t next[2] = {0, 0}, between = between_.row_start[at];
+        for (std::int64_t e = offset[i], e_end = offset[i + 1]; e < e_end; ++e) {  // CSR order inside each kind
+          const int p = kinds[e];
+          const index_t j = neighbor[e];
+          const double c_e = conductance_of[bond[e]];
+          // A row of this rank (p < 2, or p = 2 on one rank) by its sweep
+          // position; kind 3 reads row i's, whose position exists.
+          const index_t own = sweep_position[p < 2 || (p == 2 && !halo_) ? static_cast<std::size_t>(j) - g0 : i - g0];
+          for (int q = 0; q < 2; ++q) {
+            const bool kept = p == q;
+            column[q][next[q]] = kept ? own : pad_column[q];
+            conductance[q][next[q]] = kept ? c_e : 0.0;
+            next[q] += kept ? static_cast<std::int64_t>(lanes) : 0;
+          }
+          if (p == 2) {  // rows on a block's or rank's edge only
+            between_.column[static_cast<std::size_t>(between)] = halo_ ? (on_share_ ? j : slot(j)) : own;
+            between_.conductance[static_cast<std::size_t>(between++)] = c_e;
+          }
         }
-      for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {  // CSR order inside each kind
-        int p;
-        if constexpr (permuted)
-          p = kept_kind[static_cast<std::size_t>(k - first_bond)];
-        else
-          p = kind(i, k, begin, end);
-        const index_t j = neighbor[k];
-        // A row of this rank (p < 2, or p = 2 on one rank) by its sweep
-        // position; kind 3 reads row i's, whose position exists.
-        index_t own;
-        if constexpr (permuted)
-          own = position[p < 2 || (p == 2 && !halo_) ? static_cast<std::size_t>(j) - g0 : i - g0];
-        else
-          own = static_cast<index_t>(static_cast<std::size_t>(j) - g0);
-        column[p][next[p]] = p == 2 && halo_ ? (on_share_ ? j : slot(j)) : own;
-        conductance[p][next[p]] = conductance_of[bond[k]];
-        next[p] += p < 3;
-      }
-      for (int p = 0; p < 2; ++p) next[p] = std::max(next[p], row_start[p] + static_cast<std::int64_t>(head_slots_));
-    };
-    // A plain row's m couplings of one kind from bond `from` on: the head
-    // (its first m, then padding) in a loop of fixed length, the rest after.
-    auto copy_plain = [&](int p, std::int64_t from, std::int64_t m, std::int64_t any_bond) {
-      index_t* to_column = column[p] + next[p];
-      double* to_conductance = conductance[p] + next[p];
-      for (std::int64_t h = 0; h < static_cast<std::int64_t>(head_slots_); ++h) {
-        // Without branches (h < m changes from row to row): a padding slot
-        // reads a bond that exists and keeps none of it.
-        const std::int64_t real = h < m;
-        const std::int64_t k = real * (from + h) + (1 - real) * any_bond;
-        const auto column_k = static_cast<index_t>(static_cast<std::size_t>(neighbor[k]) - g0);
-        to_column[h] = static_cast<index_t>(pad_column[p] + real * (column_k - pad_column[p]));
-        to_conductance[h] = static_cast<double>(real) * conductance_of[bond[k]];
-      }
-      for (std::int64_t h = static_cast<std::int64_t>(head_slots_); h < m; ++h) {
-        to_column[h] = static_cast<index_t>(static_cast<std::size_t>(neighbor[from + h]) - g0);
-        to_conductance[h] = conductance_of[bond[from + h]];
-      }
-      next[p] += std::max(m, static_cast<std::int64_t>(head_slots_));
-    };
-    for (std::size_t at = block_first_[block]; at < block_first_[block + 1]; ++at) {  // in sweep order
-      const std::size_t i = g0 + static_cast<std::size_t>(sweep_row_[at]);
-      const std::int64_t lower_count = plain_lower[at];
-      if (lower_count >= 0) {
-        const std::int64_t k0 = g.offset[i], k1 = g.offset[i + 1];
-        copy_plain(0, k0, lower_count, k0);
-        copy_plain(1, k0 + lower_count, k1 - k0 - lower_count, k0);
-      } else {
-        copy_sorted(i);
-      }
-      const double d = diagonal[i - g0];
-      if (free[i] && d > 0.0) {
-        scaled_diagonal_[at] = d / omega_;
-        inverse_scaled_[at] = omega_ / d;
-        diagonal_shift_[at] = d - 2.0 * scaled_diagonal_[at];
+        const double d = diagonal[i - g0];
+        if (free[i] && d > 0.0) {
+          scaled_diagonal_[at] = d / omega_;
+          inverse_scaled_[at] = omega_ / d;
+          diagonal_shift_[at] = d - 2.0 * scaled_diagonal_[at];
+        }
       }
     }
   });
 }
 
-SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t block_rows, std::size_t head,
-                       const std::vector<std::int32_t>* levels)
-    : n_(K.size()), omega_(omega), halo_(K.halo()) {
+SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t block_rows,
+                       const std::vector<std::int32_t>* levels, bool wide)
+    : n_(K.size()), omega_(omega), wide_(wide && cpu_has_wide_lanes()), halo_(K.halo()) {
   block_rows = std::max<std::size_t>(1, block_rows);
   if (!(omega > 0.0 && omega < 2.0))
     throw InputError("ssor-cg: relaxation = " + number_text(omega) + " is outside (0, 2), where SSOR converges");
-  static_assert(max_head_length == 6, "with_head_length has a case for each length");
-  if (head > max_head_length) throw std::logic_error("SsorSystem: a head of " + std::to_string(head) + " couplings");
   const std::vector<char>& free = K.free();
   const std::size_t first = K.first_row();  // global index of local row 0
   const std::size_t g0 = K.row_element(0);  // its element in K's graph (first, except on a share)
@@ -260,22 +587,14 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
   if (levels && levels->size() != free.size())
     throw std::logic_error("SsorSystem: " + std::to_string(levels->size()) + " sweep levels for " +
                            std::to_string(free.size()) + " elements");
-  // The order of the sweeps inside each block: by level where levels are
-  // given, else (or where they change nothing) the rows' own.
-  if (levels) sweep_row_ = sweep_rows(*levels, g0, block_first_);
-  permuted_ = false;
-  for (std::size_t k = 0; k < sweep_row_.size(); ++k) permuted_ |= sweep_row_[k] != static_cast<index_t>(k);
-  if (!permuted_) {
-    sweep_row_.resize(n_);
-    std::iota(sweep_row_.begin(), sweep_row_.end(), index_t{0});
-  }
-  std::vector<index_t> sweep_position(n_);  // where local row r is swept
-  for (std::size_t at = 0; at < n_; ++at)
-    sweep_position[static_cast<std::size_t>(sweep_row_[at])] = static_cast<index_t>(at);
-  if (permuted_)
-    split_couplings<true>(K, head, g0, sweep_position);
+  // The base order inside each block (which fixes L and U): by level where
+  // levels are given, else the rows' own.
+  std::vector<index_t> base_row(n_);
+  if (levels)
+    base_row = level_order(*levels, g0, block_first_);
   else
-    split_couplings<false>(K, head, g0, sweep_position);
+    std::iota(base_row.begin(), base_row.end(), index_t{0});
+  split_couplings(K, g0, base_row);
   // On several ranks the couplings between blocks read t in K's numbering
   // (this rank's rows from exchange_slot_, then its ghosts), where the halo
   // exchanges it.
@@ -287,30 +606,18 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
   y_.assign(n_, 0.0);
 }
 
-// The sweeps take raw pointers first, so that the compiler keeps them in
-// registers inside the loops (through `this` it reloads them at every
-// coupling: 1.6 times slower). Each walks its block's rows in order (the
-// backward sweep in reverse) with a running entry index per kind.
-struct SsorSystem::Rows {
-  struct Part {
-    const index_t* column;
-    const double* conductance;
-    const std::int64_t* block_start;
-  };
-  Part lower, upper, between;
-  const RowCounts* counts;
-  const double *scaled, *inverse, *shift;
-  const std::size_t* block_first;
-  std::size_t first(std::size_t block) const { return block_first[block]; }
-  std::size_t last(std::size_t block) const { return block_first[block + 1]; }
-};
-
-SsorSystem::Rows SsorSystem::rows() const {
-  auto part = [](const Couplings& c) {
-    return Rows::Part{c.column.data(), c.conductance.data(), c.block_start.data()};
-  };
-  return {part(lower_),      part(upper_),          part(between_),          counts_.data(),
-          scaled_diagonal_.data(), inverse_scaled_.data(), diagonal_shift_.data(), block_first_.data()};
+SweepView SsorSystem::view() const {
+  auto part = [](const Lanes& c) { return SweepView::Part{c.column.data(), c.conductance.data(), c.start.data()}; };
+  return {part(lower_),
+          part(upper_),
+          between_.column.data(),
+          between_.conductance.data(),
+          between_.column.empty() ? nullptr : between_.row_start.data(),
+          chunk_first_.data(),
+          block_chunk_.data(),
+          scaled_diagonal_.data(),
+          inverse_scaled_.data(),
+          diagonal_shift_.data()};
 }
 
 void SsorSystem::to_sweep_order(const std::vector<double>& local, std::vector<double>& swept) const {
@@ -325,90 +632,46 @@ void SsorSystem::from_sweep_order(const double* swept, double* local) const {
 void SsorSystem::forward_sweep(const std::vector<double>& b, std::vector<double>& b_hat) const {
   if (&b == &b_hat) throw std::logic_error("SsorSystem::forward_sweep: the output must not be the input");
   b_hat.resize(n_);
-  const Rows k = rows();
   std::vector<double> swept;
-  if (permuted_) to_sweep_order(b, swept);
-  const double* in = permuted_ ? swept.data() : b.data();
-  double* y = b_hat.data();
-  with_head_length(head_slots_, [&](auto head) {
-    parallel_for(blocks(), n_, [&](std::size_t block) {
-      std::int64_t e = k.lower.block_start[block];
-      if (k.last(block) > k.first(block)) y[k.first(block)] = 0.0;  // what the first row's padding reads
-      for (std::size_t i = k.first(block); i < k.last(block); ++i) {
-        double s = in[i];
-        for (std::size_t h = 0; h < head; ++h) s += k.lower.conductance[e + h] * y[k.lower.column[e + h]];
-        e += head;
-        for (const std::int64_t end = e + k.counts[i].lower; e < end; ++e) s += k.lower.conductance[e] * y[k.lower.column[e]];
-        y[i] = s * k.inverse[i];
-      }
-    });
+  to_sweep_order(b, swept);
+  const SweepView k = view();
+  parallel_for(blocks(), n_, [&](std::size_t block) {
+    (wide_ ? forward_wide : forward_plain)(k, block, swept.data(), nullptr, nullptr, b_hat.data(), nullptr, nullptr);
   });
 }
 
 void SsorSystem::backward_sweep(const std::vector<double>& x_hat, std::vector<double>& x) const {
   if (&x_hat == &x) throw std::logic_error("SsorSystem::backward_sweep: the output must not be the input");
   if (x.size() < n_) x.resize(n_);
-  if (!permuted_) return backward_rows(x_hat.data(), x.data(), nullptr, nullptr);
   std::vector<double> swept(n_);
   backward_rows(x_hat.data(), swept.data(), nullptr, nullptr);
   from_sweep_order(swept.data(), x.data());
 }
 
 void SsorSystem::backward_rows(const double* in, double* t, const DirectionPasses* passes, double* p) const {
-  const Rows k = rows();
-  auto sweep = [&]<std::size_t head, bool update>(std::size_t block) {
-    std::int64_t e = k.upper.block_start[block + 1];
-    if (k.last(block) > k.first(block)) t[k.last(block) - 1] = 0.0;  // what the last row's padding reads
-    for (std::size_t i = k.last(block); i-- > k.first(block);) {
-      double s;
-      if constexpr (update) {  // the CG's x += alpha p, p = d r + beta p, as it makes them apart
-        const double pi = p[i];
-        passes->x[i] += passes->alpha * pi;
-        s = passes->d[i] * passes->r[i] + passes->beta * pi;
-        p[i] = s;
-      } else {
-        s = in[i];
-      }
-      for (const std::int64_t begin = e - k.counts[i].upper; e > begin;) {  // the row in reverse
-        --e;
-        s += k.upper.conductance[e] * t[k.upper.column[e]];
-      }
-      e -= head;
-      for (std::size_t h = head; h-- > 0;) s += k.upper.conductance[e + h] * t[k.upper.column[e + h]];
-      t[i] = s * k.inverse[i];
-    }
-  };
-  with_head_length(head_slots_, [&](auto head) {
-    if (passes && passes->pending)
-      parallel_for(blocks(), n_, [&](std::size_t block) { sweep.template operator()<head, true>(block); });
-    else
-      parallel_for(blocks(), n_, [&](std::size_t block) { sweep.template operator()<head, false>(block); });
-  });
+  const SweepView k = view();
+  parallel_for(blocks(), n_, [&](std::size_t block) { (wide_ ? backward_wide : backward_plain)(k, block, in, t, passes, p); });
 }
 
 void SsorSystem::triangle_product(bool lower, const std::vector<double>& x, std::vector<double>& out) const {
   out.resize(n_);
-  const Rows k = rows();
-  const Rows::Part& part = lower ? k.lower : k.upper;
-  const std::uint16_t RowCounts::*count = lower ? &RowCounts::lower : &RowCounts::upper;
-  const double* in = x.data();
-  double* o = out.data();
-  with_head_length(head_slots_, [&](auto head) {
-    parallel_for(blocks(), n_, [&](std::size_t block) {
-      std::int64_t e = part.block_start[block];
-      for (std::size_t i = k.first(block); i < k.last(block); ++i) {
-        double s = k.scaled[i] * in[i];
-        for (std::size_t h = 0; h < head; ++h) s -= part.conductance[e + h] * in[part.column[e + h]];
-        e += head;
-        for (const std::int64_t end = e + k.counts[i].*count; e < end; ++e) s -= part.conductance[e] * in[part.column[e]];
-        o[i] = s;
+  const SweepView k = view();
+  const SweepView::Part& part = lower ? k.lower : k.upper;
+  parallel_for(blocks(), n_, [&](std::size_t block) {
+    for (std::size_t c = block_chunk_[block]; c < block_chunk_[block + 1]; ++c) {
+      const Chunk ch(k, part, c);
+      for (std::size_t l = 0; l < ch.rows; ++l) {
+        const std::size_t i = ch.first + l;
+        double s = k.scaled[i] * x[i];
+        for (std::size_t h = 0; h < ch.slots; ++h)
+          s -= ch.conductance[lanes * h + l] * x[static_cast<std::size_t>(ch.column[lanes * h + l])];
+        out[i] = s;
       }
-    });
+    }
   });
 }
 
 void SsorSystem::upper_product(const std::vector<double>& x, std::vector<double>& x_hat) const {
-  if (!permuted_) return triangle_product(false, x, x_hat);
   std::vector<double> swept;
   to_sweep_order(x, swept);
   triangle_product(false, swept, x_hat);
@@ -452,76 +715,10 @@ void SsorSystem::product(const double* v, double* out, const DirectionPasses* pa
   }
   // y = (D~ + L)^-1 (v + (D - 2 D~) t + E t), and A^ v = y + t. E reaches
   // other blocks' t, all known after the first sweep.
-  const Rows k = rows();
-  const double* in = v;
-  const double* t = t_.data();
-  double* y = y_.data();
-  double* o = out;
-  const std::size_t sum_block = passes ? passes->sum_block : n_ + 1;
-  // Without couplings between blocks (one block on one rank) the row loop
-  // has no E part at all (5000 elements: 21.2 against 22.7 us per product).
-  auto sweep = [&]<bool between, std::size_t head, bool dot>(std::size_t block) {
-    std::int64_t e = k.lower.block_start[block], f = k.between.block_start[block];
-    if (k.last(block) > k.first(block)) y[k.first(block)] = 0.0;  // what the first row's padding reads
-    for (std::size_t c = k.first(block); c < k.last(block);) {  // reduction block by reduction block
-      const std::size_t c_end = std::min(k.last(block), (c / sum_block + 1) * sum_block);
-      double pq = 0.0;
-      for (std::size_t i = c; i < c_end; ++i) {
-        double s = in[i] + k.shift[i] * t[i];
-        if constexpr (between)
-          for (const std::int64_t end = f + k.counts[i].between; f < end; ++f)
-            s -= k.between.conductance[f] * t_between[k.between.column[f]];
-        for (std::size_t h = 0; h < head; ++h) s += k.lower.conductance[e + h] * y[k.lower.column[e + h]];
-        e += head;
-        for (const std::int64_t end = e + k.counts[i].lower; e < end; ++e) s += k.lower.conductance[e] * y[k.lower.column[e]];
-        const double yi = s * k.inverse[i];
-        y[i] = yi;
-        const double qi = yi + t[i];
-        o[i] = qi;
-        if constexpr (dot) pq += in[i] * qi;
-      }
-      if constexpr (dot) passes->partials[c / sum_block] = pq;
-      c = c_end;
-    }
-  };
-  with_head_length(head_slots_, [&](auto head) {
-    auto run = [&]<bool between, bool dot>() {
-      parallel_for(blocks(), n_, [&](std::size_t block) { sweep.template operator()<between, head, dot>(block); });
-    };
-    const bool between = !between_.column.empty();
-    if (passes) {
-      if (between) run.template operator()<true, true>();
-      else run.template operator()<false, true>();
-    } else {
-      if (between) run.template operator()<true, false>();
-      else run.template operator()<false, false>();
-    }
+  const SweepView k = view();
+  parallel_for(blocks(), n_, [&](std::size_t block) {
+    (wide_ ? forward_wide : forward_plain)(k, block, v, t_.data(), t_between, y_.data(), out, passes);
   });
-}
-
-// The head: the shortest length that at most a fifth of the coupled rows
-// exceed, in either triangle (the packings of 5000 and 20 000 elements: 4,
-// of 10^5: 5, whose rows have more couplings; the simple-cubic lattice: 3).
-// Measured on the 5000- and 20 000-element packings and the 95 511-element
-// lattice (benchmarks/README.md, "Padded heads"): on the 20 000 packing a
-// head of 3 leaves the remainder loop to a third of the rows (1.68 times
-// the solve time of 4), 5 stores more padding than it saves (1.07); on the
-// lattice 4 takes 1.16 times the time of 3.
-std::size_t SsorSystem::choose_head_length(const std::vector<RowCounts>& counts) {
-  constexpr std::size_t most = 16;  // longer rows are counted as 16
-  std::size_t lower[most + 1] = {}, upper[most + 1] = {}, coupled = 0;
-  for (const RowCounts& r : counts) {
-    ++lower[std::min<std::size_t>(r.lower, most)];
-    ++upper[std::min<std::size_t>(r.upper, most)];
-    coupled += r.lower + r.upper > 0;
-  }
-  std::size_t head = 1;
-  for (; head < max_head_length; ++head) {
-    std::size_t beyond_lower = 0, beyond_upper = 0;  // rows with more couplings than the head holds
-    for (std::size_t c = head + 1; c <= most; ++c) beyond_lower += lower[c], beyond_upper += upper[c];
-    if (5 * std::max(beyond_lower, beyond_upper) <= coupled) break;
-  }
-  return head;
 }
 
 double automatic_relaxation(std::size_t unknowns, double shift, double imbalance) {

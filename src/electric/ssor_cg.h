@@ -42,6 +42,20 @@
 // simple-cubic lattice the Morton curve already runs every bond from its
 // lower to its higher coordinate, as the slabs do: L and U hold the same
 // couplings, M is the same matrix, v the same bits, and the curve is kept.
+// Within that order (the base order, which fixes L and U) each row has a
+// depth: one more than the deepest row its lower couplings reach, 0 for a
+// row without any. Rows of one depth are not coupled to each other, so
+// the sweeps take the rows by depth (ties in the base order) without
+// changing L, U or M, and sweep up to `lanes` consecutive rows of one
+// depth at once: a chunk, whose couplings are stored slot by slot, lane by
+// lane, padded to its longest row (split_couplings). The 5000-element
+// packing has 171 depths of ~29 rows: 1319 chunks, 1.16 stored couplings
+// per coupling. Where the CPU has AVX2 a chunk is one 256-bit vector, else
+// its rows run one by one: the same operations, so the same bits. Whole
+// ssor-cg solves on the packings, 1 thread, against the rows one by one
+// (benchmarks/README.md, "Four rows at a time"): the solve 0.89, 0.80 and
+// 0.66 of the time at 5000, 20 000 and 10^5 elements, with the set-up
+// 0.98, 0.90 and 0.77.
 // The transformed system numbers its rows in sweep order (sweep_row):
 // apply, scaled_diagonal, the output of forward_sweep and upper_product
 // and the input of backward_sweep; their other vectors are in K's order.
@@ -91,19 +105,23 @@
 
 namespace ohm {
 
+struct SweepView;
+
 class SsorSystem final : public LinearOperator {
  public:
   static constexpr std::size_t default_block_rows = 524288;
+  // Rows swept together: up to this many consecutive rows of one depth.
+  static constexpr std::size_t lanes = 4;
 
   // omega in (0, 2): the relaxation factor (1: symmetric Gauss-Seidel);
   // block_rows: rows per block (smaller only to test or measure blocking);
-  // head: couplings in each row's fixed-length head, 1 to 6, or 0 to choose
-  // it from the rows (another value only to test or measure the layout:
-  // every head length gives the same bits).
   // levels: null, or one per element of K's graph: each block's rows
-  // swept by increasing level (ties in row order).
+  // swept by increasing level (ties in row order);
+  // wide: sweep four rows at once in the CPU's 256-bit vectors where it has
+  // them (AVX2), else (or false) lane by lane: the same operations in the
+  // same order, so the same bits.
   SsorSystem(const NetworkLaplacian& K, double omega, std::size_t block_rows = default_block_rows,
-             std::size_t head = 0, const std::vector<std::int32_t>* levels = nullptr);
+             const std::vector<std::int32_t>* levels = nullptr, bool wide = true);
   SsorSystem(const SsorSystem&) = delete;  // original_residual_ refers to this object
   SsorSystem& operator=(const SsorSystem&) = delete;
   std::size_t size() const override { return n_; }
@@ -126,8 +144,12 @@ class SsorSystem final : public LinearOperator {
   const std::vector<double>& scaled_diagonal() const { return scaled_diagonal_; }
   // Blocks of this rank's rows (0 on a rank with none).
   std::size_t blocks() const { return block_first_.size() - 1; }
-  // Couplings each row keeps in its fixed-length head (the rest follow it).
-  std::size_t head_length() const { return head_slots_; }
+  // Whether the sweeps run in 256-bit vectors.
+  bool wide() const { return wide_; }
+  // Groups of rows swept together, and the lower and upper couplings they
+  // store (padding included).
+  std::size_t chunks() const { return chunk_first_.size() - 1; }
+  std::size_t stored_couplings() const { return lower_.column.size() + upper_.column.size(); }
   // The relaxation factor omega.
   double relaxation() const { return omega_; }
   // The local row swept at-th (the transformed system's row at).
@@ -152,51 +174,41 @@ class SsorSystem final : public LinearOperator {
   void backward_rows(const double* in, double* t, const DirectionPasses* passes, double* p) const;
   // out = (D~ + L) x (lower) or (D~ + U) x.
   void triangle_product(bool lower, const std::vector<double>& x, std::vector<double>& out) const;
-  template <bool permuted>
-  void split_couplings(const NetworkLaplacian& K, std::size_t head, std::size_t g0,
-                       const std::vector<index_t>& sweep_position);
-  struct Rows;
-  Rows rows() const;
+  void split_couplings(const NetworkLaplacian& K, std::size_t g0, const std::vector<index_t>& base_row);
+  SweepView view() const;
   // swept[at] = local[sweep_row(at)], and back.
   void to_sweep_order(const std::vector<double>& local, std::vector<double>& swept) const;
   void from_sweep_order(const double* swept, double* local) const;
 
-  // Couplings of one kind, conductances c > 0 (K's entries are -c), row
-  // after row in row order: each sweep streams the parts it needs once.
-  // Lower and upper couplings: every row starts with a head of
-  // head_length() entries, a short row's filled up with conductance 0 (its
-  // column a row the sweep has already written), so that the sweeps sum the
-  // head in a loop of fixed length and only the rest, of the rows that have
-  // more, in a loop whose length changes from row to row. A packed element
-  // has 0 to 9 couplings to earlier rows, and a loop exit that moves with
-  // them mispredicts at nearly every row: on the 20 000-element packing the
-  // solve is 2.2 times faster with heads of 4 than with heads of 1
-  // (benchmarks/README.md, "Padded heads"). The sums run in the same order,
-  // so the bits are those of rows without padding.
-  struct Couplings {
+  // The lower or upper couplings (conductances c > 0; K's entries are -c),
+  // chunk after chunk: a chunk of w <= lanes rows stores s slots of lanes
+  // entries, entry (slot h, lane l) at start[chunk] + lanes h + l, s the
+  // most couplings any of its rows has. A row with fewer fills its lane up
+  // with conductance 0, its column the block's first row going forward and
+  // its last going back: rows with no couplings of that kind, which each
+  // sweep writes first.
+  struct Lanes {
     std::vector<index_t> column;
     std::vector<double> conductance;
-    std::vector<std::int64_t> block_start;  // first entry of each block's rows
+    std::vector<std::int64_t> start;  // per chunk, then the total
   };
-  // How many couplings row i has to earlier and later rows of its block
-  // beyond its head, and to other blocks.
-  struct RowCounts {
-    std::uint16_t lower = 0, upper = 0, between = 0;
+  // Couplings to other blocks (or ranks), row after row in sweep order.
+  struct Between {
+    std::vector<index_t> column;
+    std::vector<double> conductance;
+    std::vector<std::int64_t> row_start;  // per row, then the total
   };
-  static constexpr std::size_t max_head_length = 6;
-  // The head length for rows with these counts (all couplings, before the
-  // head is taken off).
-  static std::size_t choose_head_length(const std::vector<RowCounts>& counts);
 
   std::size_t n_ = 0;                     // this rank's rows
   double omega_ = 1.0;
+  bool wide_ = false;
   std::vector<index_t> sweep_row_;        // the local row swept at-th
-  bool permuted_ = false;                 // any row swept out of row order
   const Halo* halo_ = nullptr;            // several ranks: K's ghosts
   std::vector<std::size_t> block_first_;  // first local row of each block, then n_
-  Couplings lower_, upper_, between_;
-  std::vector<RowCounts> counts_;
-  std::size_t head_slots_ = 1;            // couplings in each row's head
+  std::vector<std::size_t> block_chunk_;  // first chunk of each block, then chunks()
+  std::vector<index_t> chunk_first_;      // first sweep position of each chunk, then n_
+  Lanes lower_, upper_;
+  Between between_;
   std::vector<double> scaled_diagonal_;   // D~ = D / omega, 0 outside the system
   std::vector<double> inverse_scaled_;    // 1 / D~, 0 outside the system
   std::vector<double> diagonal_shift_;    // D - 2 D~

@@ -285,9 +285,12 @@ TEST_CASE("SSOR-preconditioned CG (Eisenstat's trick): the direct solution in fe
   // A^ v = (D~ + L)^-1 K (D~ + U)^-1 v, and the two products undo the sweeps.
   const std::vector<char> free = free_elements(d, bc, lu);
   const NetworkLaplacian K(d.bonds, net.conductance, free);
+  // The transformed system's vectors are in sweep order (v, y, reference
+  // and back here), the others in K's (t and kt).
   const SsorSystem A(K, 1.3, 64);
   std::vector<double> v(d.count()), y, t, kt, reference, back;
-  for (std::size_t i = 0; i < d.count(); ++i) v[i] = free[i] ? std::sin(0.37 * static_cast<double>(i)) : 0.0;
+  for (std::size_t at = 0; at < d.count(); ++at)
+    v[at] = free[A.sweep_row(at)] ? std::sin(0.37 * static_cast<double>(at)) : 0.0;
   A.apply(v, y);
   A.backward_sweep(v, t);
   K.apply(t, kt);
@@ -297,24 +300,32 @@ TEST_CASE("SSOR-preconditioned CG (Eisenstat's trick): the direct solution in fe
   for (std::size_t i = 0; i < d.count(); ++i) CHECK(std::abs(y[i] - reference[i]) <= 1e-12 * scale);
   A.original_residual().apply(reference, back);  // (D~ + L) (D~ + L)^-1 K t = K t
   A.upper_product(t, y);                          // (D~ + U) (D~ + U)^-1 v = v
-  for (std::size_t i = 0; i < d.count(); ++i) {
-    CHECK(std::abs(back[i] - kt[i]) <= 1e-12 * std::abs(kt[i]) + 1e-300);
-    CHECK(std::abs(y[i] - v[i]) <= 1e-12);
+  for (std::size_t at = 0; at < d.count(); ++at) {
+    const double kt_at = kt[A.sweep_row(at)];
+    CHECK(std::abs(back[at] - kt_at) <= 1e-12 * std::abs(kt_at) + 1e-300);
+    CHECK(std::abs(y[at] - v[at]) <= 1e-12);
   }
 
-  // The padded heads: every head length stores the same couplings in the
-  // same order, so each gives the same bits of A^ v and of the sweeps.
-  std::vector<double> y_head, t_head;
-  A.apply(v, y);  // t is still A's backward sweep of v
-  for (std::size_t head = 1; head <= 6; ++head) {
-    INFO("head of " << head << " couplings");
-    const SsorSystem H(K, 1.3, 64, head);
-    CHECK(H.head_length() == head);
-    H.apply(v, y_head);
-    H.backward_sweep(v, t_head);
-    CHECK(std::memcmp(y_head.data(), y.data(), y.size() * sizeof(double)) == 0);
-    CHECK(std::memcmp(t_head.data(), t.data(), t.size() * sizeof(double)) == 0);
-  }
+  // Four rows at a time in 256-bit vectors (where the CPU has AVX2) and
+  // lane by lane: the same operations in the same order, so the same bits
+  // of A^ v and of both sweeps. Rows swept together must not be coupled:
+  // lane by lane, a row would read the new value of the one before it, in
+  // a vector the old one.
+  INFO("256-bit sweeps on this CPU: " << A.wide());
+  const SsorSystem plain(K, 1.3, 64, nullptr, false);
+  CHECK_FALSE(plain.wide());
+  CHECK(plain.chunks() == A.chunks());
+  CHECK(plain.chunks() < d.count() / 2);  // most rows share their chunk
+  std::vector<double> y_plain, t_plain, f_wide, f_plain;
+  A.apply(v, y);
+  plain.apply(v, y_plain);
+  A.backward_sweep(v, t);
+  plain.backward_sweep(v, t_plain);
+  A.forward_sweep(v, f_wide);
+  plain.forward_sweep(v, f_plain);
+  CHECK(std::memcmp(y_plain.data(), y.data(), y.size() * sizeof(double)) == 0);
+  CHECK(std::memcmp(t_plain.data(), t.data(), t.size() * sizeof(double)) == 0);
+  CHECK(std::memcmp(f_plain.data(), f_wide.data(), f_wide.size() * sizeof(double)) == 0);
 
   // A manufactured solution, blocks of 64 rows, 1 and 2 threads: x_true
   // back to the tolerance times K's condition number, the same bits.
@@ -459,10 +470,23 @@ TEST_CASE("ssor-cg sweeps a packing in slabs across the field: the system of the
   // they are chosen.
   const SsorSetup chosen = ssor_setup(p.K, slabs);
   REQUIRE(chosen.levels == &levels);
-  const SsorSystem A(p.K, chosen.relaxation, SsorSystem::default_block_rows, 0, &levels);
+  const SsorSystem A(p.K, chosen.relaxation, SsorSystem::default_block_rows, &levels);
   std::vector<std::int64_t> order(n);
   for (std::size_t at = 0; at < n; ++at) order[at] = static_cast<std::int64_t>(A.sweep_row(at));
-  for (std::size_t at = 1; at < n; ++at) CHECK(levels[order[at - 1]] <= levels[order[at]]);
+  // Every coupling keeps its side in the order by (level, element): rows
+  // are swept by depth, which moves only rows not coupled to each other.
+  std::vector<std::size_t> position(n);
+  for (std::size_t at = 0; at < n; ++at) position[order[at]] = at;
+  std::size_t sides_kept = 0, couplings = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::int64_t k = p.d.bonds.offset[i]; k < p.d.bonds.offset[i + 1]; ++k) {
+      const auto j = static_cast<std::size_t>(p.d.bonds.neighbor[k]);
+      if (!p.free[i] || !p.free[j]) continue;
+      const bool before = levels[j] < levels[i] || (levels[j] == levels[i] && j < i);
+      ++couplings;
+      sides_kept += before == (position[j] < position[i]);
+    }
+  CHECK(sides_kept == couplings);
 
   // The same system in element order on the domain renumbered in sweep
   // order: A^ v to round-off (each row sums its couplings in another
@@ -474,7 +498,10 @@ TEST_CASE("ssor-cg sweeps a packing in slabs across the field: the system of the
   for (std::size_t k = 0; k < n; ++k) free[k] = p.free[order[k]];
   const NetworkLaplacian K(renumbered.bonds, net.conductance, free);
   const SsorSystem B(K, chosen.relaxation);
-  CHECK(B.head_length() == A.head_length());
+  CHECK(B.chunks() == A.chunks());
+  bool kept = true;  // its rows are already in sweep order
+  for (std::size_t at = 0; at < n; ++at) kept &= B.sweep_row(at) == at;
+  CHECK(kept);
   std::vector<double> v(n), ya, yb;
   for (std::size_t k = 0; k < n; ++k) v[k] = free[k] ? std::sin(0.37 * static_cast<double>(k)) : 0.0;
   A.apply(v, ya);
@@ -541,7 +568,7 @@ TEST_CASE("ssor-cg keeps a lattice in its curve order: slabs orient every coupli
   const SsorSetup chosen = ssor_setup(K, slabs);
   CHECK(chosen.levels == nullptr);
   const SsorSystem curve(K, chosen.relaxation);
-  const SsorSystem forced(K, chosen.relaxation, SsorSystem::default_block_rows, 0, &levels);
+  const SsorSystem forced(K, chosen.relaxation, SsorSystem::default_block_rows, &levels);
   std::vector<double> truth(d.count(), 0.0), rhs, x_curve(d.count(), 0.0), x_forced(d.count(), 0.0);
   for (std::size_t i = 0; i < d.count(); ++i) truth[i] = free[i] ? 1.0 + std::cos(0.11 * static_cast<double>(i)) : 0.0;
   K.apply(truth, rhs);
