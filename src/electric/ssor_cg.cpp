@@ -405,7 +405,8 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
     const int part = outside ? 2 : inside;
     return coupled ? part : 3;
   };
-  // One pass over the base order: each bond's kind, each row's counts and depth.
+  // Each bond's kind and each row's counts, rows in element order (their
+  // bonds in memory order), then each row's depth in the base order.
   struct Counts {
     std::uint16_t lower = 0, upper = 0, between = 0;
   };
@@ -414,7 +415,7 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
   const std::int64_t first_bond = g.offset[g0];
   std::vector<std::uint8_t> kept_kind(static_cast<std::size_t>(g.offset[g0 + n_] - first_bond));
   parallel_for(blocks(), n_, [&](std::size_t block) {
-    // Local copies of what the loop reads: its stores of bytes (kept_kind)
+    // Local copies of what the loops read: their stores of bytes (kept_kind)
     // could alias anything reached through a reference, which the compiler
     // would then load again at every bond.
     const auto kind_of = kind;
@@ -424,22 +425,27 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
     std::int32_t* depth_at = depth.data();
     Counts* counts_at = counts.data();
     const std::size_t begin = g0 + block_first_[block], end = g0 + block_first_[block + 1];
-    for (std::size_t k = block_first_[block]; k < block_first_[block + 1]; ++k) {
-      const std::size_t i = g0 + static_cast<std::size_t>(rows[k]);
+    for (std::size_t i = begin; i < end; ++i) {
       std::uint64_t packed = 0;  // four 16-bit counters, one per kind
-      std::int32_t deepest = 0;
       for (std::int64_t e = offset[i], e_end = offset[i + 1]; e < e_end; ++e) {
         const int p = kind_of(i, e, begin, end);
         kinds[e] = static_cast<std::uint8_t>(p);
         packed += std::uint64_t{1} << (16 * p);
+      }
+      counts_at[static_cast<std::size_t>(position[i - g0])] = {static_cast<std::uint16_t>(packed),
+                                                               static_cast<std::uint16_t>(packed >> 16),
+                                                               static_cast<std::uint16_t>(packed >> 32)};
+    }
+    for (std::size_t k = block_first_[block]; k < block_first_[block + 1]; ++k) {
+      const std::size_t i = g0 + static_cast<std::size_t>(rows[k]);
+      std::int32_t deepest = 0;
+      for (std::int64_t e = offset[i], e_end = offset[i + 1]; e < e_end; ++e) {
         // Without branches: a lower coupling's row, else row i itself (read, not used).
-        const std::size_t lower = p == 0;
+        const std::size_t lower = kinds[e] == 0;
         const std::size_t waits_for = i + lower * (static_cast<std::size_t>(neighbor[e]) - i);
         deepest = std::max(deepest, static_cast<std::int32_t>(lower) * (depth_at[position[waits_for - g0]] + 1));
       }
       depth_at[k] = deepest;
-      counts_at[k] = {static_cast<std::uint16_t>(packed), static_cast<std::uint16_t>(packed >> 16),
-                      static_cast<std::uint16_t>(packed >> 32)};
     }
   });
   // The sweep order: each block's base positions by depth, then by their
@@ -513,8 +519,16 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
   diagonal_shift_.assign(n_, 0.0);
   const double* diagonal = K.diagonal().data();
   parallel_for(blocks(), n_, [&](std::size_t block) {
+    // Local copies of what the loop reads (through the lambda's references
+    // gcc loaded each of them again at every bond).
     const std::int64_t* offset = g.offset.data();
     const std::uint8_t* kinds = kept_kind.data() - first_bond;
+    const index_t* neighbor_of = neighbor;
+    const index_t* bond_of = bond;
+    const double* bond_conductance = conductance_of;
+    const index_t* swept_at = sweep_position.data();
+    const index_t* row_swept = sweep_row_.data();
+    const bool ranks = halo_ != nullptr;
     // Padding reads the row each sweep writes first, which has no coupling
     // of that kind: the block's first row going forward, its last going back.
     const index_t pad_column[2] = {static_cast<index_t>(block_first_[block]),
@@ -528,7 +542,7 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
     for (std::size_t ch = block_chunk_[block]; ch < block_chunk_[block + 1]; ++ch) {
       const auto chunk_begin = static_cast<std::size_t>(chunk_first_[ch]);
       for (std::size_t at = chunk_begin; at < static_cast<std::size_t>(chunk_first_[ch + 1]); ++at) {
-        const std::size_t i = g0 + static_cast<std::size_t>(sweep_row_[at]), l = at - chunk_begin;
+        const std::size_t i = g0 + static_cast<std::size_t>(row_swept[at]), l = at - chunk_begin;
         // Lane l of the chunk's slots. Each bond writes one slot of each
         // triangle, the next free one of lane l: its coupling where it is
         // of that kind and advances, else padding, which a later coupling
@@ -541,11 +555,11 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
         std::int64_t next[2] = {0, 0}, between = between_.row_start[at];
         for (std::int64_t e = offset[i], e_end = offset[i + 1]; e < e_end; ++e) {  // CSR order inside each kind
           const int p = kinds[e];
-          const index_t j = neighbor[e];
-          const double c_e = conductance_of[bond[e]];
+          const index_t j = neighbor_of[e];
+          const double c_e = bond_conductance[bond_of[e]];
           // A row of this rank (p < 2, or p = 2 on one rank) by its sweep
           // position; kind 3 reads row i's, whose position exists.
-          const index_t own = sweep_position[p < 2 || (p == 2 && !halo_) ? static_cast<std::size_t>(j) - g0 : i - g0];
+          const index_t own = swept_at[p < 2 || (p == 2 && !ranks) ? static_cast<std::size_t>(j) - g0 : i - g0];
           for (int q = 0; q < 2; ++q) {
             const bool kept = p == q;
             column[q][next[q]] = kept ? own : pad_column[q];
@@ -553,7 +567,7 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
             next[q] += kept ? static_cast<std::int64_t>(lanes) : 0;
           }
           if (p == 2) {  // rows on a block's or rank's edge only
-            between_.column[static_cast<std::size_t>(between)] = halo_ ? (on_share_ ? j : slot(j)) : own;
+            between_.column[static_cast<std::size_t>(between)] = ranks ? (on_share_ ? j : slot(j)) : own;
             between_.conductance[static_cast<std::size_t>(between++)] = c_e;
           }
         }
