@@ -31,9 +31,11 @@
 //         Then the automatic factor on the ~10^5 lattice shifted and with
 //         random conductances (if max_elements allows it); CSV
 //         electric_ssor_variants.csv.
-//         ./build/benchmarks/bench_electric lanes [max_elements=1e5]:
-//         ssor-cg's sweeps in 256-bit vectors against lane by lane, on the
-//         5000- and 20 000-element packings and the ~10^5 lattice (one
+//         ./build/benchmarks/bench_electric lanes [max_elements=1e5]
+//         [packing_20000.h5] [packing_100000.h5]: ssor-cg's sweeps in
+//         256-bit vectors against row by row, on the 5000- and 20 000-
+//         element packings (the latter read from or saved to the file), the
+//         10^5 packing if its file is given, and the ~10^5 lattice (one
 //         thread, taking turns); CSV electric_ssor_lanes.csv.
 //         ./build/benchmarks/bench_electric regions [max_elements=1e5]: what
 //         entering an OpenMP region costs (an empty parallel loop, 1 and 2
@@ -544,27 +546,32 @@ void ssor_relaxation_variants(double max_elements) {
   scan("lattice, conductances over two decades", ohm::NetworkLaplacian(d.bonds, net.conductance, free));
 }
 
-// ssor-cg's sweeps four rows at a time (ssor_cg.h): the 256-bit vectors
-// (AVX2) against the same chunks lane by lane, on packings of 5000 and
-// 20 000 elements and the ~10^5 lattice, one thread, the two taking turns
-// (best of rounds x solves), since this machine's speed drifts. Both give
-// the same bits; the padding is the stored couplings over the couplings.
-void ssor_lanes(double max_elements) {
+// ssor-cg's sweeps four rows at a time (ssor_cg.h): in 256-bit vectors
+// (AVX2) against the same chunks row by row, on packings of 5000, 20 000
+// and (given its file) 10^5 elements and the ~10^5 lattice, one thread, the
+// two taking turns (best of rounds x solves), since this machine's speed
+// drifts. Both give the same bits; the padding is the stored couplings over
+// the couplings.
+void ssor_lanes(double max_elements, const std::string& cache_20000, const std::string& cache_100000) {
   const ohm::TableSurfaces surfaces(ohm::terreros_table());
   std::filesystem::create_directories("benchmarks/results");
   std::ofstream csv("benchmarks/results/electric_ssor_lanes.csv");
   csv << "domain,elements,rows_per_chunk,padding,lanes,iterations,setup_seconds,solve_seconds,ratio_to_plain\n";
-  std::printf("ssor-cg: sweeps in 256-bit vectors against lane by lane; 1 thread, relative residual 1e-10, solves from zero\n");
+  std::printf("ssor-cg: sweeps in 256-bit vectors against row by row; 1 thread, relative residual 1e-10, solves from zero\n");
   struct Case {
     const char* name;
     std::size_t packed;  // elements of a packing, or 0: the 10^5 lattice
   };
   const int threads = omp_get_max_threads();
-  for (const Case c : {Case{"packed cylinder", 5000}, Case{"packed cylinder", 20000}, Case{"cubic lattice", 0}}) {
+  for (const Case c : {Case{"packed cylinder", 5000}, Case{"packed cylinder", 20000}, Case{"packed cylinder", 100000},
+                       Case{"cubic lattice", 0}}) {
     omp_set_num_threads(threads);
     ohm::Domain d;
-    if (c.packed > max_elements || !table1_domain(c.packed ? table1_cases[0] : table1_cases[1], max_elements, c.packed, d))
-      break;
+    if (c.packed == 100000 && cache_100000.empty()) continue;  // packing it takes ~17 min
+    const std::string cache = c.packed == 20000 ? cache_20000 : c.packed == 100000 ? cache_100000 : "";
+    if (c.packed > max_elements ||
+        !table1_domain(c.packed ? table1_cases[0] : table1_cases[1], max_elements, c.packed, d, cache))
+      continue;
     omp_set_num_threads(1);  // after the packing, which uses every thread
     const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
     const ohm::ElectricalConditions bc = end_faces(d);
@@ -809,11 +816,12 @@ int main(int argc, char** argv) {
     ssor_relaxation_variants(max_elements);
   }
   else if (what == "regions") regions(argc > 2 ? std::atof(argv[2]) : 1e5);
-  else if (what == "lanes") ssor_lanes(argc > 2 ? std::atof(argv[2]) : 1e5);
+  else if (what == "lanes")
+    ssor_lanes(argc > 2 ? std::atof(argv[2]) : 1e5, argc > 3 ? argv[3] : "", argc > 4 ? argv[4] : "");
   else if (what == "warm") warm_starts(argc > 2 ? argv[2] : "");
   else if (what == "sweeps") ssor_sweeps(argc > 2 ? std::atof(argv[2]) : 1e5, argc > 3 ? argv[3] : "");
   else {
-    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] [min_count] | solvers [max_elements] | solvers_packed [count] [domain.h5] | ssor [max_elements] [packing.h5] | regions [max_elements] | lanes [max_elements] | warm [packing.h5] | sweeps [max_elements] [packing_20000.h5]\n");
+    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] [min_count] | solvers [max_elements] | solvers_packed [count] [domain.h5] | ssor [max_elements] [packing.h5] | regions [max_elements] | lanes [max_elements] [packing_20000.h5] [packing_100000.h5] | warm [packing.h5] | sweeps [max_elements] [packing_20000.h5]\n");
     return 2;
   }
 }

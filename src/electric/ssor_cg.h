@@ -51,11 +51,12 @@
 // lane, padded to its longest row (split_couplings). The 5000-element
 // packing has 171 depths of ~29 rows: 1319 chunks, 1.16 stored couplings
 // per coupling. Where the CPU has AVX2 a chunk is one 256-bit vector, else
-// its rows run one by one: the same operations, so the same bits. Whole
-// ssor-cg solves on the packings, 1 thread, against the rows one by one
-// (benchmarks/README.md, "Four rows at a time"): the solve 0.89, 0.80 and
-// 0.66 of the time at 5000, 20 000 and 10^5 elements, with the set-up
-// 0.98, 0.90 and 0.77.
+// its rows run one by one: the same operations, so the same bits. Against
+// the padded rows this replaced, whole solve_electric calls with ssor-cg,
+// 1 thread, the packings of 5000, 20 000 and 10^5 elements and the 95 511
+// lattice: the iterations 0.87, 0.70, 0.63 and 0.83 of the time, the
+// whole calls 0.97, 0.78, 0.74 and 0.93, the set-up costing more
+// (benchmarks/README.md, "Four rows at a time").
 // The transformed system numbers its rows in sweep order (sweep_row):
 // apply, scaled_diagonal, the output of forward_sweep and upper_product
 // and the input of backward_sweep; their other vectors are in K's order.
