@@ -120,8 +120,6 @@ template <class P>
   return P{x[column[0]], x[column[1]], x[column[2]], x[column[3]]};
 }
 
-// Stores lanes [0, w) of v (w < lanes: a chunk of fewer rows, whose other
-// lanes belong to rows of the next depth).
 #if defined(__x86_64__) || defined(__i386__)
 // Four doubles in one 256-bit vector, for the AVX2 sweeps below.
 using WideLanes = double __attribute__((vector_size(lanes * sizeof(double))));
