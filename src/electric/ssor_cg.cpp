@@ -448,8 +448,8 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
   });
   // The sweep order: each block's base positions by depth, then by their
   // counts (two stable counting sorts), then its chunks.
-  std::vector<index_t> by_counts(n_), order(n_);  // base positions
-  std::iota(by_counts.begin(), by_counts.end(), index_t{0});
+  std::vector<index_t> base(n_), by_counts(n_), order(n_);  // base positions
+  std::iota(base.begin(), base.end(), index_t{0});
   std::vector<std::size_t> count;
   constexpr std::size_t most = 15;  // counts beyond are sorted as 15
   auto counts_key = [&](index_t k) {
@@ -464,8 +464,7 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
     const std::size_t begin = block_first_[block], end = block_first_[block + 1];
     std::size_t deepest = 0;
     for (std::size_t k = begin; k < end; ++k) deepest = std::max(deepest, depth_key(static_cast<index_t>(k)));
-    std::vector<index_t> tmp(by_counts);
-    counting_sort(tmp, by_counts, begin, end, (most + 1) * (most + 1), counts_key, count);
+    counting_sort(base, by_counts, begin, end, (most + 1) * (most + 1), counts_key, count);
     counting_sort(by_counts, order, begin, end, deepest + 1, depth_key, count);
     block_chunk_[block] = chunk_first_.size();
     for (std::size_t at = begin; at < end;) {
