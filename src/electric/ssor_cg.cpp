@@ -481,31 +481,38 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
     sweep_row_[at] = base_row[static_cast<std::size_t>(order[at])];
     sweep_position[static_cast<std::size_t>(sweep_row_[at])] = static_cast<index_t>(at);
   }
-  // Each chunk's slots (its rows' most couplings of the kind), each row's couplings between blocks.
+  // Each chunk's slots (its rows' most couplings of the kind), and each
+  // row's first coupling between blocks, kept only where blocks or ranks
+  // are coupled at all (one block on one rank has none).
+  std::size_t betweens = 0;
+  for (const Counts& r : counts) betweens += r.between;
   lower_.start.assign(chunks() + 1, 0);
   upper_.start.assign(chunks() + 1, 0);
-  between_.row_start.assign(n_ + 1, 0);
-  for (std::size_t ch = 0; ch < chunks(); ++ch) {
-    // A block's last chunk has one slot more, of padding only: the fill
-    // below writes padding one slot past a row's last coupling.
-    const bool last_of_block = std::binary_search(block_chunk_.begin() + 1, block_chunk_.end(), ch + 1);
-    std::size_t lower = last_of_block, upper = last_of_block;
-    for (auto at = static_cast<std::size_t>(chunk_first_[ch]); at < static_cast<std::size_t>(chunk_first_[ch + 1]); ++at) {
-      const Counts& r = counts[static_cast<std::size_t>(order[at])];
-      lower = std::max<std::size_t>(lower, r.lower + last_of_block);
-      upper = std::max<std::size_t>(upper, r.upper + last_of_block);
-      between_.row_start[at + 1] = r.between;
+  if (betweens) between_.row_start.assign(n_ + 1, 0);
+  for (std::size_t block = 0; block < blocks(); ++block)
+    for (std::size_t ch = block_chunk_[block]; ch < block_chunk_[block + 1]; ++ch) {
+      // A block's last chunk has one slot more, of padding only: the fill
+      // below writes padding one slot past a row's last coupling.
+      const std::size_t extra = ch + 1 == block_chunk_[block + 1];
+      std::size_t lower = extra, upper = extra;
+      for (auto at = static_cast<std::size_t>(chunk_first_[ch]); at < static_cast<std::size_t>(chunk_first_[ch + 1]);
+           ++at) {
+        const Counts& r = counts[static_cast<std::size_t>(order[at])];
+        lower = std::max<std::size_t>(lower, r.lower + extra);
+        upper = std::max<std::size_t>(upper, r.upper + extra);
+        if (betweens) between_.row_start[at + 1] = r.between;
+      }
+      lower_.start[ch + 1] = lower_.start[ch] + static_cast<std::int64_t>(lanes * lower);
+      upper_.start[ch + 1] = upper_.start[ch] + static_cast<std::int64_t>(lanes * upper);
     }
-    lower_.start[ch + 1] = lower_.start[ch] + static_cast<std::int64_t>(lanes * lower);
-    upper_.start[ch + 1] = upper_.start[ch] + static_cast<std::int64_t>(lanes * upper);
-  }
-  for (std::size_t at = 0; at < n_; ++at) between_.row_start[at + 1] += between_.row_start[at];
+  if (betweens)
+    for (std::size_t at = 0; at < n_; ++at) between_.row_start[at + 1] += between_.row_start[at];
   for (Lanes* part : {&lower_, &upper_}) {
     part->column.resize(static_cast<std::size_t>(part->start.back()));
     part->conductance.resize(static_cast<std::size_t>(part->start.back()));
   }
-  between_.column.resize(static_cast<std::size_t>(between_.row_start.back()));
-  between_.conductance.resize(static_cast<std::size_t>(between_.row_start.back()));
+  between_.column.resize(betweens);
+  between_.conductance.resize(betweens);
   // Columns are local: sweep positions of this rank's rows for the sweeps'
   // own couplings, and on several ranks for those between blocks the slot
   // in exchanged_t_ (this rank's rows, then ghosts; on a share, its element
@@ -549,7 +556,7 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
         index_t* column[2] = {lower_.column.data() + lower_.start[ch] + l, upper_.column.data() + upper_.start[ch] + l};
         double* conductance[2] = {lower_.conductance.data() + lower_.start[ch] + l,
                                   upper_.conductance.data() + upper_.start[ch] + l};
-        std::int64_t next[2] = {0, 0}, between = between_.row_start[at];
+        std::int64_t next[2] = {0, 0}, between = betweens ? between_.row_start[at] : 0;
         for (std::int64_t e = offset[i], e_end = offset[i + 1]; e < e_end; ++e) {  // CSR order inside each kind
           const int p = kinds[e];
           const index_t j = neighbor_of[e];
@@ -623,7 +630,7 @@ SweepView SsorSystem::view() const {
           part(upper_),
           between_.column.data(),
           between_.conductance.data(),
-          between_.column.empty() ? nullptr : between_.row_start.data(),
+          between_.row_start.empty() ? nullptr : between_.row_start.data(),
           chunk_first_.data(),
           block_chunk_.data(),
           scaled_diagonal_.data(),

@@ -117,7 +117,8 @@ class SsorSystem final : public LinearOperator {
   // omega in (0, 2): the relaxation factor (1: symmetric Gauss-Seidel);
   // block_rows: rows per block (smaller only to test or measure blocking);
   // levels: null, or one per element of K's graph: each block's rows
-  // swept by increasing level (ties in row order);
+  // ordered by increasing level (ties in row order), which fixes L and U,
+  // then swept by depth in that order (above);
   // wide: sweep four rows at once in the CPU's 256-bit vectors where it has
   // them (AVX2), else (or false) lane by lane: the same operations in the
   // same order, so the same bits.
@@ -193,7 +194,8 @@ class SsorSystem final : public LinearOperator {
     std::vector<double> conductance;
     std::vector<std::int64_t> start;  // per chunk, then the total
   };
-  // Couplings to other blocks (or ranks), row after row in sweep order.
+  // Couplings to other blocks (or ranks), row after row in sweep order
+  // (row_start empty where there are none).
   struct Between {
     std::vector<index_t> column;
     std::vector<double> conductance;
