@@ -587,8 +587,8 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
 }
 
 SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t block_rows,
-                       const std::vector<std::int32_t>* levels, bool wide)
-    : n_(K.size()), omega_(omega), wide_(wide && cpu_has_wide_lanes()), halo_(K.halo()) {
+                       const std::vector<std::int32_t>* levels, Sweeps sweeps)
+    : n_(K.size()), omega_(omega), wide_(sweeps == Sweeps::wide && cpu_has_wide_lanes()), halo_(K.halo()) {
   block_rows = std::max<std::size_t>(1, block_rows);
   if (!(omega > 0.0 && omega < 2.0))
     throw InputError("ssor-cg: relaxation = " + number_text(omega) + " is outside (0, 2), where SSOR converges");
@@ -810,7 +810,7 @@ SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, s
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   const SsorSetup chosen = ssor_setup(K, settings);
-  const SsorSystem A(K, chosen.relaxation, block_rows, 0, chosen.levels);
+  const SsorSystem A(K, chosen.relaxation, block_rows, chosen.levels);
   const double setup = std::chrono::duration<double>(Clock::now() - start).count();
   SolveReport report = ssor_cg(A, K, rhs, x, settings);
   report.setup_seconds += setup;

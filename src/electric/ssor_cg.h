@@ -119,11 +119,13 @@ class SsorSystem final : public LinearOperator {
   // levels: null, or one per element of K's graph: each block's rows
   // ordered by increasing level (ties in row order), which fixes L and U,
   // then swept by depth in that order (above);
-  // wide: sweep four rows at once in the CPU's 256-bit vectors where it has
-  // them (AVX2), else (or false) lane by lane: the same operations in the
-  // same order, so the same bits.
+  // sweeps: four rows at once in the CPU's 256-bit vectors where it has
+  // them (AVX2), else (or row_by_row) lane by lane: the same operations in
+  // the same order, so the same bits. (A named choice, not a bool: a
+  // pointer such as levels must not pass for it.)
+  enum class Sweeps { wide, row_by_row };
   SsorSystem(const NetworkLaplacian& K, double omega, std::size_t block_rows = default_block_rows,
-             const std::vector<std::int32_t>* levels = nullptr, bool wide = true);
+             const std::vector<std::int32_t>* levels = nullptr, Sweeps sweeps = Sweeps::wide);
   SsorSystem(const SsorSystem&) = delete;  // original_residual_ refers to this object
   SsorSystem& operator=(const SsorSystem&) = delete;
   std::size_t size() const override { return n_; }

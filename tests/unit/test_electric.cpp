@@ -312,7 +312,7 @@ TEST_CASE("SSOR-preconditioned CG (Eisenstat's trick): the direct solution in fe
   // lane by lane, a row would read the new value of the one before it, in
   // a vector the old one.
   INFO("256-bit sweeps on this CPU: " << A.wide());
-  const SsorSystem plain(K, 1.3, 64, nullptr, false);
+  const SsorSystem plain(K, 1.3, 64, nullptr, SsorSystem::Sweeps::row_by_row);
   CHECK_FALSE(plain.wide());
   CHECK(plain.chunks() == A.chunks());
   CHECK(plain.chunks() < d.count() / 2);  // most rows share their chunk
@@ -520,6 +520,13 @@ TEST_CASE("ssor-cg sweeps a packing in slabs across the field: the system of the
   CHECK(std::abs(ra.iterations - rb.iterations) <= 1);
   for (std::size_t k = 0; k < n; ++k) CHECK(std::abs(xa[order[k]] - xb[k]) <= 1e-10);
   for (std::size_t i = 0; i < n; ++i) CHECK(std::abs(xa[i] - truth[i]) <= 1e-8);
+  // ssor_cg on K builds that system from the settings' levels: the same
+  // bits (its call once handed the levels to another parameter, and swept
+  // along the curve).
+  std::vector<double> xd(n, 0.0);
+  const SolveReport rd = ssor_cg(p.K, rhs, xd, slabs);
+  CHECK(rd.iterations == ra.iterations);
+  CHECK(std::memcmp(xd.data(), xa.data(), n * sizeof(double)) == 0);
 
   // Fewer iterations than along the curve: 45 against 49 (3000 elements:
   // 49 against 55; 5000: 41 against 49).
