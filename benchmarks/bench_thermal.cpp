@@ -14,6 +14,10 @@
 //         cylinder, for cg, ssor-cg and amg-cg, with the step's operator and
 //         solver set-up kept (as a run does) against both made afresh at
 //         every step (a new HeatConduction each step), interleaved, best of 3.
+//         ./build/benchmarks/bench_thermal sweeps [packing.h5] (1 thread):
+//         ssor-cg's sweeps in slabs between the held faces against the
+//         Morton curve, steady state and implicit steps, iterations and
+//         times in turns (packs 5000 elements unless given).
 #include <omp.h>
 
 #include <chrono>
@@ -24,7 +28,9 @@
 #include <numbers>
 #include <string>
 
+#include "electric/transmission_surface.h"
 #include "geometry/cylinder.h"
+#include "io/state_file.h"
 #include "packing/compaction.h"
 #include "packing/lattice.h"
 #include "scene/time_loop.h"
@@ -81,11 +87,80 @@ void implicit_set_up() {
                 best[0] / best[1]);
   }
 }
+
+// ssor-cg's sweeps in heat conduction: in slabs from the hottest held face
+// to the coldest (what a run does) against the element order (the Morton
+// curve, forced by one level for every element), on a packed cylinder
+// (`packing`, or 5000 elements packed afresh) with its end faces held at
+// 400 and 300 K: the steady state, and five implicit steps of 1e-4, 1e-2
+// and 1 s from 300 K. The two take turns, best of 5; 1 thread, tolerance
+// 1e-10. CSV: benchmarks/results/thermal_sweeps.csv.
+void sweeps(const std::string& packing) {
+  using Clock = std::chrono::steady_clock;
+  omp_set_num_threads(1);
+  ohm::Domain d;
+  if (!packing.empty()) {
+    d = ohm::load_domain(packing);
+  } else {
+    ohm::PackParameters p;
+    p.shape = std::make_shared<ohm::Cylinder>(ohm::Vec3::Zero(), 2, radius, length);
+    p.count = 5000;
+    p.seed = 1;
+    p.progress = false;
+    d = ohm::pack(p).domain;
+  }
+  for (ohm::Material& m : d.materials)
+    m.resistivity = rho_e, m.density = density, m.specific_heat = heat, m.conductivity = lambda;
+  ohm::ThermalConditions bc;
+  bc.fixed.push_back({"hot", ohm::face_elements(d, ohm::Face::zmin).elements, 400.0});
+  bc.fixed.push_back({"cold", ohm::face_elements(d, ohm::Face::zmax).elements, 300.0});
+  const ohm::TableSurfaces surfaces(ohm::terreros_table());
+  const std::vector<std::int32_t> one_level(d.count(), 0);
+  const std::vector<double> Q(d.count(), 0.0);
+  std::filesystem::create_directories("benchmarks/results");
+  std::ofstream csv("benchmarks/results/thermal_sweeps.csv");
+  csv << "elements,solve,dt,order,iterations,seconds\n";
+  std::printf("ssor-cg in heat conduction, %zu packed elements, ends at 400 and 300 K, tolerance 1e-10, 1 thread\n",
+              d.count());
+  std::printf("%22s %10s %10s %10s %10s %8s\n", "solve", "slabs it", "curve it", "slabs ms", "curve ms", "ratio");
+  for (const double dt : {0.0, 1e-4, 1e-2, 1.0}) {  // 0: the steady state
+    int iterations[2] = {};
+    double best[2] = {1e300, 1e300};  // [0] slabs, [1] curve
+    for (int round = 0; round < 5; ++round)
+      for (int k = 0; k < 2; ++k) {
+        ohm::SolverSettings settings;
+        settings.name = "ssor-cg";
+        settings.tolerance = 1e-10;
+        if (k == 1) settings.sweep_levels = &one_level;
+        const ohm::HeatConduction h(d, ohm::build_thermal_network(d, surfaces), bc);
+        std::vector<double> T(d.count(), 300.0);
+        h.impose(T);
+        const auto t0 = Clock::now();
+        int total = 0;
+        if (dt == 0.0)
+          total = h.steady(T, Q, settings).iterations;
+        else
+          for (int step = 0; step < 5; ++step) total += h.step_implicit(T, Q, dt, settings).iterations;
+        best[k] = std::min(best[k], std::chrono::duration<double>(Clock::now() - t0).count());
+        iterations[k] = total;
+      }
+    const std::string solve = dt == 0.0 ? "steady state" : "5 steps of " + std::to_string(dt).substr(0, 6) + " s";
+    std::printf("%22s %10d %10d %10.3f %10.3f %8.2f\n", solve.c_str(), iterations[0], iterations[1], 1e3 * best[0],
+                1e3 * best[1], best[0] / best[1]);
+    for (int k = 0; k < 2; ++k)
+      csv << d.count() << "," << (dt == 0.0 ? "steady" : "implicit") << "," << dt << "," << (k ? "curve" : "slabs")
+          << "," << iterations[k] << "," << best[k] << "\n";
+  }
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "implicit") {
     implicit_set_up();
+    return 0;
+  }
+  if (argc > 1 && std::string(argv[1]) == "sweeps") {
+    sweeps(argc > 2 ? argv[2] : "");
     return 0;
   }
   const double max_elements = argc > 1 ? std::atof(argv[1]) : 10000;

@@ -33,22 +33,15 @@ Box bounding_box(const Domain& d, const std::vector<index_t>* of, const Communic
 }
 }  // namespace
 
-std::vector<std::int32_t> field_sweep_levels(const Domain& d, const ElectricalConditions& bc,
-                                             const Communicator& ranks) {
+std::vector<std::int32_t> sweep_levels_between(const Domain& d, const std::vector<index_t>* highest,
+                                               const std::vector<index_t>* lowest, const Communicator& ranks) {
   const Box domain = bounding_box(d, nullptr, ranks);
   if (domain.empty()) return std::vector<std::int32_t>(d.count(), 0);
   int axis = 0;
   for (int a = 1; a < 3; ++a)
     if (domain.high[a] - domain.low[a] > domain.high[axis] - domain.low[axis]) axis = a;
-  // The highest and lowest potentials (the first of equal ones), the same
-  // choice on every rank: the conditions are the whole domain's.
-  const PotentialCondition *highest = nullptr, *lowest = nullptr;
-  for (const PotentialCondition& p : bc.potentials) {
-    if (!highest || p.value > highest->value) highest = &p;
-    if (!lowest || p.value < lowest->value) lowest = &p;
-  }
-  if (highest && lowest && highest->value != lowest->value) {
-    const Box high = bounding_box(d, &highest->elements, ranks), low = bounding_box(d, &lowest->elements, ranks);
+  if (highest && lowest) {
+    const Box high = bounding_box(d, highest, ranks), low = bounding_box(d, lowest, ranks);
     if (!high.empty() && !low.empty()) {
       double apart[3];
       for (int a = 0; a < 3; ++a) apart[a] = std::abs(high.centre(a) - low.centre(a));

@@ -1,6 +1,7 @@
 #pragma once
-// The order of ssor-cg's sweeps for an electrical problem: slabs across the
-// imposed field (ssor_cg.h, SolverSettings::sweep_levels).
+// The order of ssor-cg's sweeps for an electrical (or heat conduction)
+// problem: slabs across the imposed field (ssor_cg.h,
+// SolverSettings::sweep_levels).
 //
 // A Gauss-Seidel sweep carries a correction as far as its order runs in
 // one direction. Along the Morton curve it turns back at every cell; in
@@ -17,9 +18,9 @@
 // the two orient every bond alike and the curve is kept.
 //
 // The axis is the coordinate axis along which the centres of the bounding
-// boxes of the highest and the lowest imposed potential lie furthest apart;
-// with fewer than two distinct potentials (one ground and imposed
-// currents, say), the axis of the domain's longest extent. The level of an
+// boxes of the highest and the lowest imposed potential (or temperature)
+// lie furthest apart; with fewer than two distinct values (one ground and
+// imposed currents, say), the axis of the domain's longest extent. The level of an
 // element is floor((x_a - low) / w), x_a its coordinate on that axis, low
 // the domain's smallest, w half the smallest radius: thin enough that the
 // slabs act as a sort along the axis (slabs of a whole diameter lose most
@@ -35,9 +36,33 @@
 
 namespace ohm {
 
-// One level per element of d (on a share: of the share, with the
-// conditions in its numbering; ranks: the share's ranks).
-std::vector<std::int32_t> field_sweep_levels(const Domain& d, const ElectricalConditions& bc,
-                                             const Communicator& ranks);
+// One level per element of d (on a share: of the share, with the sets in
+// its numbering; ranks: the share's ranks), in slabs across the axis from
+// the set `highest` to the set `lowest` (null, or the same values: the
+// longest extent).
+std::vector<std::int32_t> sweep_levels_between(const Domain& d, const std::vector<index_t>* highest,
+                                               const std::vector<index_t>* lowest, const Communicator& ranks);
+
+// The same between the conditions of the highest and the lowest imposed
+// value (the first of equal ones; the conditions are the whole domain's,
+// so every rank chooses alike): potentials, or temperatures (ssor-cg's
+// sweeps in heat conduction, thermal/heat_conduction.h). Condition has
+// `elements` and `value`.
+template <class Condition>
+std::vector<std::int32_t> field_sweep_levels(const Domain& d, const std::vector<Condition>& imposed,
+                                             const Communicator& ranks) {
+  const Condition *highest = nullptr, *lowest = nullptr;
+  for (const Condition& c : imposed) {
+    if (!highest || c.value > highest->value) highest = &c;
+    if (!lowest || c.value < lowest->value) lowest = &c;
+  }
+  const bool apart = highest && lowest && highest->value != lowest->value;
+  return sweep_levels_between(d, apart ? &highest->elements : nullptr, apart ? &lowest->elements : nullptr, ranks);
+}
+
+inline std::vector<std::int32_t> field_sweep_levels(const Domain& d, const ElectricalConditions& bc,
+                                                    const Communicator& ranks) {
+  return field_sweep_levels(d, bc.potentials, ranks);
+}
 
 }  // namespace ohm

@@ -9,6 +9,7 @@
 #include "core/parallel_for.h"
 #include "electric/components.h"
 #include "electric/network_laplacian.h"
+#include "electric/sweep_order.h"
 
 namespace ohm {
 
@@ -215,7 +216,7 @@ SolveReport HeatConduction::step_implicit(std::vector<double>& T, const std::vec
     implicit_solver_ = std::make_unique<NetworkSolver>(*implicit_, solver.name);
   std::vector<double> rhs(n);
   for (std::size_t i = 0; i < n; ++i) rhs[i] = net_.capacity[i] / dt * T[i] + Q[i];
-  return solve_free(d_, net_, free_, imposed_, *implicit_solver_, rhs, T, solver);
+  return solve_free(d_, net_, free_, imposed_, *implicit_solver_, rhs, T, swept(solver));
 }
 
 SolveReport HeatConduction::steady(std::vector<double>& T, const std::vector<double>& Q, const SolverSettings& solver) const {
@@ -260,7 +261,18 @@ SolveReport HeatConduction::steady(std::vector<double>& T, const std::vector<dou
                      "state does not exist (fix a temperature with sim:temperature{...}, or run in time)");
   const std::unique_ptr<NetworkLaplacian> K = operator_on(free, {}, share_ ? *share_ranks_ : solver.ranks());
   NetworkSolver once(*K, solver.name);
-  return solve_free(d_, net_, free, imposed, once, Q, T, solver);
+  return solve_free(d_, net_, free, imposed, once, Q, T, swept(solver));
+}
+
+SolverSettings HeatConduction::swept(const SolverSettings& solver) const {
+  SolverSettings s = solver;
+  if (!uses_sweep_levels(s.name) || s.sweep_levels) return s;
+  if (!sweep_levels_made_) {  // the whole domain: every rank holds all of it
+    sweep_levels_ = field_sweep_levels(d_, bc_.fixed, share_ ? *share_ranks_ : Communicator::self());
+    sweep_levels_made_ = true;
+  }
+  s.sweep_levels = &sweep_levels_;
+  return s;
 }
 
 std::unique_ptr<NetworkLaplacian> HeatConduction::operator_on(const std::vector<char>& free,

@@ -129,6 +129,14 @@ class HeatConduction {
   mutable std::vector<double> local_;  // owned then ghost values, for the exchange
   mutable double implicit_dt_ = 0.0;
 
+  // ssor-cg sweeps in slabs from the hottest imposed temperature to the
+  // coldest, as the electric solve does across its field
+  // (electric/sweep_order.h), unless the settings name levels: solver with
+  // those levels, made once (collective on a share).
+  SolverSettings swept(const SolverSettings& solver) const;
+  mutable std::vector<std::int32_t> sweep_levels_;
+  mutable bool sweep_levels_made_ = false;
+
   void impose_conditions();  // free_ and imposed_ from bc_, checked
   std::unique_ptr<NetworkLaplacian> operator_on(const std::vector<char>& free, const std::vector<double>& shift,
                                                 const Communicator& ranks) const;

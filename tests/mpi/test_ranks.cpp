@@ -363,6 +363,29 @@ void check_share_thermal(const Domain& d, const std::string& name) {
   check(same_bits_at(t.steady, a.steady, s.element), name + ": the steady state on the shares");
   check(relative_difference(a.after_explicit, std::vector<double>(d.count(), 400.0)) > 1e-3,
         name + ": the heat steps changed the temperatures");
+  // ssor-cg sweeps heat conduction in slabs (here along the longest
+  // extent: one fixed temperature), placed from minima and maxima over the
+  // ranks; its blocks follow the ranks, so the steady state on the shares
+  // agrees with the whole domain's to the tolerance, not to the bit.
+  SolverSettings ssor = cg;
+  ssor.name = "ssor-cg";
+  auto steady_with = [&](const HeatConduction& h, const std::vector<index_t>* global) {
+    const std::size_t n = h.free().size();
+    std::vector<double> P(n), T(n, 400.0);
+    for (std::size_t l = 0; l < n; ++l) P[l] = power(global ? (*global)[l] : static_cast<index_t>(l));
+    h.impose(T);
+    const SolveReport r = h.steady(T, h.sources(P), ssor);
+    return std::pair{T, r};
+  };
+  const auto [T_whole, r_whole] = steady_with(whole, nullptr);
+  const auto [T_share, r_share] = steady_with(shared, &s.element);
+  std::vector<double> whole_at(s.element.size());
+  for (std::size_t l = 0; l < s.element.size(); ++l) whole_at[l] = T_whole[s.element[l]];
+  check(r_whole.converged && r_share.converged, name + ": ssor-cg's thermal steady state converges, whole and on the shares");
+  check(relative_difference(T_share, whole_at) <= 1e-8,
+        name + ": ssor-cg's thermal steady state on the shares agrees with the whole domain's (" +
+            std::to_string(relative_difference(T_share, whole_at)) + ")");
+  check(relative_difference(T_whole, a.steady) <= 1e-8, name + ": ssor-cg's thermal steady state agrees with cg's");
 }
 
 // A 320-element bar: two reduction blocks, so on 3 ranks one rank's share

@@ -309,3 +309,40 @@ TEST_CASE("a run writes its time series: the first step, every N-th and the last
   std::filesystem::remove(path);
   std::filesystem::remove(xdmf_path_for(path));
 }
+
+TEST_CASE("ssor-cg sweeps heat conduction in slabs from the hottest held face to the coldest, in fewer iterations") {
+  // As the electric solve across its field (electric/sweep_order.h): the
+  // slowest error varies from one held face to the other, and slabs
+  // across that axis carry a correction through in one sweep, where the
+  // Morton curve turns back at every cell. Levels the settings name are
+  // kept: one level for every element is the element order (the curve).
+  Domain d = test::packed_cylinder(2000);
+  for (Material& m : d.materials) m.density = density, m.specific_heat = heat, m.conductivity = lambda;
+  ThermalConditions bc;
+  bc.fixed.push_back({"hot", face_elements(d, Face::zmin).elements, 400.0});
+  bc.fixed.push_back({"cold", face_elements(d, Face::zmax).elements, 300.0});
+  const HeatConduction h(d, build_thermal_network(d, TableSurfaces(terreros_table())), bc);
+  const std::vector<std::int32_t> one_level(d.count(), 0);
+  SolverSettings slabs{"ssor-cg", 1e-12, 0}, curve = slabs;
+  curve.sweep_levels = &one_level;
+  const std::vector<double> Q(d.count(), 0.0);
+  std::vector<double> Ts(d.count(), 300.0), Tc = Ts;
+  const SolveReport rs = h.steady(Ts, Q, slabs), rc = h.steady(Tc, Q, curve);
+  INFO("steady: slabs " << rs.iterations << ", curve " << rc.iterations << " iterations");
+  CHECK(rs.iterations < 0.95 * rc.iterations);  // 37 against 42 (5000 elements: 39 against 48)
+  for (std::size_t i = 0; i < d.count(); ++i) CHECK(std::abs(Ts[i] - Tc[i]) <= 1e-8 * 100.0);
+  // Implicit steps, where C / dt on the diagonal shortens the reach of an
+  // error: still fewer (five steps of 0.01 s: 61 against 67; 5000 elements: 62 against 72).
+  const HeatConduction h2(d, build_thermal_network(d, TableSurfaces(terreros_table())), bc);
+  std::vector<double> Ts2(d.count(), 300.0), Tc2 = Ts2;
+  h.impose(Ts2);
+  h.impose(Tc2);
+  int slab_steps = 0, curve_steps = 0;
+  for (int step = 0; step < 5; ++step) {
+    slab_steps += h.step_implicit(Ts2, Q, 0.01, slabs).iterations;
+    curve_steps += h2.step_implicit(Tc2, Q, 0.01, curve).iterations;
+  }
+  INFO("five implicit steps: slabs " << slab_steps << ", curve " << curve_steps << " iterations");
+  CHECK(slab_steps < curve_steps);
+  for (std::size_t i = 0; i < d.count(); ++i) CHECK(std::abs(Ts2[i] - Tc2[i]) <= 1e-8 * 100.0);
+}
