@@ -25,8 +25,8 @@
 // the domain's smallest, w half the smallest radius: thin enough that the
 // slabs act as a sort along the axis (slabs of a whole diameter lose most
 // of the gain: 47 iterations at 5000), yet one counting pass to order. All
-// are minima and maxima over the ranks, which are exact, so every rank and
-// every partition gets the same levels.
+// are minima and maxima over the ranks (in one reduction), which are exact,
+// so every rank and every partition gets the same levels.
 #include <cstdint>
 #include <vector>
 

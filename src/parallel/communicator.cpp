@@ -171,6 +171,12 @@ double Communicator::largest(double mine) const {
   return mine;
 }
 
+void Communicator::largest(std::vector<double>& mine) const {
+  require_all("a reduction");
+  if (distributed())
+    MPI_Allreduce(MPI_IN_PLACE, mine.data(), static_cast<int>(mine.size()), MPI_DOUBLE, MPI_MAX, comm_);
+}
+
 double Communicator::sent_by(int root, double mine) const {
   require_all("a broadcast");
   if (distributed()) MPI_Bcast(&mine, 1, MPI_DOUBLE, root, comm_);

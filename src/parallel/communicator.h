@@ -71,6 +71,9 @@ class Communicator {
   std::uint64_t total(std::uint64_t mine) const;
   // The largest value over the ranks (exact).
   double largest(double mine) const;
+  // The largest of each entry over the ranks (exact), in place: several
+  // values in one reduction. Every rank passes as many.
+  void largest(std::vector<double>& mine) const;
 
   // Rank `root`'s value on every rank (the others' `mine` is not read).
   double sent_by(int root, double mine) const;

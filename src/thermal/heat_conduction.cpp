@@ -267,7 +267,9 @@ SolveReport HeatConduction::steady(std::vector<double>& T, const std::vector<dou
 SolverSettings HeatConduction::swept(const SolverSettings& solver) const {
   SolverSettings s = solver;
   if (!uses_sweep_levels(s.name) || s.sweep_levels) return s;
-  if (!sweep_levels_made_) {  // the whole domain: every rank holds all of it
+  if (!sweep_levels_made_) {
+    // On a share the slabs are placed from bounds over its ranks; the whole
+    // domain is every rank's, so its own bounds are everyone's.
     sweep_levels_ = field_sweep_levels(d_, bc_.fixed, share_ ? *share_ranks_ : Communicator::self());
     sweep_levels_made_ = true;
   }

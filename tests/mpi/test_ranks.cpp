@@ -615,6 +615,17 @@ void check_domain(const Domain& d, const std::string& name) {
 }
 }  // namespace
 
+// Several largest values in one reduction: each entry's over the ranks,
+// whichever rank holds it (rank r offers r, -r and a value only rank 0
+// makes large).
+void check_largest_values() {
+  const Communicator& all = Communicator::world();
+  std::vector<double> values = {static_cast<double>(rank), -static_cast<double>(rank), rank == 0 ? 1e300 : -1e300};
+  all.largest(values);
+  check(values == std::vector<double>{static_cast<double>(all.size() - 1), 0.0, 1e300},
+        "largest over the ranks, entry by entry, in one reduction");
+}
+
 int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -624,6 +635,7 @@ int main(int argc, char** argv) {
     check_domain(test::notched_two_materials(1.3e-4), "notched FCC lattice, two materials");
     check_domain(small_packing(), "packed cylinder");
     check_empty_share();
+    check_largest_values();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rank %d: error: %s\n", rank, e.what());
     MPI_Abort(MPI_COMM_WORLD, 1);
