@@ -592,7 +592,7 @@ void ssor_lanes(double max_elements, const std::string& cache_20000, const std::
       for (int wide = 0; wide < 2; ++wide) {
         const auto t0 = Clock::now();
         const ohm::SsorSystem A(K, chosen.relaxation, ohm::SsorSystem::default_block_rows, chosen.levels,
-                                     wide ? ohm::SsorSystem::Sweeps::wide : ohm::SsorSystem::Sweeps::row_by_row);
+                                wide ? ohm::SsorSystem::Sweeps::wide : ohm::SsorSystem::Sweeps::row_by_row);
         setup[wide] = std::min(setup[wide], since(t0));
         chunks = A.chunks(), stored = A.stored_couplings();
         solve[wide] = std::min(solve[wide], best_of(solves, [&] {

@@ -110,7 +110,7 @@ void sweeps(const std::string& packing) {
     d = ohm::pack(p).domain;
   }
   for (ohm::Material& m : d.materials)
-    m.resistivity = rho_e, m.density = density, m.specific_heat = heat, m.conductivity = lambda;
+    m.density = density, m.specific_heat = heat, m.conductivity = lambda;
   ohm::ThermalConditions bc;
   bc.fixed.push_back({"hot", ohm::face_elements(d, ohm::Face::zmin).elements, 400.0});
   bc.fixed.push_back({"cold", ohm::face_elements(d, ohm::Face::zmax).elements, 300.0});

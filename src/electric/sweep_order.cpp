@@ -14,9 +14,10 @@ struct Box {
   double centre(int a) const { return 0.5 * (low[a] + high[a]); }
 };
 
-// Of the elements `of` (null: all of d's), on this rank; -low and high
-// appended to `out`, so that one reduction of largest values takes every
-// box over the ranks.
+// Of the elements `of` (null: all of d's), on this rank; -low and high of
+// each axis (per_box values) appended to `out`, so that one reduction of
+// largest values takes every box over the ranks.
+constexpr std::size_t per_box = 6;
 void add_bounds(const Domain& d, const std::vector<index_t>* of, std::vector<double>& out) {
   const std::vector<double>* coordinate[3] = {&d.x, &d.y, &d.z};
   for (int a = 0; a < 3; ++a) {
@@ -59,7 +60,7 @@ std::vector<std::int32_t> sweep_levels_between(const Domain& d, const std::vecto
   for (int a = 1; a < 3; ++a)
     if (domain.high[a] - domain.low[a] > domain.high[axis] - domain.low[axis]) axis = a;
   if (sets) {
-    const Box high = box_at(bounds, 6), low = box_at(bounds, 12);
+    const Box high = box_at(bounds, per_box), low = box_at(bounds, 2 * per_box);
     if (!high.empty() && !low.empty()) {
       double apart[3];
       for (int a = 0; a < 3; ++a) apart[a] = std::abs(high.centre(a) - low.centre(a));

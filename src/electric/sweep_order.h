@@ -38,8 +38,8 @@ namespace ohm {
 
 // One level per element of d (on a share: of the share, with the sets in
 // its numbering; ranks: the share's ranks), in slabs across the axis from
-// the set `highest` to the set `lowest` (null, or the same values: the
-// longest extent).
+// the set `highest` to the set `lowest` (null: the domain's longest
+// extent).
 std::vector<std::int32_t> sweep_levels_between(const Domain& d, const std::vector<index_t>* highest,
                                                const std::vector<index_t>* lowest, const Communicator& ranks);
 

@@ -334,12 +334,16 @@ void check_share_thermal(const Domain& d, const std::string& name) {
     std::vector<double> after_explicit, after_implicit, steady;
     double limit = 0, heat = 0;
   };
+  // The sources on h's elements (global: their indices on a share).
+  auto sources = [&](const HeatConduction& h, const std::vector<index_t>* global) {
+    std::vector<double> P(h.free().size());
+    for (std::size_t l = 0; l < P.size(); ++l) P[l] = power(global ? (*global)[l] : static_cast<index_t>(l));
+    return h.sources(P);
+  };
   auto run = [&](const HeatConduction& h, const std::vector<index_t>* global) {
     Run r;
-    const std::size_t n = h.free().size();
-    std::vector<double> P(n), T(n, 400.0);
-    for (std::size_t l = 0; l < n; ++l) P[l] = power(global ? (*global)[l] : static_cast<index_t>(l));
-    const std::vector<double> Q = h.sources(P);
+    std::vector<double> T(h.free().size(), 400.0);
+    const std::vector<double> Q = sources(h, global);
     h.impose(T);
     r.limit = h.explicit_step_limit();
     for (int k = 0; k < 10; ++k) h.step_explicit(T, Q, 0.9 * r.limit);
@@ -370,11 +374,9 @@ void check_share_thermal(const Domain& d, const std::string& name) {
   SolverSettings ssor = cg;
   ssor.name = "ssor-cg";
   auto steady_with = [&](const HeatConduction& h, const std::vector<index_t>* global) {
-    const std::size_t n = h.free().size();
-    std::vector<double> P(n), T(n, 400.0);
-    for (std::size_t l = 0; l < n; ++l) P[l] = power(global ? (*global)[l] : static_cast<index_t>(l));
+    std::vector<double> T(h.free().size(), 400.0);
     h.impose(T);
-    const SolveReport r = h.steady(T, h.sources(P), ssor);
+    const SolveReport r = h.steady(T, sources(h, global), ssor);
     return std::pair{T, r};
   };
   const auto [T_whole, r_whole] = steady_with(whole, nullptr);
