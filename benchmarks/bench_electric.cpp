@@ -108,6 +108,7 @@ const double r_th = 0.73e-6 * 5e-3 / (std::numbers::pi * 1e-6);
 void accuracy(double max_count, int seeds, double min_count) {
   const ohm::TableSurfaces surfaces(ohm::terreros_table());
   ohm::ElectricSettings cg;
+  cg.solver.name = "cg";
   cg.solver.tolerance = 1e-10;
   struct PaperRow {
     std::size_t n;

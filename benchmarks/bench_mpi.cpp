@@ -260,6 +260,7 @@ void shares(double max_elements) {
     bc.potentials.push_back({"top", ohm::face_elements(d, ohm::Face::zmin).elements, 1.0});
     bc.potentials.push_back({"bottom", ohm::face_elements(d, ohm::Face::zmax).elements, 0.0});
     ohm::ElectricSettings electric;
+    electric.solver.name = "cg";  // the figures in benchmarks/README.md
     electric.solver.tolerance = 1e-10;
     electric.solver.communicator = &world;
     double solve_whole = 1e300, solve_share = 1e300, r_whole = 0, r_share = 0;

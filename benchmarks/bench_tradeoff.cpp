@@ -139,6 +139,7 @@ Outcome evaluate(const ohm::Domain& d, const std::string& model, double toleranc
   o.network_s = since(t0);
   const Electrodes e = end_faces(*net_domain, *surfaces, electrode_tolerance);
   ohm::ElectricSettings settings;
+  settings.solver.name = "cg";  // the figures in benchmarks/README.md
   settings.solver.tolerance = tolerance;
   t0 = Clock::now();
   const ohm::ElectricSolution r = ohm::solve_electric(*net_domain, net, e.bc, settings);

@@ -29,7 +29,7 @@ end
 d:report()
 
 local sim = ohm.scene{ domain = d,
-  electric = { solver = arg.solver or "cg", tolerance = 1e-10, surfaces = arg.surfaces or "table" } }
+  electric = { solver = arg.solver, tolerance = 1e-10, surfaces = arg.surfaces or "table" } }
 local top, bottom = d:face("zmin"), d:face("zmax")
 if arg.electrodes == "face" then  -- the potentials on the end faces themselves
   sim:potential{ face = "zmin", value = 1.0, name = "top" }

@@ -16,7 +16,7 @@
 --         push on each other through contacts, and while they touch they
 --         conduct through Holm's constriction resistance.
 -- Run:    ohmdem lua/cases/notched_tension.lua count=2000 seed=1 [speed=0.5] [break_strain=2e-3]
---                [duration=2.4e-5] [damping=2e6] [contact_resistance=holm|none] [solver=cg|ssor-cg]
+--                [duration=2.4e-5] [damping=2e6] [contact_resistance=holm|none] [solver=ssor-cg|cg]
 --                [output=pull.h5]
 -- Prints: the calibration, the run's plan, then every `rows` samples: time,
 --         grip displacement, pull force, broken bonds, R / R0; at the end
@@ -35,7 +35,7 @@ print(string.format("%d elements, %d bonds; beams E_mu = %.4g Pa, radius ratio %
 
 -- Fragments touch through contacts (on, as bonds can break) and conduct
 -- through Holm's constriction resistance (contact_resistance=none: they do not).
-local sim = ohm.scene{ domain = d, electric = { solver = arg.solver or "cg", tolerance = 1e-10,
+local sim = ohm.scene{ domain = d, electric = { solver = arg.solver, tolerance = 1e-10,
     contact_resistance = arg.contact_resistance or "holm" },
   thermal = { initial = 293.15 },
   mechanics = { strength = beams.young * (arg.break_strain or 2e-3), damping = arg.damping or 2e6 } }  -- beams: the calibration

@@ -1,14 +1,14 @@
 #pragma once
 // Solvers for K u = rhs on the free elements, chosen by name (one row each
 // in the registry of solvers.cpp):
-//   "cg"        matrix-free Jacobi-preconditioned CG on the bond graph (production)
+//   "cg"        matrix-free Jacobi-preconditioned CG on the bond graph
 //   "amg-cg"    the same CG preconditioned by one algebraic-multigrid V-cycle
 //               (hypre BoomerAMG on the assembled K): far fewer iterations,
 //               a setup to pay; pays off on one thread from ~10^5 elements
 //   "ssor-cg"   the same CG preconditioned by SSOR through Eisenstat's trick
 //               (ssor_cg.h): 3.3 to 4.8 times fewer iterations than "cg",
-//               each about one product with K, a setup of one pass over
-//               the bonds
+//               each about one product with K, a setup of two passes over
+//               the bonds; the default (default_solver, below)
 //   "cholesky"  Eigen SimplicialLLT on the assembled K
 //   "ldlt"      Eigen SimplicialLDLT
 //   "lu"        Eigen SparseLU
@@ -26,8 +26,16 @@
 
 namespace ohm {
 
+// The solver a scene or a SolverSettings uses unless told: "ssor-cg", the
+// fastest on one thread at every size measured (5000 to 10^6 elements;
+// benchmarks/README.md, Table 1) and on two ranks, its iterates the same
+// bits for any thread count. "cg" gives the one-rank bits on any number of
+// ranks as well; ssor-cg's blocks follow the ranks, so there it agrees with
+// one rank to the tolerance.
+inline constexpr const char* default_solver = "ssor-cg";
+
 struct SolverSettings {
-  std::string name = "cg";
+  std::string name = default_solver;
   double tolerance = 1e-10;  // relative residual, iterative solvers
   int max_iterations = 0;    // 0: solver default
   double relaxation = 0.0;   // omega of "ssor-cg", in (0, 2); 0: automatic, read from K (ssor_cg.h)

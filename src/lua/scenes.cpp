@@ -98,7 +98,7 @@ double read_relaxation(TableReader& t, const std::string& solver) {
 ElectricModel read_electric(lua_State* L, int index, DistributedDomain& d, LaguerreScene& voronoi) {
   TableReader t(L, index, "ohm.scene: electric");
   ElectricModel e;
-  e.settings.solver.name = t.string("solver", "cg");
+  e.settings.solver.name = t.string("solver", default_solver);
   e.settings.solver.tolerance = t.positive("tolerance", 1e-10);
   e.settings.solver.relaxation = read_relaxation(t, e.settings.solver.name);
   t.push("max_iterations");
@@ -131,7 +131,7 @@ ThermalModel read_thermal(lua_State* L, int index, DistributedDomain& d, Laguerr
   if (!(m.settings.eta >= 0 && m.settings.eta <= 1))
     throw InputError(t.context("eta") + " must be in [0, 1], got " + number_text(m.settings.eta));
   m.settings.stepping = parse_stepping(t.string("stepping", "explicit"));
-  m.settings.solver.name = t.string("solver", "cg");
+  m.settings.solver.name = t.string("solver", default_solver);
   m.settings.solver.tolerance = t.positive("tolerance", 1e-12);
   m.settings.solver.relaxation = read_relaxation(t, m.settings.solver.name);
   m.surfaces = read_surfaces(L, t, d, voronoi);

@@ -29,7 +29,7 @@ SpiceRegion read_region(lua_State* L, TableReader& t, std::shared_ptr<const Elem
 
 SolverSettings read_solver(TableReader& t) {
   SolverSettings s;
-  s.name = t.string("solver", "cg");
+  s.name = t.string("solver", default_solver);
   s.tolerance = t.positive("tolerance", 1e-12);
   check_solver_name(s.name);
   return s;

@@ -155,6 +155,7 @@ void check_share_cg(const Domain& d, const std::string& name) {
   const ElectricalNetwork net = build_network(d, surfaces);
   const EndFaces system(d, net);
   SolverSettings cg;
+  cg.name = "cg";
   cg.tolerance = 1e-10;
   const NetworkLaplacian alone(d.bonds, net.conductance, system.free);
   std::vector<double> x(d.count(), 0.0);
@@ -253,6 +254,7 @@ void check_share_electric(const Domain& d, const std::string& name, bool face) {
   for (std::size_t b = 0; b < d.bond_count(); b += 50) emf.bonds.push_back(static_cast<index_t>(b));
   bc.emfs.push_back(emf);
   ElectricSettings cg;
+  cg.solver.name = "cg";
   cg.solver.tolerance = 1e-10;
   const ElectricSolution a = solve_electric(d, net, bc, cg);
   // Each rank: its share and the network built on it alone.
@@ -329,6 +331,7 @@ void check_share_thermal(const Domain& d, const std::string& name) {
   for (index_t i : bc.fixed[0].elements) reached[parts.id[i]] = 1;
   auto power = [&](index_t i) { return reached[parts.id[i]] ? 1e-3 * (1.5 + std::sin(0.37 * i)) : 0.0; };
   SolverSettings cg;
+  cg.name = "cg";
   cg.tolerance = 1e-10;
   struct Run {
     std::vector<double> after_explicit, after_implicit, steady;
@@ -416,6 +419,7 @@ void check_empty_share() {
   bc.potentials.push_back(face_electrode(d, surfaces, top, Face::zmin, 1.0, "top"));
   bc.potentials.push_back(face_electrode(d, surfaces, bottom, Face::zmax, 0.0, "bottom"));
   ElectricSettings cg;
+  cg.solver.name = "cg";
   cg.solver.tolerance = 1e-10;
   const ElectricSolution a = solve_electric(d, build_network(d, surfaces), bc, cg);
   const ElectricSolution t = solve_electric(s, build_network(s.domain, surfaces), bc, cg, all);
@@ -428,6 +432,7 @@ void check_empty_share() {
   tc.fixed.push_back({"cold", top, 293.15});
   tc.fluxes.push_back({"hot", bottom, 0.5});
   SolverSettings solver;
+  solver.name = "cg";
   solver.tolerance = 1e-10;
   auto run = [&](const HeatConduction& h) {
     std::vector<double> T(h.free().size(), 300.0);
@@ -529,6 +534,7 @@ void check_domain(const Domain& d, const std::string& name) {
   bc.potentials.push_back({"top", face_elements(d, Face::zmin, 3.0).elements, 1.0});
   bc.potentials.push_back({"bottom", face_elements(d, Face::zmax, 3.0).elements, 0.0});
   ElectricSettings alone, together;
+  alone.solver.name = together.solver.name = "cg";
   alone.solver.tolerance = together.solver.tolerance = 1e-10;
   together.solver.communicator = &all;
   const ElectricSolution a = solve_electric(d, net, bc, alone);
@@ -575,6 +581,7 @@ void check_domain(const Domain& d, const std::string& name) {
   for (std::size_t i = 0; i < d.count(); ++i)
     Q[i] = std::isfinite(a.potential[i]) ? 1e-3 * (1.0 + std::sin(1e3 * d.z[i])) : 0.0;
   SolverSettings self_solver, all_solver;
+  self_solver.name = all_solver.name = "cg";
   self_solver.tolerance = all_solver.tolerance = 1e-12;
   all_solver.communicator = &all;
   std::vector<double> T_alone(d.count(), 293.15), T_together(d.count(), 293.15);

@@ -3,7 +3,11 @@
 -- lattice, the half x > 0 of a second, ten times more resistive material;
 -- 1 V across, Joule heating with explicit steps written as a time series,
 -- then implicit steps and the steady state with one face held. The files it
--- writes must be the same whatever the rank count (tests/mpi/compare_ranks.cmake).
+-- writes must be the same whatever the rank count (tests/mpi/compare_ranks.cmake),
+-- bit for bit: so its solves take "cg", whose iterates are the one-rank ones
+-- on any number of ranks (the default, "ssor-cg", sweeps blocks that follow
+-- the ranks and agrees with one rank to the tolerance).
+local cg = { solver = "cg" }
 local out = arg.out or "mpi_scene"
 local steel = ohm.material{ name = "steel", density = 7900, resistivity = 0.73e-6, specific_heat = 500,
   conductivity = 15 }
@@ -13,7 +17,7 @@ local shape = ohm.difference(ohm.cylinder{ radius = 1e-3, length = 5e-3 },
   ohm.torus{ center = {0, 0, 2.5e-3}, major = 1e-3, minor = 0.5e-3 })
 local d = ohm.lattice{ shape = shape, spacing = 1.3e-4, arrangement = "fcc", material = steel }
 d:set_material(d:select(function(x, y, z) return x > 0 end), alloy)
-local sim = ohm.scene{ domain = d, electric = {}, thermal = {} }
+local sim = ohm.scene{ domain = d, electric = cg, thermal = cg }
 sim:potential{ elements = d:face("zmin", {tolerance = 3}), value = 1.0, name = "top" }
 sim:potential{ elements = d:face("zmax", {tolerance = 3}), value = 0.0, name = "bottom" }
 local r = sim:solve()
@@ -36,7 +40,7 @@ local resumed = ohm.restart(out .. "_checkpoint.h5")
 resumed:run{ duration = 2e-3, progress = false }
 ohm.save(resumed, out .. "_resumed.h5")
 -- Implicit steps and the steady state, one face held.
-local cold = ohm.scene{ domain = d, electric = {}, thermal = { stepping = "implicit" } }
+local cold = ohm.scene{ domain = d, electric = cg, thermal = { stepping = "implicit", solver = "cg" } }
 cold:potential{ elements = d:face("zmin", {tolerance = 3}), value = 1.0, name = "top" }
 cold:potential{ elements = d:face("zmax", {tolerance = 3}), value = 0.0, name = "bottom" }
 cold:temperature{ elements = d:face("zmax", {tolerance = 3}), value = 293.15, name = "cold" }
@@ -49,7 +53,7 @@ ohm.save(cold, out .. "_steady.h5")
 -- collective must still be taken by every rank).
 local small = ohm.lattice{ shape = ohm.box{ min = {0, 0, 0}, max = {4e-4, 4e-4, 2e-3} }, spacing = 1e-4,
   arrangement = "cubic", material = steel }
-local warm = ohm.scene{ domain = small, electric = {}, thermal = {} }
+local warm = ohm.scene{ domain = small, electric = cg, thermal = cg }
 warm:potential{ face = "zmin", value = 1.0, name = "top" }
 warm:potential{ face = "zmax", value = 0.0, name = "bottom" }
 warm:run{ duration = 1e-3, progress = false }
@@ -60,7 +64,7 @@ ohm.save(warm, out .. "_small.h5")
 local bar = ohm.lattice{ shape = ohm.box{ min = {0, 0, 0}, max = {4e-4, 4e-4, 2e-3} }, spacing = 1e-4,
   arrangement = "cubic", material = ohm.material{ name = "steel", density = 7900, resistivity = 0.73e-6,
   specific_heat = 500, conductivity = 15, expansion = 17.3e-6 } }
-local pulled = ohm.scene{ domain = bar, electric = { contact_resistance = "holm" }, thermal = {},
+local pulled = ohm.scene{ domain = bar, electric = { solver = "cg", contact_resistance = "holm" }, thermal = cg,
   mechanics = { young = 1.07e12, radius_ratio = 0.5, strength = 2e9, damping = 1e6 } }
 pulled:potential{ elements = bar:face("zmin"), value = 1.0, name = "top" }
 pulled:potential{ elements = bar:face("zmax"), value = 0.0, name = "bottom" }
