@@ -21,12 +21,14 @@ for _, solver in ipairs{ "cg", "ssor-cg", "cholesky", "ldlt", "lu", "eigen-cg" }
   assert(top.count == 12 and math.abs(top.current + bottom.current) < 1e-9 * top.current, "electrodes")
 end
 
-do  -- ssor-cg reports its automatic relaxation factor too
-  local sim = ohm.scene{ domain = d, electric = { solver = "ssor-cg" } }
+do  -- ssor-cg, the default, reports its automatic relaxation factor too
+  local sim = ohm.scene{ domain = d, electric = {} }
   sim:potential{ elements = d:face("zmin"), value = 1.0 }
   sim:potential{ elements = d:face("zmax"), value = 0.0 }
   local r = sim:solve()
+  assert(r.solver == "ssor-cg", "the default solver is " .. tostring(r.solver))
   assert(r.relaxation > 0 and r.relaxation < 2, "automatic relaxation " .. tostring(r.relaxation))
+  assert(math.abs(r.resistance / expected - 1) < 1e-9, "default solver: R = " .. tostring(r.resistance))
 end
 
 do  -- a tolerance past double precision: converged at round-off's floor, the residual the real one
