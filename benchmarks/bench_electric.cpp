@@ -14,9 +14,10 @@
 //         lattices of ~10^5 and ~10^6 elements, with 1 thread: our
 //         matrix-free CG (Jacobi-, multigrid- and SSOR-preconditioned), eigen-cg,
 //         cholesky (LLT) and lu (factorisation and solve timed apart), to the
-//         relative residual 1e-10, plus our CGs with 2 threads; time, iterations, ratio to our CG on 1 thread, and the CG
-//         time per iteration against the memory-bandwidth bound (bytes one
-//         iteration moves / measured triad bandwidth).
+//         relative residual 1e-10, plus our CGs with 2 threads; time, iterations, ratio to our cg on 1 thread, and
+//         cg's and ssor-cg's (the default) time per iteration against the
+//         memory-bandwidth bound (bytes one iteration moves / measured triad
+//         bandwidth).
 //         CSV: benchmarks/results/electric_solvers.csv.
 //         ./build/benchmarks/bench_electric solvers_packed [count=1e5] [domain.h5]:
 //         the same on a packed cylinder of count elements only (the packing
@@ -363,8 +364,8 @@ void solvers(double max_elements, std::size_t packed_count = 0, const std::strin
     // Setup: components, right-hand side, operator and (amg-cg) the
     // multigrid hierarchy or (ssor-cg) the split couplings; solve: the CG
     // iterations; total: the whole solve_electric call.
-    double cg1 = 0, cg1_solve = 0;
-    int cg1_iterations = 0;
+    double cg1 = 0, cg1_solve = 0, ssor1_solve = 0;
+    int cg1_iterations = 0, ssor1_iterations = 0;
     for (const char* solver : {"cg", "amg-cg", "ssor-cg"}) {
       s.solver.name = solver;
       for (int threads : {1, 2}) {
@@ -377,6 +378,7 @@ void solvers(double max_elements, std::size_t packed_count = 0, const std::strin
           solve = std::min(solve, r.report.seconds - r.report.setup_seconds);
         });
         if (threads == 1 && s.solver.name == "cg") cg1 = t, cg1_solve = solve, cg1_iterations = iterations;
+        if (threads == 1 && s.solver.name == "ssor-cg") ssor1_solve = solve, ssor1_iterations = iterations;
         std::printf("%10s %7d %12.3f %12.3f %12.3f %6d %8.2f\n", solver, threads, 1e3 * (t - solve), 1e3 * solve,
                     1e3 * t, iterations, t / cg1);
         csv << c.name << "," << n << "," << m << "," << solver << "," << threads << "," << t - solve << "," << solve
@@ -404,6 +406,26 @@ void solvers(double max_elements, std::size_t packed_count = 0, const std::strin
     omp_set_num_threads(1);
     const FreeSystem system(d, net, bc);
     const ohm::NetworkLaplacian K(d.bonds, net.conductance, system.free);
+    {
+      // The same bound for ssor-cg (the default solver), on the split its
+      // solve_electric made: per row, the backward sweep reads x, d, r, p and
+      // 1 / D~ and writes x, p and t (64 B), the forward sweep reads p, t,
+      // D - 2 D~ and 1 / D~ and writes y and q (48 B), the CG's pass reads r,
+      // q and d and writes r (32 B); per stored coupling (padding included)
+      // its column, conductance and the value it gathers (20 B, never cached).
+      const std::vector<std::int32_t> levels = ohm::field_sweep_levels(d, bc, ohm::Communicator::self());
+      ohm::SolverSettings swept = s.solver;
+      swept.sweep_levels = &levels;
+      const ohm::SsorSetup chosen = ohm::ssor_setup(K, swept);
+      const ohm::SsorSystem split(K, chosen.relaxation, ohm::SsorSystem::default_block_rows, chosen.levels);
+      const double ssor_bytes = static_cast<double>(n) * (64 + 48 + 32) +
+                                static_cast<double>(split.stored_couplings()) * (4 + 8 + 8);
+      const double ssor_iteration = ssor1_solve / ssor1_iterations;
+      std::printf("  ssor-cg per iteration %.3f ms; DRAM-bandwidth bound %.3f ms (%.1f MB moved); speed %.0f %% of the "
+                  "bound's\n",
+                  1e3 * ssor_iteration, 1e3 * ssor_bytes / (bandwidth * 1e9), ssor_bytes / 1e6,
+                  100 * (ssor_bytes / (bandwidth * 1e9)) / ssor_iteration);
+    }
     std::vector<std::int64_t> compact;
     const auto t_assemble = Clock::now();
     const Eigen::SparseMatrix<double> A = K.assemble(compact);

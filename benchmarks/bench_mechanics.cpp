@@ -91,6 +91,8 @@ void coupled_row(ohm::Domain d, int steps, std::ofstream& csv) {
   m.contacts = true;
   s.mechanics.emplace(*s.domain, m);
   s.electric.emplace();
+  // cg: the solver of the figures in benchmarks/README.md (measured before ssor-cg became the default)
+  s.electric->settings.solver.name = "cg";
   s.electric->surfaces = std::make_shared<ohm::TableSurfaces>(ohm::terreros_table());
   // The end layers of the lattice (its last layer need not touch the box's face).
   const auto [lo, hi] = std::minmax_element(s.domain->z.begin(), s.domain->z.end());

@@ -124,6 +124,8 @@ int main(int argc, char** argv) {
       for (const Variant& v : variants) {
       ohm::Scene s;
       s.electric.emplace();
+      // cg: the solver of the figures in benchmarks/README.md (measured before ssor-cg became the default)
+      s.electric->settings.solver.name = "cg";
       s.electric->settings.solver.tolerance = 1e-10;
       if (v.voronoi) {
         const ohm::LaguerreCells cells = ohm::laguerre_cells(*packed_domain);

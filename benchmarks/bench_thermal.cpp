@@ -42,11 +42,14 @@ ohm::Scene scene(std::shared_ptr<ohm::Domain> d, double volts) {
   ohm::Scene s;
   s.domain = std::move(d);
   s.electric.emplace();
+  // cg: the solver of the figures in benchmarks/README.md (measured before ssor-cg became the default)
+  s.electric->settings.solver.name = "cg";
   s.electric->settings.solver.tolerance = 1e-12;
   s.electric->surfaces = std::make_shared<ohm::TableSurfaces>(ohm::terreros_table());
   s.electric->conditions.potentials.push_back({"top", ohm::face_elements(*s.domain, ohm::Face::zmin).elements, volts});
   s.electric->conditions.potentials.push_back({"bottom", ohm::face_elements(*s.domain, ohm::Face::zmax).elements, 0.0});
   s.thermal.emplace();
+  s.thermal->settings.solver.name = "cg";
   s.thermal->surfaces = s.electric->surfaces;
   return s;
 }
