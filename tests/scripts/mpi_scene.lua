@@ -22,6 +22,18 @@ sim:potential{ elements = d:face("zmin", {tolerance = 3}), value = 1.0, name = "
 sim:potential{ elements = d:face("zmax", {tolerance = 3}), value = 0.0, name = "bottom" }
 local r = sim:solve()
 print(string.format("ranks %d: %d elements, R = %.17g ohm", ohm.ranks, d:count(), r.resistance))
+-- The default solver, ssor-cg, on these ranks: R within the tolerance of
+-- cg's, each solved to 1e-10 (seen: 1e-10 apart on 2 and 3 ranks).
+do
+  local default = ohm.scene{ domain = d, electric = {} }
+  default:potential{ elements = d:face("zmin", {tolerance = 3}), value = 1.0, name = "top" }
+  default:potential{ elements = d:face("zmax", {tolerance = 3}), value = 0.0, name = "bottom" }
+  local rd = default:solve()
+  print(string.format("ranks %d: the default solver %s, R / R_cg - 1 = %.2e", ohm.ranks, rd.solver,
+    rd.resistance / r.resistance - 1))
+  assert(rd.solver == "ssor-cg" and math.abs(rd.resistance / r.resistance - 1) < 1e-9,
+    "the default solver's R " .. rd.resistance .. " against cg's " .. r.resistance)
+end
 -- The network as a SPICE deck, gathered from the shares.
 ohm.export_spice(sim, out .. "_deck.cir")
 -- Values read back one at a time, wherever their rank: the same on every
