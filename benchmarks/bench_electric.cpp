@@ -50,6 +50,11 @@
 //         from zero and from far warm starts, on the 5000-element packing
 //         (or the one saved in packing.h5), and what measuring it costs;
 //         CSV electric_warm_starts.csv.
+//         ./build/benchmarks/bench_electric kept [max_elements=1e5]
+//         [packing_20000.h5]: 20 warm-started re-solves of drifting
+//         conductances with ssor-cg's split kept between them (SolverKept)
+//         against set up afresh, on the 5000 and 20 000 packings and the
+//         ~10^5 lattice (1 thread, taking turns); CSV electric_kept.csv.
 #include <omp.h>
 
 #include <Eigen/IterativeLinearSolvers>
@@ -689,6 +694,25 @@ void regions(double max_elements) {
   }
 }
 
+// The domains of the ssor-cg comparisons: the 5000- and 20 000-element
+// packings (the latter read from or saved to cache_20000) and the ~10^5
+// lattice. False past max_elements. Packs on `threads`, then leaves one.
+struct SsorCase {
+  const char* name;
+  std::size_t packed;  // elements of a packing, or 0: the 95 511-element lattice
+};
+constexpr SsorCase ssor_cases[] = {{"packed cylinder", 5000}, {"packed cylinder", 20000}, {"cubic lattice", 0}};
+bool ssor_case_domain(const SsorCase& c, double max_elements, const std::string& cache_20000, int threads,
+                      ohm::Domain& d) {
+  omp_set_num_threads(threads);
+  if (c.packed > max_elements ||
+      !table1_domain(c.packed ? table1_cases[0] : table1_cases[1], max_elements, c.packed, d,
+                     c.packed == 20000 ? cache_20000 : ""))
+    return false;
+  omp_set_num_threads(1);  // after the packing, which uses every thread
+  return true;
+}
+
 // ssor-cg's sweeps in slabs across the field (the default, sweep_order.h)
 // against the element order (the Morton curve: levels all equal, so the
 // slabs are declined), whole solve_electric calls taking turns, one thread,
@@ -701,19 +725,10 @@ void ssor_sweeps(double max_elements, const std::string& cache) {
   csv << "domain,elements,order,iterations,relaxation,setup_ms,solve_ms,total_ms,total_ratio_to_curve\n";
   std::printf("ssor-cg: sweeps in slabs across the field against the curve order; whole solve_electric, 1 thread, "
               "relative residual 1e-10, best of the rounds taken in turns\n");
-  struct Case {
-    const char* name;
-    std::size_t packed;  // elements of a packing, or 0: the 95 511-element lattice
-  };
   const int threads = omp_get_max_threads();
-  for (const Case c : {Case{"packed cylinder", 5000}, Case{"packed cylinder", 20000}, Case{"cubic lattice", 0}}) {
-    omp_set_num_threads(threads);
+  for (const SsorCase& c : ssor_cases) {
     ohm::Domain d;
-    if (c.packed > max_elements ||
-        !table1_domain(c.packed ? table1_cases[0] : table1_cases[1], max_elements, c.packed, d,
-                       c.packed == 20000 ? cache : ""))
-      break;
-    omp_set_num_threads(1);  // after the packing, which uses every thread
+    if (!ssor_case_domain(c, max_elements, cache, threads, d)) break;
     const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
     const auto bc = end_faces(d);
     const std::vector<std::int32_t> same_level(d.count(), 0);
@@ -825,6 +840,64 @@ void warm_starts(const std::string& packing) {
               1e6 * product);
   if (!(sink > 0)) std::printf("(the checked residuals summed to %g)\n", sink);  // keeps the loop
 }
+
+// Re-solves as a time loop makes them: 20 solves of one network whose
+// conductances drift (b-th multiplied by 1 + 1e-3 k sin b at the k-th, as
+// resistivities following a temperature would), each warm-started from the
+// last potentials, with ssor-cg's split kept between them (SolverKept) and
+// set up afresh, the two sequences taking turns (best of 5), 1 thread. The
+// potentials of the last solve must be the same bits. CSV electric_kept.csv.
+void kept_resolves(double max_elements, const std::string& cache_20000) {
+  const ohm::TableSurfaces surfaces(ohm::terreros_table());
+  std::filesystem::create_directories("benchmarks/results");
+  std::ofstream csv("benchmarks/results/electric_kept.csv");
+  csv << "domain,elements,solves,iterations,kept_ms_per_solve,afresh_ms_per_solve,ratio,splits_reused\n";
+  std::printf("ssor-cg re-solves with the split kept (SolverKept) against set up afresh: 20 warm-started solves of "
+              "drifting conductances, 1 thread, relative residual 1e-10, best of 5 in turns\n");
+  const int threads = omp_get_max_threads();
+  for (const SsorCase& c : ssor_cases) {
+    ohm::Domain d;
+    if (!ssor_case_domain(c, max_elements, cache_20000, threads, d)) break;
+    const ohm::ElectricalNetwork base = ohm::build_network(d, surfaces);
+    const ohm::ElectricalConditions bc = end_faces(d);
+    constexpr int solves = 20;
+    std::vector<ohm::ElectricalNetwork> drifted(solves, base);
+    for (int k = 0; k < solves; ++k)
+      for (std::size_t b = 0; b < base.conductance.size(); ++b)
+        drifted[k].conductance[b] *= 1.0 + 1e-3 * k * std::sin(static_cast<double>(b));
+    double best[2] = {1e300, 1e300};
+    int iterations = 0, reused = 0;
+    std::vector<double> last[2];
+    for (int round = 0; round < 5; ++round)
+      for (int keep = 1; keep >= 0; --keep) {
+        ohm::SolverKept kept;
+        ohm::ElectricSettings s;
+        s.solver.name = "ssor-cg";
+        s.solver.tolerance = 1e-10;
+        if (keep) s.solver.kept = &kept;
+        std::vector<double> start;
+        int total = 0;
+        const auto t0 = Clock::now();
+        for (int k = 0; k < solves; ++k) {
+          const auto r = ohm::solve_electric(d, drifted[k], bc, s, start.empty() ? nullptr : &start);
+          total += r.report.iterations;
+          start = r.potential;
+        }
+        best[keep] = std::min(best[keep], since(t0));
+        last[keep] = start;
+        iterations = total;
+        if (keep) reused = kept.reused;
+      }
+    const bool same = std::memcmp(last[0].data(), last[1].data(), d.count() * sizeof(double)) == 0;
+    std::printf("%s, %zu elements: %d iterations in %d solves; kept %.3f ms per solve, afresh %.3f, ratio %.2f; "
+                "splits reused %d; last potentials %s\n",
+                c.name, d.count(), iterations, solves, 1e3 * best[1] / solves, 1e3 * best[0] / solves,
+                best[1] / best[0], reused, same ? "the same bits" : "DIFFER");
+    csv << c.name << "," << d.count() << "," << solves << "," << iterations << "," << 1e3 * best[1] / solves << ","
+        << 1e3 * best[0] / solves << "," << best[1] / best[0] << "," << reused << "\n";
+  }
+  omp_set_num_threads(threads);
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -844,8 +917,9 @@ int main(int argc, char** argv) {
     ssor_lanes(argc > 2 ? std::atof(argv[2]) : 1e5, argc > 3 ? argv[3] : "", argc > 4 ? argv[4] : "");
   else if (what == "warm") warm_starts(argc > 2 ? argv[2] : "");
   else if (what == "sweeps") ssor_sweeps(argc > 2 ? std::atof(argv[2]) : 1e5, argc > 3 ? argv[3] : "");
+  else if (what == "kept") kept_resolves(argc > 2 ? std::atof(argv[2]) : 1e5, argc > 3 ? argv[3] : "");
   else {
-    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] [min_count] | solvers [max_elements] | solvers_packed [count] [domain.h5] | ssor [max_elements] [packing.h5] | regions [max_elements] | lanes [max_elements] [packing_20000.h5] [packing_100000.h5] | warm [packing.h5] | sweeps [max_elements] [packing_20000.h5]\n");
+    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] [min_count] | solvers [max_elements] | solvers_packed [count] [domain.h5] | ssor [max_elements] [packing.h5] | regions [max_elements] | lanes [max_elements] [packing_20000.h5] [packing_100000.h5] | warm [packing.h5] | sweeps [max_elements] [packing_20000.h5] | kept [max_elements] [packing_20000.h5]\n");
     return 2;
   }
 }

@@ -16,11 +16,15 @@
 
 namespace ohm {
 
+SolverKept::SolverKept() = default;
+SolverKept::~SolverKept() = default;
+
 // What the solvers set up on K, kept between the solves of one NetworkSolver.
 struct NetworkSolver::Prepared {
   std::optional<JacobiPreconditioner> jacobi;
   std::unique_ptr<AmgPreconditioner> amg;
-  std::unique_ptr<SsorSystem> ssor;
+  std::unique_ptr<SsorSystem> own_ssor;
+  const SsorSystem* ssor = nullptr;  // own_ssor's, or the caller's kept one
   double requested_relaxation = 0.0;  // the setting ssor was built for (0: automatic)
   const std::vector<std::int32_t>* requested_levels = nullptr;  // and its sweep levels
 };
@@ -68,7 +72,22 @@ SolveReport ssor_preconditioned_cg(const NetworkLaplacian& K, const std::vector<
   // read once, with the split; a new setting builds the split again.
   if (!p.ssor || p.requested_relaxation != s.relaxation || p.requested_levels != s.sweep_levels) {
     const SsorSetup chosen = ssor_setup(K, s);
-    p.ssor = std::make_unique<SsorSystem>(K, chosen.relaxation, SsorSystem::default_block_rows, chosen.levels);
+    constexpr std::size_t rows = SsorSystem::default_block_rows;
+    if (s.kept && !K.halo()) {  // the caller's, made again in place where only the values changed
+      std::unique_ptr<SsorSystem>& kept = s.kept->ssor;
+      if (kept && kept->refill(K, chosen.relaxation, rows, chosen.levels)) {
+        ++s.kept->reused;
+      } else {
+        kept.reset();  // its memory back before the new one takes its own
+        kept = std::make_unique<SsorSystem>(K, chosen.relaxation, rows, chosen.levels, SsorSystem::Sweeps::wide,
+                                            SsorSystem::Reuse::refillable);
+        ++s.kept->built;
+      }
+      p.ssor = kept.get();
+    } else {
+      p.own_ssor = std::make_unique<SsorSystem>(K, chosen.relaxation, rows, chosen.levels);
+      p.ssor = p.own_ssor.get();
+    }
     p.requested_relaxation = s.relaxation;
     p.requested_levels = s.sweep_levels;
   }

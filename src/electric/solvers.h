@@ -34,6 +34,20 @@ namespace ohm {
 // one rank to the tolerance.
 inline constexpr const char* default_solver = "ssor-cg";
 
+class SsorSystem;
+// Set-up kept by a caller between its solves of networks on one graph whose
+// conductances change (a scene's re-solves in its time loop): ssor-cg's
+// split, made again in place (SsorSystem::refill, the same bits as a new
+// one) wherever only the values changed, else built anew; on one rank (on
+// several it is built anew at every solve, as without). What it costs: the
+// split's memory held between solves, 4 bytes more per stored coupling.
+struct SolverKept {
+  SolverKept();
+  ~SolverKept();
+  std::unique_ptr<SsorSystem> ssor;
+  int built = 0, reused = 0;  // splits built, and made again in place
+};
+
 struct SolverSettings {
   std::string name = default_solver;
   double tolerance = 1e-10;  // relative residual, iterative solvers
@@ -47,6 +61,8 @@ struct SolverSettings {
   // this process alone. "cg", "ssor-cg" and "amg-cg" run on several ranks.
   const Communicator* communicator = nullptr;
   const Communicator& ranks() const { return communicator ? *communicator : Communicator::self(); }
+  // Set-up kept between solves (above), or null: each solve sets up its own.
+  SolverKept* kept = nullptr;
 };
 
 // x: warm start on entry (iterative solvers), solution on exit; entries of

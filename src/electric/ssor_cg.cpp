@@ -12,6 +12,7 @@
 #include <type_traits>
 
 #include "core/error.h"
+#include "core/fingerprint.h"
 #include "core/parallel_for.h"
 #include "electric/free_row_sums.h"
 
@@ -510,9 +511,11 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
   for (Lanes* part : {&lower_, &upper_}) {
     part->column.resize(static_cast<std::size_t>(part->start.back()));
     part->conductance.resize(static_cast<std::size_t>(part->start.back()));
+    if (refillable_) part->bond.resize(static_cast<std::size_t>(part->start.back()));
   }
   between_.column.resize(betweens);
   between_.conductance.resize(betweens);
+  if (refillable_) between_.bond.resize(betweens);
   // Columns are local: sweep positions of this rank's rows for the sweeps'
   // own couplings, and on several ranks for those between blocks the slot
   // in exchanged_t_ (this rank's rows, then ghosts; on a share, its element
@@ -542,6 +545,7 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
       const std::int64_t from = parts[p]->start[block_chunk_[block]], to = parts[p]->start[block_chunk_[block + 1]];
       std::fill(parts[p]->column.begin() + from, parts[p]->column.begin() + to, pad_column[p]);
       std::fill(parts[p]->conductance.begin() + from, parts[p]->conductance.begin() + to, 0.0);
+      if (refillable_) std::fill(parts[p]->bond.begin() + from, parts[p]->bond.begin() + to, index_t{-1});
     }
     for (std::size_t ch = block_chunk_[block]; ch < block_chunk_[block + 1]; ++ch) {
       const auto chunk_begin = static_cast<std::size_t>(chunk_first_[ch]);
@@ -556,6 +560,9 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
         index_t* column[2] = {lower_.column.data() + lower_.start[ch] + l, upper_.column.data() + upper_.start[ch] + l};
         double* conductance[2] = {lower_.conductance.data() + lower_.start[ch] + l,
                                   upper_.conductance.data() + upper_.start[ch] + l};
+        // Each entry's bond, for refill (only when asked: 4 bytes more per entry).
+        index_t* source[2] = {nullptr, nullptr};
+        if (refillable_) source[0] = lower_.bond.data() + lower_.start[ch] + l, source[1] = upper_.bond.data() + upper_.start[ch] + l;
         std::int64_t next[2] = {0, 0}, between = betweens ? between_.row_start[at] : 0;
         for (std::int64_t e = offset[i], e_end = offset[i + 1]; e < e_end; ++e) {  // CSR order inside each kind
           const int p = kinds[e];
@@ -568,11 +575,14 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
             const bool kept = p == q;
             column[q][next[q]] = kept ? own : pad_column[q];
             conductance[q][next[q]] = kept ? c_e : 0.0;
+            if (refillable_) source[q][next[q]] = kept ? bond_of[e] : -1;
             next[q] += kept ? static_cast<std::int64_t>(lanes) : 0;
           }
           if (p == 2) {  // rows on a block's or rank's edge only
             between_.column[static_cast<std::size_t>(between)] = ranks ? (on_share_ ? j : slot(j)) : own;
-            between_.conductance[static_cast<std::size_t>(between++)] = c_e;
+            between_.conductance[static_cast<std::size_t>(between)] = c_e;
+            if (refillable_) between_.bond[static_cast<std::size_t>(between)] = bond_of[e];
+            ++between;
           }
         }
         const double d = diagonal[i - g0];
@@ -586,9 +596,52 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
   });
 }
 
+namespace {
+// What fixes the split besides K's free elements and zero couplings: this
+// rank's rows of K's graph (each row's bonds, their neighbours and bond
+// numbers), the block size and the levels. A hash in eight running lanes
+// (one would wait on each multiply); two different structures collide with
+// probability ~2^-64.
+std::uint64_t structure_sum(const NetworkLaplacian& K, std::size_t block_rows, const std::vector<std::int32_t>* levels) {
+  const BondGraph& g = K.graph();
+  const std::size_t g0 = K.row_element(0), n = K.size();
+  constexpr std::size_t lanes = 8;
+  Fingerprint lane[lanes];
+  lane[0].mix(n);
+  lane[1].mix(block_rows);
+  lane[2].mix(levels != nullptr);
+  for (std::size_t r = 0; r < n; ++r) {
+    const std::size_t i = g0 + r;
+    lane[r % lanes].mix(static_cast<std::uint64_t>(g.offset[i + 1] - g.offset[i]));
+    if (levels) lane[(r + 1) % lanes].mix(static_cast<std::uint32_t>((*levels)[i]));
+  }
+  for (std::int64_t e = g.offset[g0]; e < g.offset[g0 + n]; ++e)
+    lane[static_cast<std::size_t>(e) % lanes].mix((static_cast<std::uint64_t>(static_cast<std::uint32_t>(g.neighbor[e])) << 32) |
+                    static_cast<std::uint32_t>(g.bond[e]));
+  Fingerprint all;
+  for (const Fingerprint& f : lane) all.mix(f.value());
+  return all.value();
+}
+
+// The bonds between two free elements that do not conduct (broken): the
+// couplings a split leaves out, which must still be out for it to be
+// refilled (one rank: every bond of the graph).
+std::vector<index_t> idle_bonds(const NetworkLaplacian& K) {
+  const BondGraph& g = K.graph();
+  const std::vector<double>& c = K.conductance();
+  const std::vector<char>& free = K.free();
+  std::vector<index_t> idle;
+  for (std::size_t b = 0; b < g.bond_count(); ++b)
+    if (free[static_cast<std::size_t>(g.first[b])] && free[static_cast<std::size_t>(g.second[b])] && c[b] == 0.0)
+      idle.push_back(static_cast<index_t>(b));
+  return idle;
+}
+}  // namespace
+
 SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t block_rows,
-                       const std::vector<std::int32_t>* levels, Sweeps sweeps)
-    : n_(K.size()), omega_(omega), wide_(sweeps == Sweeps::wide && cpu_has_wide_lanes()), halo_(K.halo()) {
+                       const std::vector<std::int32_t>* levels, Sweeps sweeps, Reuse reuse)
+    : n_(K.size()), omega_(omega), wide_(sweeps == Sweeps::wide && cpu_has_wide_lanes()), halo_(K.halo()),
+      refillable_(reuse == Reuse::refillable && !K.halo() && !K.on_share()) {
   block_rows = std::max<std::size_t>(1, block_rows);
   if (!(omega > 0.0 && omega < 2.0))
     throw InputError("ssor-cg: relaxation = " + number_text(omega) + " is outside (0, 2), where SSOR converges");
@@ -613,6 +666,14 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
   else
     std::iota(base_row.begin(), base_row.end(), index_t{0});
   split_couplings(K, g0, base_row);
+  // What refill checks before it reuses the split.
+  if (refillable_) {
+    free_ = free;
+    first_row_ = first;
+    graph_first_ = g0;
+    structure_ = structure_sum(K, block_rows, levels);
+    idle_ = idle_bonds(K);
+  }
   // On several ranks the couplings between blocks read t in K's numbering
   // (this rank's rows from exchange_slot_, then its ghosts), where the halo
   // exchanges it.
@@ -622,6 +683,42 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
   }
   t_.assign(n_, 0.0);
   y_.assign(n_, 0.0);
+}
+
+bool SsorSystem::refill(const NetworkLaplacian& K, double omega, std::size_t block_rows,
+                        const std::vector<std::int32_t>* levels) {
+  if (!(omega > 0.0 && omega < 2.0))
+    throw InputError("ssor-cg: relaxation = " + number_text(omega) + " is outside (0, 2), where SSOR converges");
+  block_rows = std::max<std::size_t>(1, block_rows);
+  if (!refillable_ || K.halo() || K.on_share() || K.size() != n_ || K.first_row() != first_row_ ||
+      K.row_element(0) != graph_first_ || K.free() != free_ || structure_sum(K, block_rows, levels) != structure_)
+    return false;
+  // The same couplings: each kept one still conducts, each left out still does not.
+  const std::vector<double>& c = K.conductance();
+  bool same = true;
+  for (const Lanes* part : {&lower_, &upper_})
+    for (index_t b : part->bond) same &= (b < 0) | (c[static_cast<std::size_t>(std::max(b, index_t{0}))] != 0.0);
+  for (index_t b : between_.bond) same &= c[static_cast<std::size_t>(b)] != 0.0;
+  for (index_t b : idle_) same &= c[static_cast<std::size_t>(b)] == 0.0;
+  if (!same) return false;
+  // The values, as the constructor's fill writes them (padding: 0).
+  for (Lanes* part : {&lower_, &upper_})
+    for (std::size_t k = 0; k < part->bond.size(); ++k) {
+      const index_t b = part->bond[k];
+      part->conductance[k] = b >= 0 ? c[static_cast<std::size_t>(std::max(b, index_t{0}))] : 0.0;
+    }
+  for (std::size_t f = 0; f < between_.bond.size(); ++f) between_.conductance[f] = c[static_cast<std::size_t>(between_.bond[f])];
+  omega_ = omega;
+  const std::vector<double>& diagonal = K.diagonal();
+  for (std::size_t at = 0; at < n_; ++at) {
+    const auto r = static_cast<std::size_t>(sweep_row_[at]);
+    const double d = diagonal[r];
+    const bool kept = free_[graph_first_ + r] && d > 0.0;
+    scaled_diagonal_[at] = kept ? d / omega_ : 0.0;
+    inverse_scaled_[at] = kept ? omega_ / d : 0.0;
+    diagonal_shift_[at] = kept ? d - 2.0 * scaled_diagonal_[at] : 0.0;
+  }
+  return true;
 }
 
 SweepView SsorSystem::view() const {

@@ -124,10 +124,28 @@ class SsorSystem final : public LinearOperator {
   // the same order, so the same bits. (A named choice, not a bool: a
   // pointer such as levels must not pass for it.)
   enum class Sweeps { wide, row_by_row };
+  // reuse: refillable keeps what refill (below) needs: each stored
+  // coupling's bond (4 bytes more per stored coupling), a copy of the free
+  // elements and the bonds between free elements that do not conduct (one
+  // rank, the whole domain; on several ranks or a share refill declines).
+  // Building it so takes 1.15 of the time (5000 and 20 000 packed elements).
+  enum class Reuse { once, refillable };
   SsorSystem(const NetworkLaplacian& K, double omega, std::size_t block_rows = default_block_rows,
-             const std::vector<std::int32_t>* levels = nullptr, Sweeps sweeps = Sweeps::wide);
+             const std::vector<std::int32_t>* levels = nullptr, Sweeps sweeps = Sweeps::wide,
+             Reuse reuse = Reuse::once);
   SsorSystem(const SsorSystem&) = delete;  // original_residual_ refers to this object
   SsorSystem& operator=(const SsorSystem&) = delete;
+  // This system made again for K, as the constructor would with the same
+  // arguments, where K differs from the K it was built on only in its
+  // conductances (not in which conduct) and its diagonal: the split's
+  // order, depths, chunks and columns are kept and only the values written
+  // again (the same bits as a new system), in 0.23 of the time of building
+  // it. False, the system unchanged, where anything else differs: the
+  // graph's rows, the block size and the levels (a 64-bit hash), the free
+  // elements, which couplings conduct, K on several ranks or a share (not
+  // kept there yet), or a system not built refillable.
+  bool refill(const NetworkLaplacian& K, double omega, std::size_t block_rows = default_block_rows,
+              const std::vector<std::int32_t>* levels = nullptr);
   std::size_t size() const override { return n_; }
   // y = A^ v.
   void apply(const std::vector<double>& v, std::vector<double>& y) const override;
@@ -194,6 +212,7 @@ class SsorSystem final : public LinearOperator {
   struct Lanes {
     std::vector<index_t> column;
     std::vector<double> conductance;
+    std::vector<index_t> bond;  // each entry's bond in K's graph, -1 for padding (refill)
     std::vector<std::int64_t> start;  // per chunk, then the total
   };
   // Couplings to other blocks (or ranks), row after row in sweep order
@@ -201,6 +220,7 @@ class SsorSystem final : public LinearOperator {
   struct Between {
     std::vector<index_t> column;
     std::vector<double> conductance;
+    std::vector<index_t> bond;
     std::vector<std::int64_t> row_start;  // per row, then the total
   };
 
@@ -224,6 +244,14 @@ class SsorSystem final : public LinearOperator {
   std::size_t exchange_slot_ = 0;
   mutable std::vector<double> exchanged_t_;
   LowerProduct original_residual_{*this};
+  // What refill compares (one rank): K's free elements, first row and
+  // first element, the structure's hash, and the bonds between free
+  // elements that did not conduct.
+  bool refillable_ = false;
+  std::vector<char> free_;
+  std::vector<index_t> idle_;
+  std::size_t first_row_ = 0, graph_first_ = 0;
+  std::uint64_t structure_ = 0;
 };
 
 // The automatic omega (above) for n unknowns, the diagonal's share s not

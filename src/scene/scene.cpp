@@ -98,7 +98,7 @@ const ElectricSolution& Scene::solve_electric() {
   e.share = nullptr;
   if (!mechanics) {
     e.network = build_network(*domain, *e.surfaces, temperature);
-    e.solution = ohm::solve_electric(*domain, *e.network, e.conditions, e.settings, start);
+    e.solution = ohm::solve_electric(*domain, *e.network, e.conditions, e.kept_settings(), start);
     return *e.solution;
   }
   // On the deformed body, without its broken bonds, through its contacts.
@@ -111,11 +111,11 @@ const ElectricSolution& Scene::solve_electric() {
     for (const BondedMechanics::Contact& c : mechanics->loop->touching()) touching.push_back({c.first, c.second, c.overlap});
   e.contacts = touching.size();
   if (touching.empty()) {
-    e.solution = ohm::solve_electric(*domain, *e.network, e.conditions, e.settings, start);
+    e.solution = ohm::solve_electric(*domain, *e.network, e.conditions, e.kept_settings(), start);
     return *e.solution;
   }
   const ContactNetwork joined = with_contacts(geometry, *e.network, touching);
-  e.solution = ohm::solve_electric(joined.domain, joined.network, e.conditions, e.settings, start);
+  e.solution = ohm::solve_electric(joined.domain, joined.network, e.conditions, e.kept_settings(), start);
   fold_contacts(joined, touching, *e.solution, domain->bond_count());
   return *e.solution;
 }

@@ -38,6 +38,17 @@ struct ElectricModel {
   // (elements in share.element, bonds in share.bond); WholeElectricFields
   // makes them whole for an output. Null: they are the whole domain's.
   std::shared_ptr<Subdomain> share;
+  // The solver's set-up kept from one solve to the next on one rank
+  // (SolverKept, electric/solvers.h: ssor-cg's split, made again in place
+  // while the bonds that conduct stay the same). Shared by copies of the
+  // model, which is safe: a solve reuses it only where it matches.
+  std::shared_ptr<SolverKept> kept = std::make_shared<SolverKept>();
+  // The settings of a solve on one rank: settings, with the kept set-up.
+  ElectricSettings kept_settings() const {
+    ElectricSettings s = settings;
+    s.solver.kept = kept.get();
+    return s;
+  }
 };
 
 struct ThermalSettings {

@@ -558,6 +558,51 @@ TEST_CASE("ssor-cg sweeps a packing in slabs across the field: the system of the
   for (std::size_t i = 0; i < n; ++i) CHECK(std::abs(x1[i] - truth[i]) <= 1e-8);
 }
 
+TEST_CASE("ssor-cg's split kept between solves: made again in place, the same bits as built anew") {
+  const Domain d = test::packed_cylinder(603);
+  const ElectricalConditions bc = between_faces(d, Face::zmin, Face::zmax);
+  const ElectricSettings fresh = with_solver("ssor-cg", 1e-10);
+  SolverKept kept;
+  ElectricSettings keeping = fresh;
+  keeping.solver.kept = &kept;
+  // Each solve kept against the same solve set up afresh: potentials and
+  // currents bit for bit, and the same iterations.
+  auto same_as_fresh = [&](const ElectricalNetwork& net, const ElectricalConditions& conditions) {
+    const ElectricSolution a = solve_electric(d, net, conditions, keeping);
+    const ElectricSolution b = solve_electric(d, net, conditions, fresh);
+    REQUIRE(a.report.converged);
+    CHECK(a.report.iterations == b.report.iterations);
+    CHECK(std::memcmp(a.potential.data(), b.potential.data(), d.count() * sizeof(double)) == 0);
+    CHECK(std::memcmp(a.current.data(), b.current.data(), d.bond_count() * sizeof(double)) == 0);
+  };
+  ElectricalNetwork net = build_network(d, terreros);
+  same_as_fresh(net, bc);
+  CHECK((kept.built == 1 && kept.reused == 0));
+  // New conductances, none cut (resistivities changed by up to 30 %): the split is reused.
+  for (std::size_t b = 0; b < net.conductance.size(); ++b) net.conductance[b] *= 1.0 + 0.3 * std::sin(0.7 * b);
+  same_as_fresh(net, bc);
+  CHECK((kept.built == 1 && kept.reused == 1));
+  // A bond cut between two free elements: the couplings change, a new split.
+  std::size_t cut = 0;
+  const std::vector<char> free = free_elements(d, bc, solve_electric(d, net, bc, fresh));
+  while (!(free[d.bonds.first[cut]] && free[d.bonds.second[cut]])) ++cut;
+  const double was = net.conductance[cut];
+  net.conductance[cut] = 0.0;
+  same_as_fresh(net, bc);
+  CHECK((kept.built == 2 && kept.reused == 1));
+  // The bond conducting again: a new split too.
+  net.conductance[cut] = was;
+  same_as_fresh(net, bc);
+  CHECK((kept.built == 3 && kept.reused == 1));
+  // Other electrodes (another set of free elements): a new split again.
+  same_as_fresh(net, between_faces(d, Face::xmin, Face::xmax));
+  CHECK((kept.built == 4 && kept.reused == 1));
+  // A system not built for it declines.
+  const NetworkLaplacian K(d.bonds, net.conductance, free);
+  SsorSystem once(K, 1.3);
+  CHECK_FALSE(once.refill(K, 1.3));
+}
+
 TEST_CASE("ssor-cg keeps a lattice in its curve order: slabs orient every coupling alike, so SSOR is the same") {
   // Along the Morton curve as in slabs, every bond of a simple-cubic
   // lattice runs from its lower to its higher coordinate: L and U hold the
