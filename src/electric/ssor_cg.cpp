@@ -585,18 +585,25 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
             ++between;
           }
         }
-        const double d = diagonal[i - g0];
-        if (free[i] && d > 0.0) {
-          scaled_diagonal_[at] = d / omega_;
-          inverse_scaled_[at] = omega_ / d;
-          diagonal_shift_[at] = d - 2.0 * scaled_diagonal_[at];
-        }
+        scale_row(at, free[i] ? diagonal[i - g0] : 0.0);
       }
     }
   });
 }
 
+void SsorSystem::scale_row(std::size_t at, double d) {
+  const bool in_system = d > 0.0;
+  scaled_diagonal_[at] = in_system ? d / omega_ : 0.0;
+  inverse_scaled_[at] = in_system ? omega_ / d : 0.0;
+  diagonal_shift_[at] = in_system ? d - 2.0 * scaled_diagonal_[at] : 0.0;
+}
+
 namespace {
+void check_relaxation(double omega) {
+  if (!(omega > 0.0 && omega < 2.0))
+    throw InputError("ssor-cg: relaxation = " + number_text(omega) + " is outside (0, 2), where SSOR converges");
+}
+
 // What fixes the split besides K's free elements and zero couplings: this
 // rank's rows of K's graph (each row's bonds, their neighbours and bond
 // numbers), the block size and the levels. A hash in eight running lanes
@@ -643,8 +650,7 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
     : n_(K.size()), omega_(omega), wide_(sweeps == Sweeps::wide && cpu_has_wide_lanes()), halo_(K.halo()),
       refillable_(reuse == Reuse::refillable && !K.halo() && !K.on_share()) {
   block_rows = std::max<std::size_t>(1, block_rows);
-  if (!(omega > 0.0 && omega < 2.0))
-    throw InputError("ssor-cg: relaxation = " + number_text(omega) + " is outside (0, 2), where SSOR converges");
+  check_relaxation(omega);
   const std::vector<char>& free = K.free();
   const std::size_t first = K.first_row();  // global index of local row 0
   const std::size_t g0 = K.row_element(0);  // its element in K's graph (first, except on a share)
@@ -687,8 +693,7 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
 
 bool SsorSystem::refill(const NetworkLaplacian& K, double omega, std::size_t block_rows,
                         const std::vector<std::int32_t>* levels) {
-  if (!(omega > 0.0 && omega < 2.0))
-    throw InputError("ssor-cg: relaxation = " + number_text(omega) + " is outside (0, 2), where SSOR converges");
+  check_relaxation(omega);
   block_rows = std::max<std::size_t>(1, block_rows);
   if (!refillable_ || K.halo() || K.on_share() || K.size() != n_ || K.first_row() != first_row_ ||
       K.row_element(0) != graph_first_ || K.free() != free_ || structure_sum(K, block_rows, levels) != structure_)
@@ -712,11 +717,7 @@ bool SsorSystem::refill(const NetworkLaplacian& K, double omega, std::size_t blo
   const std::vector<double>& diagonal = K.diagonal();
   for (std::size_t at = 0; at < n_; ++at) {
     const auto r = static_cast<std::size_t>(sweep_row_[at]);
-    const double d = diagonal[r];
-    const bool kept = free_[graph_first_ + r] && d > 0.0;
-    scaled_diagonal_[at] = kept ? d / omega_ : 0.0;
-    inverse_scaled_[at] = kept ? omega_ / d : 0.0;
-    diagonal_shift_[at] = kept ? d - 2.0 * scaled_diagonal_[at] : 0.0;
+    scale_row(at, free_[graph_first_ + r] ? diagonal[r] : 0.0);
   }
   return true;
 }

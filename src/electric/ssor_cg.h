@@ -197,6 +197,9 @@ class SsorSystem final : public LinearOperator {
   // out = (D~ + L) x (lower) or (D~ + U) x.
   void triangle_product(bool lower, const std::vector<double>& x, std::vector<double>& out) const;
   void split_couplings(const NetworkLaplacian& K, std::size_t g0, const std::vector<index_t>& base_row);
+  // Sweep position at's D~ = D / omega, 1 / D~ and D - 2 D~ from its
+  // diagonal d; zero outside the system (d = 0, or not free).
+  void scale_row(std::size_t at, double d);
   SweepView view() const;
   // swept[at] = local[sweep_row(at)], and back.
   void to_sweep_order(const std::vector<double>& local, std::vector<double>& swept) const;
