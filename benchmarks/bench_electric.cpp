@@ -55,6 +55,11 @@
 //         conductances with ssor-cg's split kept between them (SolverKept)
 //         against set up afresh, on the 5000 and 20 000 packings and the
 //         ~10^5 lattice (1 thread, taking turns); CSV electric_kept.csv.
+//         ./build/benchmarks/bench_electric deflated [max_elements=1.1e6]
+//         [packing_20000.h5]: deflated-ssor-cg against ssor-cg, whole
+//         solves from zero in turns at the automatic rows per aggregate
+//         (256, or elements / 1024 above 2^18) and at 64 and 1024, on the 5000 and 20 000 packings and the ~10^5 and
+//         ~10^6 lattices (1 thread); CSV electric_deflated.csv.
 #include <omp.h>
 
 #include <Eigen/IterativeLinearSolvers>
@@ -76,6 +81,7 @@
 
 #include "core/parallel_for.h"
 #include "kept_rows.h"
+#include "electric/deflation.h"
 #include "electric/electric_solve.h"
 #include "electric/network_laplacian.h"
 #include "electric/residual_check.h"
@@ -696,17 +702,19 @@ void regions(double max_elements) {
 
 // The domains of the ssor-cg comparisons: the 5000- and 20 000-element
 // packings (the latter read from or saved to cache_20000) and the ~10^5
-// lattice. False past max_elements. Packs on `threads`, then leaves one.
+// lattice (or the ~10^6 one). False past max_elements. Packs on
+// `threads`, then leaves one.
 struct SsorCase {
   const char* name;
-  std::size_t packed;  // elements of a packing, or 0: the 95 511-element lattice
+  std::size_t packed;  // elements of a packing, or 0: a lattice,
+  int lattice = 1;     // table1_cases[lattice] (1: 95 511 elements, 2: 974 400)
 };
 constexpr SsorCase ssor_cases[] = {{"packed cylinder", 5000}, {"packed cylinder", 20000}, {"cubic lattice", 0}};
 bool ssor_case_domain(const SsorCase& c, double max_elements, const std::string& cache_20000, int threads,
                       ohm::Domain& d) {
   omp_set_num_threads(threads);
   if (c.packed > max_elements ||
-      !table1_domain(c.packed ? table1_cases[0] : table1_cases[1], max_elements, c.packed, d,
+      !table1_domain(c.packed ? table1_cases[0] : table1_cases[c.lattice], max_elements, c.packed, d,
                      c.packed == 20000 ? cache_20000 : ""))
     return false;
   omp_set_num_threads(1);  // after the packing, which uses every thread
@@ -898,6 +906,67 @@ void kept_resolves(double max_elements, const std::string& cache_20000) {
   }
   omp_set_num_threads(threads);
 }
+
+// deflated-ssor-cg (deflation.h) against ssor-cg, whole solve_electric
+// calls from zero taking turns (best of the rounds), one thread, relative
+// residual 1e-10, at the automatic rows per aggregate (Deflation::rows_for)
+// and at 64 and 1024: the 5000 and 20 000 packings, the ~10^5 lattice and,
+// up to max_elements, the ~10^6 one. CSV electric_deflated.csv.
+void deflated(double max_elements, const std::string& cache_20000) {
+  const ohm::TableSurfaces surfaces(ohm::terreros_table());
+  std::filesystem::create_directories("benchmarks/results");
+  std::ofstream csv("benchmarks/results/electric_deflated.csv");
+  csv << "domain,elements,solver,aggregate_rows,aggregates,iterations,setup_ms,solve_ms,total_ms,ratio_to_ssor_cg\n";
+  std::printf("deflated-ssor-cg against ssor-cg: whole solve_electric from zero, 1 thread, relative residual 1e-10, "
+              "best of the rounds taken in turns\n");
+  const int threads = omp_get_max_threads();
+  const SsorCase cases[] = {ssor_cases[0], ssor_cases[1], ssor_cases[2], {"cubic lattice", 0, 2}};
+  for (const SsorCase& c : cases) {
+    ohm::Domain d;
+    if (!ssor_case_domain(c, max_elements, cache_20000, threads, d)) break;
+    const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
+    const ohm::ElectricalConditions bc = end_faces(d);
+    struct Run {
+      const char* solver;
+      std::size_t rows;
+      double best = 1e300, setup = 0, solve = 0;
+      int iterations = 0;
+      std::size_t aggregates = 0;
+    };
+    std::vector<Run> runs = {{"ssor-cg", 0}, {"deflated-ssor-cg", 0}, {"deflated-ssor-cg", 64},
+                             {"deflated-ssor-cg", 1024}};
+    const int rounds = d.count() > 500000 ? 2 : d.count() > 50000 ? 4 : 20;
+    for (int round = 0; round < rounds; ++round)
+      for (Run& run : runs) {
+        ohm::ElectricSettings s;
+        s.solver.name = run.solver;
+        s.solver.tolerance = 1e-10;
+        s.solver.aggregate_rows = run.rows;
+        const auto t0 = Clock::now();
+        const auto r = ohm::solve_electric(d, net, bc, s);
+        const double t = since(t0);
+        if (t < run.best) {
+          run.best = t;
+          run.setup = t - (r.report.seconds - r.report.setup_seconds);
+          run.solve = r.report.seconds - r.report.setup_seconds;
+        }
+        run.iterations = r.report.iterations;
+        run.aggregates = r.report.aggregates;
+      }
+    for (const Run& run : runs) {
+      const double ratio = run.best / runs[0].best;
+      const std::size_t rows = run.aggregates ? ohm::Deflation::rows_for(d.count(), run.rows) : 0;
+      std::printf("%s, %zu elements: %-16s rows %4zu: %5zu aggregates, %3d iterations; set-up %.3f ms, iterations "
+                  "%.3f ms, whole %.3f ms, ratio to ssor-cg %.2f\n",
+                  c.name, d.count(), run.solver, rows, run.aggregates, run.iterations, 1e3 * run.setup,
+                  1e3 * run.solve, 1e3 * run.best, ratio);
+      csv << c.name << "," << d.count() << "," << run.solver << "," << rows << "," << run.aggregates << ","
+          << run.iterations << "," << 1e3 * run.setup << "," << 1e3 * run.solve << "," << 1e3 * run.best << ","
+          << ratio << "\n";
+    }
+  }
+  omp_set_num_threads(threads);
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -918,8 +987,9 @@ int main(int argc, char** argv) {
   else if (what == "warm") warm_starts(argc > 2 ? argv[2] : "");
   else if (what == "sweeps") ssor_sweeps(argc > 2 ? std::atof(argv[2]) : 1e5, argc > 3 ? argv[3] : "");
   else if (what == "kept") kept_resolves(argc > 2 ? std::atof(argv[2]) : 1e5, argc > 3 ? argv[3] : "");
+  else if (what == "deflated") deflated(argc > 2 ? std::atof(argv[2]) : 1.1e6, argc > 3 ? argv[3] : "");
   else {
-    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] [min_count] | solvers [max_elements] | solvers_packed [count] [domain.h5] | ssor [max_elements] [packing.h5] | regions [max_elements] | lanes [max_elements] [packing_20000.h5] [packing_100000.h5] | warm [packing.h5] | sweeps [max_elements] [packing_20000.h5] | kept [max_elements] [packing_20000.h5]\n");
+    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] [min_count] | solvers [max_elements] | solvers_packed [count] [domain.h5] | ssor [max_elements] [packing.h5] | regions [max_elements] | lanes [max_elements] [packing_20000.h5] [packing_100000.h5] | warm [packing.h5] | sweeps [max_elements] [packing_20000.h5] | kept [max_elements] [packing_20000.h5] | deflated [max_elements] [packing_20000.h5]\n");
     return 2;
   }
 }

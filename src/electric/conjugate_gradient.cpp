@@ -94,11 +94,17 @@ SolveReport conjugate_gradient(const LinearOperator& A, const std::vector<double
   const LinearOperator* map = settings.residual_map;
   std::vector<double> mapped;
   double mapped_b_norm = b_norm, relative = 0.0;
+  double threshold = settings.tolerance * b_norm;
   if (map) {
     map->apply(b, mapped);
     mapped_b_norm = std::sqrt(reduce.dot(mapped, mapped));
+    // Relative to another norm (a deflated system's b): ||r|| is expected
+    // to pass its mark when ||S r|| passes the tolerance's, in proportion.
+    if (settings.reference_norm > 0) {
+      if (mapped_b_norm > 0) threshold *= settings.reference_norm / mapped_b_norm;
+      mapped_b_norm = settings.reference_norm;
+    }
   }
-  double threshold = settings.tolerance * b_norm;
   auto converged = [&](double r_norm) {
     relative = b_norm > 0 ? r_norm / b_norm : r_norm;
     if (r_norm > threshold) return false;

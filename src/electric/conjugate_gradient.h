@@ -34,6 +34,7 @@ struct SolveReport {
   double setup_seconds = 0.0;  // of which preconditioner setup or factorisation
   std::string failure;    // why it did not converge, empty otherwise
   double relaxation = 0.0;  // ssor-cg: the relaxation factor it used (0 for the other solvers)
+  std::size_t aggregates = 0;  // deflated-ssor-cg: the coarse unknowns (deflation.h)
 };
 
 struct CgSettings {
@@ -49,6 +50,10 @@ struct CgSettings {
   // whenever ||r|| passes a threshold, which starts at the tolerance and is
   // tightened by the ratio seen until S r passes too. Null: on r itself.
   const LinearOperator* residual_map = nullptr;
+  // With a residual map: the norm S r is taken relative to, where S b is
+  // not the original right-hand side (a deflated system, whose S b is P b:
+  // deflation.h); 0: ||S b||.
+  double reference_norm = 0.0;
 };
 
 // Whether v is all zeros (a cold start, whose first residual needs no product).

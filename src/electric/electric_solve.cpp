@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "core/parallel_for.h"
 #include "electric/components.h"
+#include "electric/deflation.h"
 #include "electric/sweep_order.h"
 #include "parallel/halo.h"
 
@@ -298,6 +299,12 @@ ElectricSolution solve(const Domain& d, const ElectricalNetwork& net, const Elec
   if (uses_sweep_levels(solver_settings.name) && !solver_settings.sweep_levels) {
     levels = field_sweep_levels(d, bc, *at.ranks);
     solver_settings.sweep_levels = &levels;
+  }
+  // A solver that deflates does so on cubes of the domain (deflation.h).
+  std::vector<std::int32_t> cells;
+  if (uses_coarse_cells(solver_settings.name) && !solver_settings.coarse_cells && !at.share) {
+    cells = coarse_cells(d, Deflation::rows_for(d.count(), solver_settings.aggregate_rows));
+    solver_settings.coarse_cells = &cells;
   }
   NetworkSolver solver(K, solver_settings.name);  // set up once for the refinement rounds too
   out.report = solver.solve(rhs, x, solver_settings);

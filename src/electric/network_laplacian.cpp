@@ -65,6 +65,7 @@ NetworkLaplacian::NetworkLaplacian(const Subdomain& share, const std::vector<dou
 }
 
 void NetworkLaplacian::build_diagonal(const std::vector<double>& shift) {
+  shift_ = shift;
   diagonal_.assign(rows_, 0.0);
   parallel_for(rows_, [&](std::size_t r) {
     const std::size_t i = graph_first_ + r;

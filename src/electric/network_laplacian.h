@@ -77,6 +77,10 @@ class NetworkLaplacian final : public LinearOperator {
   // Row sums of all conductances at each free element of this rank's rows,
   // plus the shift (K's diagonal).
   const std::vector<double>& diagonal() const { return diagonal_; }
+  // The shift per element of the graph (empty: none), which the diagonal
+  // holds with the couplings (a coarse matrix built from the couplings
+  // adds it apart, where the two nearly cancel: electric/deflation.h).
+  const std::vector<double>& shift() const { return shift_; }
   // Entries the product's layout stores, padding included (builds it).
   std::size_t stored_entries() const;
   bool distributed() const { return halo_ != nullptr; }
@@ -105,6 +109,7 @@ class NetworkLaplacian final : public LinearOperator {
   void build_layout() const;
   void require_layout() const { std::call_once(layout_built_, [this] { build_layout(); }); }
   void build_diagonal(const std::vector<double>& shift);
+  std::vector<double> shift_;
 
   const BondGraph& graph_;
   const std::vector<double>& conductance_;

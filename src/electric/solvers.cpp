@@ -24,9 +24,10 @@ struct NetworkSolver::Prepared {
   std::optional<JacobiPreconditioner> jacobi;
   std::unique_ptr<AmgPreconditioner> amg;
   std::unique_ptr<SsorSystem> own_ssor;
-  const SsorSystem* ssor = nullptr;  // own_ssor's, or the caller's kept one
+  SsorSystem* ssor = nullptr;  // own_ssor's, or the caller's kept one
   double requested_relaxation = 0.0;  // the setting ssor was built for (0: automatic)
   const std::vector<std::int32_t>* requested_levels = nullptr;  // and its sweep levels
+  std::size_t requested_aggregates = 0;  // and its rows per aggregate (0: not deflated)
 };
 
 namespace {
@@ -65,12 +66,14 @@ SolveReport multigrid_cg(const NetworkLaplacian& K, const std::vector<double>& r
   return report;
 }
 
-SolveReport ssor_preconditioned_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
-                                   const SolverSettings& s, Prepared& p) {
+// ssor-cg, deflated by aggregates of `aggregate_rows` rows (0: not).
+SolveReport ssor_family(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
+                        const SolverSettings& s, Prepared& p, std::size_t aggregate_rows) {
   const auto start = Clock::now();
   // K is this solver's for good, so the automatic omega (a pass over K) is
   // read once, with the split; a new setting builds the split again.
-  if (!p.ssor || p.requested_relaxation != s.relaxation || p.requested_levels != s.sweep_levels) {
+  if (!p.ssor || p.requested_relaxation != s.relaxation || p.requested_levels != s.sweep_levels ||
+      p.requested_aggregates != aggregate_rows) {
     const SsorSetup chosen = ssor_setup(K, s);
     constexpr std::size_t rows = SsorSystem::default_block_rows;
     if (s.kept && !K.halo()) {  // the caller's, made again in place where only the values changed
@@ -88,14 +91,27 @@ SolveReport ssor_preconditioned_cg(const NetworkLaplacian& K, const std::vector<
       p.own_ssor = std::make_unique<SsorSystem>(K, chosen.relaxation, rows, chosen.levels);
       p.ssor = p.own_ssor.get();
     }
+    // (a refilled split was deflated again if it had been, with its own rows)
+    if (p.ssor->deflation_rows() != aggregate_rows) p.ssor->deflate(K, aggregate_rows, s.coarse_cells);
     p.requested_relaxation = s.relaxation;
     p.requested_levels = s.sweep_levels;
+    p.requested_aggregates = aggregate_rows;
   }
   const double setup = std::chrono::duration<double>(Clock::now() - start).count();
   SolveReport report = ssor_cg(*p.ssor, K, rhs, x, s);
   report.setup_seconds += setup;
   report.seconds += setup;
   return report;
+}
+
+SolveReport ssor_preconditioned_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
+                                   const SolverSettings& s, Prepared& p) {
+  return ssor_family(K, rhs, x, s, p, 0);
+}
+
+SolveReport deflated_ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
+                             const SolverSettings& s, Prepared& p) {
+  return ssor_family(K, rhs, x, s, p, Deflation::rows_for(K.size(), s.aggregate_rows));
 }
 
 // Assemble, solve with an Eigen solver and scatter back.
@@ -166,11 +182,13 @@ struct SolverEntry {
   bool distributed;  // runs on several ranks
   bool recurrence;   // stops on a residual updated by recurrence: restarted where x fails (residual_check.h)
   bool leveled;      // sweeps the rows in the order of SolverSettings::sweep_levels
+  bool celled = false;  // deflates on SolverSettings::coarse_cells
 };
 const SolverEntry registry[] = {
     {"cg", matrix_free_cg, true, true, true, false},
     {"amg-cg", multigrid_cg, true, true, true, false},
     {"ssor-cg", ssor_preconditioned_cg, true, true, true, true},
+    {"deflated-ssor-cg", deflated_ssor_cg, true, false, true, true, true},
     {"cholesky", cholesky, false, false, false, false},
     {"ldlt", ldlt, false, false, false, false},
     {"lu", lu, false, false, false, false},
@@ -219,6 +237,11 @@ bool is_iterative(const std::string& name) {
 bool uses_sweep_levels(const std::string& name) {
   const SolverEntry* e = find_solver(name);
   return e && e->leveled;
+}
+
+bool uses_coarse_cells(const std::string& name) {
+  const SolverEntry* e = find_solver(name);
+  return e && e->celled;
 }
 
 void check_solver_name(const std::string& name) {

@@ -9,6 +9,9 @@
 //               (ssor_cg.h): 3.3 to 4.8 times fewer iterations than "cg",
 //               each about one product with K, a setup of two passes over
 //               the bonds; the default (default_solver, below)
+//   "deflated-ssor-cg"  ssor-cg with the smoothest errors deflated by a
+//               coarse solve on aggregates of rows (deflation.h): fewer
+//               iterations the larger the network; one rank
 //   "cholesky"  Eigen SimplicialLLT on the assembled K
 //   "ldlt"      Eigen SimplicialLDLT
 //   "lu"        Eigen SparseLU
@@ -53,6 +56,11 @@ struct SolverSettings {
   double tolerance = 1e-10;  // relative residual, iterative solvers
   int max_iterations = 0;    // 0: solver default
   double relaxation = 0.0;   // omega of "ssor-cg", in (0, 2); 0: automatic, read from K (ssor_cg.h)
+  // "deflated-ssor-cg": rows per aggregate, 0: Deflation::rows_for; and
+  // the cells that make the aggregates, one per element of K's graph
+  // (coarse_cells, deflation.h), or null: aggregates grown from the graph.
+  std::size_t aggregate_rows = 0;
+  const std::vector<std::int32_t>* coarse_cells = nullptr;
   // "ssor-cg": the order of its sweeps, one level per element of K's graph
   // (sweep_order.h); each block's rows are swept by increasing level, ties
   // in element order. Null: in element order.
@@ -116,6 +124,8 @@ void check_runs_on(const std::string& name, const Communicator& ranks);
 bool is_iterative(const std::string& name);
 // Whether the solver sweeps rows in the order of SolverSettings::sweep_levels ("ssor-cg").
 bool uses_sweep_levels(const std::string& name);
+// Whether the solver deflates on SolverSettings::coarse_cells ("deflated-ssor-cg").
+bool uses_coarse_cells(const std::string& name);
 
 // Throws InputError naming the known solvers if `name` is not one of them.
 void check_solver_name(const std::string& name);

@@ -34,6 +34,9 @@ struct SweepView {
   const index_t* chunk_first;
   const std::size_t* block_chunk;
   const double *scaled, *inverse, *shift;
+  // Deflated products (deflation.h): K Z y, taken from each row's sum
+  // before its couplings; null otherwise.
+  const double* less = nullptr;
 };
 
 namespace {
@@ -244,6 +247,7 @@ template <class P, bool product, bool between, bool dot, bool whole>
   if constexpr (product) {
     ti = load<P>(t + a);
     s = s + load<P>(k.shift + a) * ti;
+    if (k.less) s = s - load<P>(k.less + a);
   }
   if constexpr (between)
     s = each_lane(s, [&](std::size_t l, double sl) { return between_terms(k, a + l, sl, t_between); });
@@ -297,7 +301,10 @@ template <class P, bool product, bool between, bool dot>
     for (std::size_t l = 0; l < ch.rows; ++l) {  // row by row, lane by lane
       const std::size_t i = ch.first + l;
       double s = in[i];
-      if constexpr (product) s = s + k.shift[i] * t[i];
+      if constexpr (product) {
+        s = s + k.shift[i] * t[i];
+        if (k.less) s = s - k.less[i];
+      }
       if constexpr (between) s = between_terms(k, i, s, t_between);
       for (std::size_t h = 0; h < ch.slots; ++h) s = s + ch.conductance[lanes * h + l] * y[ch.column[lanes * h + l]];
       const double yi = s * k.inverse[i];
@@ -719,6 +726,7 @@ bool SsorSystem::refill(const NetworkLaplacian& K, double omega, std::size_t blo
     const auto r = static_cast<std::size_t>(sweep_row_[at]);
     scale_row(at, free_[graph_first_ + r] ? diagonal[r] : 0.0);
   }
+  deflation_.reset();  // built again by the caller, for the new K (deflate)
   return true;
 }
 
@@ -745,15 +753,72 @@ void SsorSystem::from_sweep_order(const double* swept, double* local) const {
   for (std::size_t at = 0; at < n_; ++at) local[static_cast<std::size_t>(sweep_row_[at])] = swept[at];
 }
 
+SsorSystem::~SsorSystem() = default;
+
 void SsorSystem::forward_sweep(const std::vector<double>& b, std::vector<double>& b_hat) const {
   if (&b == &b_hat) throw std::logic_error("SsorSystem::forward_sweep: the output must not be the input");
-  b_hat.resize(n_);
   std::vector<double> swept;
   to_sweep_order(b, swept);
+  forward_rows(swept, b_hat);
+}
+
+void SsorSystem::forward_rows(const std::vector<double>& swept, std::vector<double>& y) const {
+  y.resize(n_);
   const SweepView k = view();
   parallel_for(blocks(), n_, [&](std::size_t block) {
-    (wide_ ? forward_wide : forward_plain)(k, block, swept.data(), nullptr, nullptr, b_hat.data(), nullptr, nullptr);
+    (wide_ ? forward_wide : forward_plain)(k, block, swept.data(), nullptr, nullptr, y.data(), nullptr, nullptr);
   });
+}
+
+void SsorSystem::deflate(const NetworkLaplacian& K, std::size_t rows, const std::vector<std::int32_t>* cells) {
+  deflation_rows_ = rows;
+  if (rows == 0) {
+    deflation_.reset();
+    deflated_.clear();
+    return;
+  }
+  deflation_ = std::make_unique<Deflation>(K, sweep_row_, rows, cells);
+  deflated_.assign(n_, 0.0);
+}
+
+void SsorSystem::transformed_rhs(const std::vector<double>& b, std::vector<double>& b_hat) const {
+  std::vector<double> swept;
+  to_sweep_order(b, swept);
+  if (deflation_) {  // P b = b - K Z E^-1 Z^T b
+    deflation_->coarse_of(swept.data(), coarse_);
+    deflation_->product(coarse_, deflated_.data());
+    for (std::size_t at = 0; at < n_; ++at) swept[at] -= deflated_[at];
+  }
+  forward_rows(swept, b_hat);
+}
+
+void SsorSystem::coarse_correction(std::vector<double>& r, std::vector<double>& x) const {
+  std::vector<double> r_swept, x_swept;
+  to_sweep_order(r, r_swept);
+  to_sweep_order(x, x_swept);
+  deflation_->coarse_of(r_swept.data(), coarse_);
+  deflation_->product(coarse_, deflated_.data());
+  for (std::size_t at = 0; at < n_; ++at) r_swept[at] -= deflated_[at];
+  deflation_->add_prolonged(coarse_, x_swept.data());
+  from_sweep_order(r_swept.data(), r.data());
+  from_sweep_order(x_swept.data(), x.data());
+}
+
+void SsorSystem::original_solution(const std::vector<double>& b, const std::vector<double>& x_hat,
+                                   std::vector<double>& x) const {
+  if (&x_hat == &x) throw std::logic_error("SsorSystem::original_solution: the output must not be the input");
+  if (x.size() < n_) x.resize(n_);
+  std::vector<double> swept(n_);
+  backward_rows(x_hat.data(), swept.data(), nullptr, nullptr);
+  if (deflation_) {  // x += Z E^-1 (Z^T b - (K Z)^T x), by linearity two coarse solves
+    std::vector<double> b_swept, from_x;
+    to_sweep_order(b, b_swept);
+    deflation_->coarse_of(b_swept.data(), coarse_);
+    deflation_->coarse_of_product(swept.data(), from_x);
+    for (std::size_t k = 0; k < coarse_.size(); ++k) coarse_[k] -= from_x[k];
+    deflation_->add_prolonged(coarse_, swept.data());
+  }
+  from_sweep_order(swept.data(), x.data());
 }
 
 void SsorSystem::backward_sweep(const std::vector<double>& x_hat, std::vector<double>& x) const {
@@ -830,8 +895,14 @@ void SsorSystem::product(const double* v, double* out, const DirectionPasses* pa
     t_between = exchanged_t_.data();
   }
   // y = (D~ + L)^-1 (v + (D - 2 D~) t + E t), and A^ v = y + t. E reaches
-  // other blocks' t, all known after the first sweep.
-  const SweepView k = view();
+  // other blocks' t, all known after the first sweep. Deflated, K t is
+  // P K t = K t - K Z E^-1 (K Z)^T t: the forward sweep's sums less K Z y.
+  SweepView k = view();
+  if (deflation_) {
+    deflation_->coarse_of_product(t_.data(), coarse_);
+    deflation_->product(coarse_, deflated_.data());
+    k.less = deflated_.data();
+  }
   parallel_for(blocks(), n_, [&](std::size_t block) {
     (wide_ ? forward_wide : forward_plain)(k, block, v, t_.data(), t_between, y_.data(), out, passes);
   });
@@ -954,19 +1025,42 @@ SolveReport ssor_cg(const SsorSystem& A, const NetworkLaplacian& K, const std::v
   SolveReport report = solve_on_this_rank(
       K, rhs, x, settings, [&](const std::vector<double>& b, std::vector<double>& u, const CgSettings& ranks) {
         std::vector<double> b_hat, u_hat;
-        A.forward_sweep(b, b_hat);
+        CgSettings cg = ranks;
+        cg.residual_map = &A.original_residual();
+        if (A.deflation()) {
+          // The CG solves for the correction d of the start u (and of its
+          // coarse solution): K d = r0, r0 = b - K u less the coarse part,
+          // from zero. On b itself the deflated system's right-hand side,
+          // P b, can be far smaller than b (a solution near a constant,
+          // temperatures near 293 K): the projection's round-off, of the
+          // order of b's, then overtook the CG below 1e-13 and broke it down.
+          std::vector<double> r0 = b, d(u.size(), 0.0);
+          if (!all_zero(u)) {
+            K.apply(u, d);
+            for (std::size_t i = 0; i < r0.size(); ++i) r0[i] -= d[i];
+            std::fill(d.begin(), d.end(), 0.0);
+          }
+          A.coarse_correction(r0, u);
+          A.transformed_rhs(r0, b_hat);
+          u_hat.assign(A.size(), 0.0);
+          cg.reference_norm = std::sqrt(std::inner_product(b.begin(), b.end(), b.begin(), 0.0));
+          const SolveReport r = conjugate_gradient(A, b_hat, u_hat, scaling, cg);
+          A.original_solution(r0, u_hat, d);
+          for (std::size_t i = 0; i < u.size(); ++i) u[i] += d[i];
+          return r;
+        }
+        A.transformed_rhs(b, b_hat);
         if (all_zero(u))
           u_hat.assign(A.size(), 0.0);  // (D~ + U) 0, without the pass
         else
           A.upper_product(u, u_hat);
-        CgSettings cg = ranks;
-        cg.residual_map = &A.original_residual();
         const SolveReport r = conjugate_gradient(A, b_hat, u_hat, scaling, cg);
-        A.backward_sweep(u_hat, u);
+        A.original_solution(b, u_hat, u);
         return r;
       });
-  report.solver = "ssor-cg";
+  report.solver = A.deflation() ? "deflated-ssor-cg" : "ssor-cg";
   report.relaxation = A.relaxation();
+  report.aggregates = A.deflation() ? A.deflation()->aggregates() : 0;
   report.setup_seconds = setup;
   report.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return report;

@@ -90,6 +90,23 @@
 // terms, gave the 100 000 packing 1.71 and 154 iterations). Jacobi's cg
 // needs 134, 334, 340 and 590.
 //
+// "deflated-ssor-cg" runs the same CG on the deflated system P K x = P b,
+// P = I - K Z E^-1 Z^T (deflation.h), whose smoothest errors, those that
+// are constant on each aggregate of rows, a coarse solve takes out: SSOR
+// leaves them to the iterations, more of them the larger the domain. In
+// the transformed system A^ v = (D~ + L)^-1 P K (D~ + U)^-1 v, and since
+// P K t = K t - K Z E^-1 (K Z)^T t, the forward sweep's sums take K Z y
+// (y the coarse solution of (K Z)^T t, t from the backward sweep) as well:
+// a product costs two passes over K Z (about two entries a row) and a
+// coarse solve more. The right-hand side is P b, and the answer
+// x + Z E^-1 Z^T (b - K x). Measured (benchmarks/README.md, "Deflation"):
+// 144 iterations become 57 on the 974 400-element lattice and 71 become 30
+// on the 95 511 one, whole solves in 0.69-0.97 and 0.83-1.0 of the time;
+// at 5000 elements the two passes and the coarse set-up cost more than
+// the iterations save (1.12-1.27). The CG solves for the correction of
+// its start and stops relative to b, not to the deflated P b (ssor_cg).
+// One rank only.
+//
 // On several ranks each rank sweeps its own rows: the global blocks are cut
 // at the rank boundaries, and t's ghosts are exchanged (K's halo) before
 // the couplings between blocks are applied. The blocks then follow the
@@ -98,8 +115,10 @@
 // (parallel/subdomain.h) the blocks and sums are the same, and so are the
 // bits of a solve on the whole domain's rows on the same ranks.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
+#include "electric/deflation.h"
 #include "electric/linear_operator.h"
 #include "electric/network_laplacian.h"
 #include "electric/solvers.h"
@@ -133,6 +152,7 @@ class SsorSystem final : public LinearOperator {
   SsorSystem(const NetworkLaplacian& K, double omega, std::size_t block_rows = default_block_rows,
              const std::vector<std::int32_t>* levels = nullptr, Sweeps sweeps = Sweeps::wide,
              Reuse reuse = Reuse::once);
+  ~SsorSystem();
   SsorSystem(const SsorSystem&) = delete;  // original_residual_ refers to this object
   SsorSystem& operator=(const SsorSystem&) = delete;
   // This system made again for K, as the constructor would with the same
@@ -160,6 +180,23 @@ class SsorSystem final : public LinearOperator {
   // than the input).
   void forward_sweep(const std::vector<double>& b, std::vector<double>& b_hat) const;
   void backward_sweep(const std::vector<double>& x_hat, std::vector<double>& x) const;
+  // Deflation of the smoothest errors ("deflated-ssor-cg", deflation.h):
+  // aggregates of K's rows, the cells where given (one per element of K's
+  // graph), else grown in sweep order up to `rows` rows; rows 0: none. One
+  // rank, the whole domain (throws std::logic_error otherwise). refill
+  // drops it (deflate again for the new K).
+  void deflate(const NetworkLaplacian& K, std::size_t rows, const std::vector<std::int32_t>* cells = nullptr);
+  const Deflation* deflation() const { return deflation_.get(); }
+  std::size_t deflation_rows() const { return deflation_ ? deflation_rows_ : 0; }
+  // The solve's two ends: b^ = (D~ + L)^-1 P b (P = I - K Z E^-1 Z^T with
+  // deflation, else I), and the answer x = (D~ + U)^-1 x^, plus with
+  // deflation Z E^-1 Z^T (b - K (D~ + U)^-1 x^). b and x in K's order.
+  void transformed_rhs(const std::vector<double>& b, std::vector<double>& b_hat) const;
+  // With deflation, the coarse solution of K d = r taken into x: c = E^-1
+  // Z^T r, x += Z c, r -= K Z c (K's order).
+  void coarse_correction(std::vector<double>& r, std::vector<double>& x) const;
+  void original_solution(const std::vector<double>& b, const std::vector<double>& x_hat,
+                         std::vector<double>& x) const;
   // x^ = (D~ + U) x: a starting guess moved into the transformed system.
   void upper_product(const std::vector<double>& x, std::vector<double>& x_hat) const;
   // D~ (zero outside the system): the diagonal preconditioner of A^.
@@ -192,6 +229,8 @@ class SsorSystem final : public LinearOperator {
 
   // out = A^ v; with passes, v is updated first and the partials summed.
   void product(const double* v, double* out, const DirectionPasses* passes, double* p) const;
+  // y = (D~ + L)^-1 swept, swept in sweep order.
+  void forward_rows(const std::vector<double>& swept, std::vector<double>& y) const;
   // t = (D~ + U)^-1 in, and with passes in = p, updated row by row before it is read.
   void backward_rows(const double* in, double* t, const DirectionPasses* passes, double* p) const;
   // out = (D~ + L) x (lower) or (D~ + U) x.
@@ -247,6 +286,11 @@ class SsorSystem final : public LinearOperator {
   std::size_t exchange_slot_ = 0;
   mutable std::vector<double> exchanged_t_;
   LowerProduct original_residual_{*this};
+  // Deflation, its aggregates' rows, and the product's K Z y (sweep order)
+  // with the coarse y it came from.
+  std::unique_ptr<Deflation> deflation_;
+  std::size_t deflation_rows_ = 0;
+  mutable std::vector<double> deflated_, coarse_;
   // What refill compares (one rank): K's free elements, first row and
   // first element, the structure's hash, and the bonds between free
   // elements that did not conduct.

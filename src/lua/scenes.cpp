@@ -80,20 +80,35 @@ void run_on_all_ranks(SolverSettings& solver) {
   solver.communicator = &world;
 }
 
-// relaxation = omega of "ssor-cg" (electric and thermal tables); refused
-// with any other solver, where it would do nothing.
+// relaxation = omega of "ssor-cg" and "deflated-ssor-cg" (electric and
+// thermal tables); refused with any other solver, where it would do nothing.
 double read_relaxation(TableReader& t, const std::string& solver) {
   const double fallback = SolverSettings{}.relaxation;  // chosen from the size
   if (!t.has("relaxation")) return fallback;
-  if (solver != "ssor-cg")
-    throw InputError(t.context("relaxation") + " applies to solver = \"ssor-cg\" only (solver is \"" + solver + "\")");
+  if (!uses_sweep_levels(solver))
+    throw InputError(t.context("relaxation") + " applies to solver = \"ssor-cg\" or \"deflated-ssor-cg\" only (solver is \"" +
+                     solver + "\")");
   const double omega = t.number("relaxation", fallback);
   if (!(omega > 0 && omega < 2))
     throw InputError(t.context("relaxation") + " must be in (0, 2), where SSOR converges, got " + number_text(omega));
   return omega;
 }
 
-// electric = { solver =, tolerance =, relaxation =, max_iterations =, floating =, surfaces =, resolve_tolerance =,
+// aggregate_rows = rows per aggregate of "deflated-ssor-cg" (deflation.h;
+// electric and thermal tables); refused with any other solver.
+std::size_t read_aggregate_rows(lua_State* L, TableReader& t, const std::string& solver) {
+  if (!t.has("aggregate_rows")) return 0;
+  if (!uses_coarse_cells(solver))
+    throw InputError(t.context("aggregate_rows") + " applies to solver = \"deflated-ssor-cg\" only (solver is \"" +
+                     solver + "\")");
+  t.push("aggregate_rows");
+  const auto rows = static_cast<std::size_t>(check_integer(L, -1, t.context("aggregate_rows"), 1, 1'000'000'000));
+  lua_pop(L, 1);
+  return rows;
+}
+
+// electric = { solver =, tolerance =, relaxation =, aggregate_rows =, max_iterations =, floating =, surfaces =,
+//              resolve_tolerance =,
 //              contact_resistance = "none" | "holm" }
 ElectricModel read_electric(lua_State* L, int index, DistributedDomain& d, LaguerreScene& voronoi) {
   TableReader t(L, index, "ohm.scene: electric");
@@ -101,6 +116,7 @@ ElectricModel read_electric(lua_State* L, int index, DistributedDomain& d, Lague
   e.settings.solver.name = t.string("solver", default_solver);
   e.settings.solver.tolerance = t.positive("tolerance", 1e-10);
   e.settings.solver.relaxation = read_relaxation(t, e.settings.solver.name);
+  e.settings.solver.aggregate_rows = read_aggregate_rows(L, t, e.settings.solver.name);
   t.push("max_iterations");
   if (!lua_isnil(L, -1))
     e.settings.solver.max_iterations =
@@ -122,7 +138,7 @@ ElectricModel read_electric(lua_State* L, int index, DistributedDomain& d, Lague
   return e;
 }
 
-// thermal = { initial =, eta =, stepping =, solver =, tolerance =, relaxation =, surfaces = }
+// thermal = { initial =, eta =, stepping =, solver =, tolerance =, relaxation =, aggregate_rows =, surfaces = }
 ThermalModel read_thermal(lua_State* L, int index, DistributedDomain& d, LaguerreScene& voronoi) {
   TableReader t(L, index, "ohm.scene: thermal");
   ThermalModel m;
@@ -134,6 +150,7 @@ ThermalModel read_thermal(lua_State* L, int index, DistributedDomain& d, Laguerr
   m.settings.solver.name = t.string("solver", default_solver);
   m.settings.solver.tolerance = t.positive("tolerance", 1e-12);
   m.settings.solver.relaxation = read_relaxation(t, m.settings.solver.name);
+  m.settings.solver.aggregate_rows = read_aggregate_rows(L, t, m.settings.solver.name);
   m.surfaces = read_surfaces(L, t, d, voronoi);
   t.finish();
   try {
@@ -576,6 +593,7 @@ int scene_solve(lua_State* L) {
   set_string(L, "solver", r.report.solver);
   set_boolean(L, "converged", r.report.converged);
   if (r.report.relaxation > 0) set_number(L, "relaxation", r.report.relaxation);  // ssor-cg's omega
+  if (r.report.aggregates > 0) set_integer(L, "aggregates", static_cast<long long>(r.report.aggregates));
   set_integer(L, "floating_elements", r.floating_elements);
   set_integer(L, "floating_components", r.floating_components);
   set_integer(L, "contacts", static_cast<long long>(s.electric->contacts));

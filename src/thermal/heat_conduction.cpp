@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "core/parallel_for.h"
 #include "electric/components.h"
+#include "electric/deflation.h"
 #include "electric/network_laplacian.h"
 #include "electric/sweep_order.h"
 
@@ -266,6 +267,10 @@ SolveReport HeatConduction::steady(std::vector<double>& T, const std::vector<dou
 
 SolverSettings HeatConduction::swept(const SolverSettings& solver) const {
   SolverSettings s = solver;
+  if (uses_coarse_cells(s.name) && !s.coarse_cells && !share_) {
+    if (coarse_cells_.empty()) coarse_cells_ = coarse_cells(d_, Deflation::rows_for(d_.count(), s.aggregate_rows));
+    s.coarse_cells = &coarse_cells_;
+  }
   if (!uses_sweep_levels(s.name) || s.sweep_levels) return s;
   if (!sweep_levels_made_) {
     // On a share the slabs are placed from bounds over its ranks; the whole

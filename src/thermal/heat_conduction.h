@@ -131,10 +131,12 @@ class HeatConduction {
 
   // ssor-cg sweeps in slabs from the hottest imposed temperature to the
   // coldest, as the electric solve does across its field
-  // (electric/sweep_order.h), unless the settings name levels: solver with
-  // those levels, made once (collective on a share).
+  // (electric/sweep_order.h), unless the settings name levels; and
+  // deflated-ssor-cg deflates on cubes of the domain (electric/deflation.h)
+  // unless they name cells: solver with those levels and cells, made once
+  // (levels collective on a share, where nothing deflates).
   SolverSettings swept(const SolverSettings& solver) const;
-  mutable std::vector<std::int32_t> sweep_levels_;
+  mutable std::vector<std::int32_t> sweep_levels_, coarse_cells_;
   mutable bool sweep_levels_made_ = false;
 
   void impose_conditions();  // free_ and imposed_ from bc_, checked

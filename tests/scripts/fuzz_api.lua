@@ -20,8 +20,9 @@ local keys = { "radius", "length", "center", "min", "max", "axis", "major", "min
   "max_iterations", "floating", "surfaces", "elements", "value", "bonds", "initial", "eta", "stepping",
   "tolerance", "region", "path", "keep", "n", "alpha", "fv", "resolve_tolerance", "radius_ratio", "strain",
   "micro_poisson", "young", "strength", "damping", "length_tolerance", "mechanics", "record_every",
-  "thermal_every", "contacts", "contact_resistance", "relaxation", "bogus", "" }
-local strings = { "", "zmin", "zmax", "xmin", "x", "z", "cg", "amg-cg", "ssor-cg", "lu", "ldlt", "cholesky", "eigen-cg",
+  "thermal_every", "contacts", "contact_resistance", "relaxation", "aggregate_rows", "bogus", "" }
+local strings = { "", "zmin", "zmax", "xmin", "x", "z", "cg", "amg-cg", "ssor-cg", "deflated-ssor-cg", "lu", "ldlt",
+  "cholesky", "eigen-cg",
   "explicit", "implicit", "drop", "error", "table", "fcc", "cubic", "steel", "holm", "none", "\0", string.rep("a", 300),
   dir .. "/fuzz.h5", dir .. "/fuzz.cir", dir .. "/missing/x.h5", "/", "nan" }
 local numbers = { 0, -0.0, 1, -1, 2, 3, 6, 12, 0.5, 1e-3, 5e-4, 2e-4, 1e-4, 1e-6, 1e-12, -1e-3, 1e3, 1e9, 1e300,

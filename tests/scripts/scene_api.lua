@@ -21,6 +21,16 @@ for _, solver in ipairs{ "cg", "ssor-cg", "cholesky", "ldlt", "lu", "eigen-cg" }
   assert(top.count == 12 and math.abs(top.current + bottom.current) < 1e-9 * top.current, "electrodes")
 end
 
+do  -- deflated-ssor-cg on cubes of 8 elements: the same R, and its coarse unknowns
+  local sim = ohm.scene{ domain = d, electric = { solver = "deflated-ssor-cg", tolerance = 1e-12, aggregate_rows = 8 } }
+  sim:potential{ elements = d:face("zmin"), value = 2.0 }
+  sim:potential{ elements = d:face("zmax"), value = 0.0 }
+  local r = sim:solve()
+  assert(r.solver == "deflated-ssor-cg" and r.converged and math.abs(r.resistance / expected - 1) < 1e-9,
+    "deflated-ssor-cg: R = " .. tostring(r.resistance) .. ", expected " .. expected)
+  assert(r.aggregates >= 4 and r.residual <= 1e-12, "deflated-ssor-cg: " .. tostring(r.aggregates) .. " aggregates")
+end
+
 do  -- ssor-cg, the default, reports its automatic relaxation factor too
   local sim = ohm.scene{ domain = d, electric = {} }
   sim:potential{ elements = d:face("zmin"), value = 1.0 }
@@ -75,7 +85,11 @@ assert(not ok and err:match("electric: key 'relaxation' must be in %(0, 2%)"), e
 ok, err = pcall(ohm.scene, { domain = d, thermal = { solver = "ssor-cg", relaxation = 0 } })
 assert(not ok and err:match("thermal: key 'relaxation' must be in %(0, 2%)"), err)
 ok, err = pcall(ohm.scene, { domain = d, electric = { solver = "cg", relaxation = 1.5 } })
-assert(not ok and err:match("key 'relaxation' applies to solver = \"ssor%-cg\" only"), err)
+assert(not ok and err:match("key 'relaxation' applies to solver = \"ssor%-cg\" or \"deflated%-ssor%-cg\" only"), err)
+ok, err = pcall(ohm.scene, { domain = d, electric = { solver = "ssor-cg", aggregate_rows = 8 } })
+assert(not ok and err:match("key 'aggregate_rows' applies to solver = \"deflated%-ssor%-cg\" only"), err)
+ok, err = pcall(ohm.scene, { domain = d, thermal = { solver = "deflated-ssor-cg", aggregate_rows = 0 } })
+assert(not ok and err:match("thermal: key 'aggregate_rows'"), err)
 ok, err = pcall(ohm.scene, { domain = d, mechanics = {} })
 assert(not ok and err:match("mechanics: give young = .* or calibrate them"), err)
 local bare = ohm.scene{ domain = d }

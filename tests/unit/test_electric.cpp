@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <numbers>
 #include <random>
@@ -19,6 +20,7 @@
 #include "dem/bond_detection.h"
 #include "electric/components.h"
 #include "electric/conjugate_gradient.h"
+#include "electric/deflation.h"
 #include "electric/electric_solve.h"
 #include "electric/network.h"
 #include "electric/network_laplacian.h"
@@ -111,7 +113,7 @@ TEST_CASE("a cubic block between two faces: columns in parallel, exactly") {
   const Domain d = block(5, 4, 8, s, rho);
   const ElectricalNetwork net = build_network(d, terreros);
   const auto bc = between_faces(d, Face::zmin, Face::zmax);
-  for (const char* solver : {"cg", "cholesky", "ldlt", "lu", "eigen-cg"}) {
+  for (const char* solver : {"cg", "deflated-ssor-cg", "cholesky", "ldlt", "lu", "eigen-cg"}) {
     INFO(solver);
     const auto r = solve_electric(d, net, bc, with_solver(solver));
     CHECK_THAT(r.resistance, WithinRel(7 * rho / (s * 20), 1e-9));
@@ -601,6 +603,104 @@ TEST_CASE("ssor-cg's split kept between solves: made again in place, the same bi
   const NetworkLaplacian K(d.bonds, net.conductance, free);
   SsorSystem once(K, 1.3);
   CHECK_FALSE(once.refill(K, 1.3));
+}
+
+TEST_CASE("deflated-ssor-cg: the direct solution in fewer iterations, the same bits for any thread count") {
+  const ShareEveryLoop share;
+  const PackedLaplacian p(2000);
+  const auto lu = solve_electric(p.d, p.net, p.bc, with_solver("lu"));
+  const auto ssor = solve_electric(p.d, p.net, p.bc, with_solver("ssor-cg"));
+  // On cubes of the domain (solve_electric's), and on aggregates grown
+  // from the graph (no coordinates): the answer of lu, in fewer iterations.
+  ElectricSettings on_cubes = with_solver("deflated-ssor-cg");
+  on_cubes.solver.aggregate_rows = 32;
+  const auto cubes = solve_electric(p.d, p.net, p.bc, on_cubes);
+  CHECK(cubes.report.solver == "deflated-ssor-cg");
+  CHECK(cubes.report.aggregates > 20);
+  CHECK(cubes.report.residual <= 1e-12);
+  check_against_lu(p.d, cubes, lu);
+  CHECK(cubes.kirchhoff_residual < 1e-9);
+  INFO("iterations: ssor-cg " << ssor.report.iterations << ", deflated on cubes " << cubes.report.iterations);
+  CHECK(cubes.report.iterations < 0.8 * ssor.report.iterations);
+
+  std::vector<double> rhs;
+  const std::vector<double> truth = [&] {
+    std::vector<double> t(p.d.count(), 0.0);
+    for (std::size_t i = 0; i < t.size(); ++i) t[i] = p.free[i] ? 1.0 + std::cos(0.11 * static_cast<double>(i)) : 0.0;
+    return t;
+  }();
+  p.K.apply(truth, rhs);
+  SolverSettings settings;
+  settings.name = "deflated-ssor-cg";
+  settings.tolerance = 1e-13;
+  settings.aggregate_rows = 32;
+  std::vector<double> grown(p.d.count(), 0.0);
+  const SolveReport from_graph = solve_network(p.K, rhs, grown, settings);
+  CHECK(from_graph.converged);
+  CHECK(from_graph.aggregates > 20);
+  for (std::size_t i = 0; i < p.d.count(); ++i) CHECK(std::abs(grown[i] - truth[i]) <= 1e-8);
+
+  // A solution near a large constant, which the coarse solve takes almost
+  // whole (temperatures near 293 K in an implicit heat step): from zero
+  // and from the constant, back to the tolerance. (Solved on b itself, the
+  // projection's round-off, of b's order, stalled the CG at 1e-6.)
+  for (const double start : {0.0, 1000.0}) {
+    std::vector<double> near(p.d.count(), 0.0), b_near, x_near(p.d.count(), 0.0);
+    for (std::size_t i = 0; i < near.size(); ++i)
+      if (p.free[i]) near[i] = 1000.0 + 1e-3 * std::cos(0.11 * static_cast<double>(i)), x_near[i] = start;
+    p.K.apply(near, b_near);
+    settings.tolerance = 1e-12;
+    const SolveReport r = solve_network(p.K, b_near, x_near, settings);
+    INFO("start " << start << ": " << r.iterations << " iterations, residual " << r.residual);
+    CHECK(r.converged);
+    CHECK(r.residual <= 1e-12);
+    // the variation about the constant, 1e-3, to 1e-4 (seen: 1.1e-9)
+    for (std::size_t i = 0; i < p.d.count(); ++i) CHECK(std::abs(x_near[i] - near[i]) <= 1e-7);
+  }
+  settings.tolerance = 1e-13;
+
+  // The deflated operator against its definition, blocks of 64 rows:
+  // A^ v = (D~ + L)^-1 P K (D~ + U)^-1 v, P = I - K Z E^-1 Z^T, here with
+  // E^-1 Z^T taken from the aggregates' own sums; and the same bits on 1
+  // and 2 threads for the manufactured solution, back to 1e-8.
+  const std::vector<std::int32_t> cells = coarse_cells(p.d, 32);
+  SsorSystem A(p.K, 1.3, 64);
+  A.deflate(p.K, 32, &cells);
+  REQUIRE(A.deflation());
+  std::vector<double> v(p.d.count()), y, t, kt, kz, reference;
+  for (std::size_t at = 0; at < v.size(); ++at)
+    v[at] = p.free[A.sweep_row(at)] ? std::sin(0.37 * static_cast<double>(at)) : 0.0;
+  A.apply(v, y);
+  A.backward_sweep(v, t);
+  p.K.apply(t, kt);
+  // P K t: K t less K Z c, c the coarse solution E c = Z^T K t, which makes Z^T P K t = 0.
+  std::vector<double> swept_kt(v.size()), coarse, kzc(v.size());
+  for (std::size_t at = 0; at < v.size(); ++at) swept_kt[at] = kt[A.sweep_row(at)];
+  A.deflation()->coarse_of(swept_kt.data(), coarse);
+  A.deflation()->product(coarse, kzc.data());
+  std::vector<double> pkt(v.size());
+  for (std::size_t at = 0; at < v.size(); ++at) pkt[A.sweep_row(at)] = swept_kt[at] - kzc[at];
+  std::map<std::int32_t, double> per_cell;  // Z^T P K t, cell by cell: zero to round-off
+  double size = 0;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (p.free[i]) per_cell[cells[i]] += pkt[i], size = std::max(size, std::abs(kt[i]));
+  for (const auto& [cell, sum] : per_cell) CHECK(std::abs(sum) <= 1e-11 * size);
+  A.forward_sweep(pkt, reference);
+  double scale = 0;
+  for (double r : reference) scale = std::max(scale, std::abs(r));
+  for (std::size_t at = 0; at < v.size(); ++at) CHECK(std::abs(y[at] - reference[at]) <= 1e-11 * scale);
+
+  std::vector<double> x1(p.d.count(), 0.0), x2(p.d.count(), 0.0);
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const SolveReport r1 = ssor_cg(A, p.K, rhs, x1, settings);
+  omp_set_num_threads(2);
+  const SolveReport r2 = ssor_cg(A, p.K, rhs, x2, settings);
+  omp_set_num_threads(threads);
+  CHECK(r1.converged);
+  CHECK(r1.iterations == r2.iterations);
+  CHECK(std::memcmp(x1.data(), x2.data(), x1.size() * sizeof(double)) == 0);
+  for (std::size_t i = 0; i < p.d.count(); ++i) CHECK(std::abs(x1[i] - truth[i]) <= 1e-8);
 }
 
 TEST_CASE("ssor-cg keeps a lattice in its curve order: slabs orient every coupling alike, so SSOR is the same") {

@@ -92,9 +92,12 @@ TEST_CASE("Joule power: the heat handed to the elements sums to eta V I, with tw
 }
 
 TEST_CASE("adiabatic heating: stored heat rises by exactly the heat put in, explicit and implicit") {
-  // Implicit steps with cg and with ssor-cg (whose diagonal carries C / dt).
-  const std::pair<Stepping, const char*> ways[] = {
-      {Stepping::explicit_euler, "cg"}, {Stepping::implicit_euler, "cg"}, {Stepping::implicit_euler, "ssor-cg"}};
+  // Implicit steps with cg, with ssor-cg (whose diagonal carries C / dt) and
+  // deflated-ssor-cg (whose coarse matrix carries it too).
+  const std::pair<Stepping, const char*> ways[] = {{Stepping::explicit_euler, "cg"},
+                                                   {Stepping::implicit_euler, "cg"},
+                                                   {Stepping::implicit_euler, "ssor-cg"},
+                                                   {Stepping::implicit_euler, "deflated-ssor-cg"}};
   for (const auto& [stepping, solver] : ways) {
     INFO(stepping_name(stepping) << " " << solver);
     Scene s = heated(steel_block(3, 3, 8), 1e-3, stepping);
@@ -115,7 +118,7 @@ TEST_CASE("implicit steps keep their solver's set-up: the same bits as a solver 
   // step_implicit keeps C/dt + K and its solver (the SSOR split, the
   // multigrid hierarchy) between steps of one dt; a HeatConduction made
   // anew for every step sets everything up again. Both must agree.
-  for (const char* solver : {"cg", "ssor-cg", "amg-cg"}) {
+  for (const char* solver : {"cg", "ssor-cg", "deflated-ssor-cg", "amg-cg"}) {
     INFO(solver);
     Scene s = heated(steel_block(3, 3, 8), 1e-3, Stepping::implicit_euler);
     SolverSettings settings;

@@ -1,0 +1,320 @@
+#include "electric/deflation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+
+#include "core/error.h"
+#include "core/parallel_for.h"
+
+namespace ohm {
+
+Deflation::Deflation(const NetworkLaplacian& K, const std::vector<index_t>& row_at, std::size_t rows,
+                     const std::vector<std::int32_t>* cells) {
+  if (K.halo() || K.on_share())
+    throw std::logic_error("Deflation: one rank, the whole domain (K is distributed)");
+  if (rows == 0) throw std::logic_error("Deflation: aggregates of at least one row");
+  const BondGraph& g = K.graph();
+  const std::vector<double>& c = K.conductance();
+  const std::vector<char>& free = K.free();
+  const std::size_t n = K.size();
+  if (cells && cells->size() != free.size())
+    throw std::logic_error("Deflation: " + std::to_string(cells->size()) + " cells for " +
+                           std::to_string(free.size()) + " elements");
+  position_.resize(n);
+  for (std::size_t a = 0; a < n; ++a) position_[static_cast<std::size_t>(row_at[a])] = static_cast<index_t>(a);
+  // On one rank local row r is element r of the graph (network_laplacian.h).
+  // The passes below take the rows in that order, the graph's memory order.
+  const double* diagonal = K.diagonal().data();
+  auto in_system = [&](std::size_t r) { return free[r] && diagonal[r] > 0.0; };
+
+  // 1. Aggregates: the cells, numbered as the rows meet them; or grown
+  // breadth-first from the first row without one.
+  std::vector<index_t> aggregate_of_row(n, -1);
+  std::size_t m = 0;
+  if (cells) {
+    const std::int32_t most = n ? *std::max_element(cells->begin(), cells->end()) : 0;
+    std::vector<index_t> id(static_cast<std::size_t>(std::max(most, 0)) + 1, -1);
+    for (std::size_t r = 0; r < n; ++r) {
+      if (!in_system(r)) continue;
+      const std::int32_t cell = (*cells)[r];
+      if (cell < 0) throw std::logic_error("Deflation: a negative cell");
+      index_t& to = id[static_cast<std::size_t>(cell)];
+      if (to < 0) to = static_cast<index_t>(m++);
+      aggregate_of_row[r] = to;
+    }
+  } else {
+    std::vector<index_t> queue;
+    for (std::size_t seed = 0; seed < n; ++seed) {
+      if (aggregate_of_row[seed] >= 0 || !in_system(seed)) continue;
+      const auto id = static_cast<index_t>(m++);
+      queue.assign(1, static_cast<index_t>(seed));
+      aggregate_of_row[seed] = id;
+      for (std::size_t head = 0; head < queue.size() && queue.size() < rows; ++head) {
+        const auto r = static_cast<std::size_t>(queue[head]);
+        for (std::int64_t k = g.offset[r]; k < g.offset[r + 1] && queue.size() < rows; ++k) {
+          const auto j = static_cast<std::size_t>(g.neighbor[k]);
+          if (aggregate_of_row[j] >= 0 || !in_system(j) || c[g.bond[k]] == 0.0) continue;
+          aggregate_of_row[j] = id;
+          queue.push_back(static_cast<index_t>(j));
+        }
+      }
+    }
+  }
+  aggregate_of_.resize(n);
+  for (std::size_t a = 0; a < n; ++a) aggregate_of_[a] = aggregate_of_row[static_cast<std::size_t>(row_at[a])];
+  // Each aggregate's positions, its rows in increasing order (a counting sort).
+  member_start_.assign(m + 1, 0);
+  for (index_t to : aggregate_of_row)
+    if (to >= 0) ++member_start_[static_cast<std::size_t>(to) + 1];
+  for (std::size_t k = 0; k < m; ++k) member_start_[k + 1] += member_start_[k];
+  member_.resize(static_cast<std::size_t>(member_start_[m]));
+  {
+    std::vector<std::int64_t> next(member_start_.begin(), member_start_.end() - 1);
+    for (std::size_t r = 0; r < n; ++r)
+      if (const index_t to = aggregate_of_row[r]; to >= 0)
+        member_[static_cast<std::size_t>(next[static_cast<std::size_t>(to)]++)] = position_[r];
+  }
+
+  // 2. K Z by row, summed per aggregate in the order the couplings meet
+  // them: in the row's own aggregate its shift and its couplings to rows
+  // outside it (imposed neighbours, other aggregates), which is K's
+  // diagonal less the couplings inside, summed without cancelling (an
+  // implicit heat step of large dt, whose shift is tiny against the
+  // couplings, made E singular to round-off and broke the CG); in another
+  // aggregate less the couplings to it. slot[k]: 1 + the entry of
+  // aggregate k in the row being made, 0 if none (chosen by conditional
+  // moves: whether an aggregate is new to the row is a coin toss).
+  const std::vector<double>& shift = K.shift();
+  // (Written through a cursor into room for every coupling, left
+  // uninitialised: resizing at each row was most of this pass, and zeroing
+  // the room, three times what is written, faulted in its pages.)
+  row_start_.assign(n + 1, 0);
+  const std::size_t room = n + static_cast<std::size_t>(g.offset[n] - g.offset[0]);
+  const std::unique_ptr<index_t[]> aggregate_room(new index_t[room]);
+  const std::unique_ptr<double[]> value_room(new double[room]);
+  std::vector<int> slot(m, 0);
+  std::size_t cursor = 0;
+  for (std::size_t r = 0; r < n; ++r) {
+    if (aggregate_of_row[r] >= 0) {
+      index_t* to_of = aggregate_room.get() + cursor;
+      double* value_of = value_room.get() + cursor;
+      const index_t own = aggregate_of_row[r];
+      to_of[0] = own;
+      value_of[0] = shift.empty() ? 0.0 : shift[r];
+      slot[static_cast<std::size_t>(own)] = 1;
+      int count = 1;
+      for (std::int64_t k = g.offset[r], end = g.offset[r + 1]; k < end; ++k) {
+        const index_t to = aggregate_of_row[static_cast<std::size_t>(g.neighbor[k])];
+        const double coupling = c[g.bond[k]];
+        if (to == own || coupling == 0.0) continue;  // inside the aggregate, or broken
+        value_of[0] += coupling;
+        if (to < 0) continue;  // an imposed neighbour: K's diagonal only
+        int& s = slot[static_cast<std::size_t>(to)];
+        const int e = s ? s - 1 : count;
+        value_of[e] = (s ? value_of[e] : 0.0) - coupling;
+        to_of[e] = to;
+        count += s == 0;
+        s = e + 1;
+      }
+      for (int e = 0; e < count; ++e) slot[static_cast<std::size_t>(to_of[e])] = 0;
+      cursor += static_cast<std::size_t>(count);
+    }
+    row_start_[r + 1] = static_cast<std::int64_t>(cursor);
+  }
+  row_aggregate_.assign(aggregate_room.get(), aggregate_room.get() + cursor);
+  row_value_.assign(value_room.get(), value_room.get() + cursor);
+  entries_ = row_aggregate_.size();
+  // The same entries by aggregate (its rows increasing), with their positions.
+  column_start_.assign(m + 1, 0);
+  for (index_t to : row_aggregate_) ++column_start_[static_cast<std::size_t>(to) + 1];
+  for (std::size_t k = 0; k < m; ++k) column_start_[k + 1] += column_start_[k];
+  column_position_.resize(entries_);
+  column_value_.resize(entries_);
+  {
+    std::vector<std::int64_t> next(column_start_.begin(), column_start_.end() - 1);
+    for (std::size_t r = 0; r < n; ++r)
+      for (std::int64_t e = row_start_[r]; e < row_start_[r + 1]; ++e) {
+        const auto at = static_cast<std::size_t>(next[static_cast<std::size_t>(row_aggregate_[e])]++);
+        column_position_[at] = position_[r];
+        column_value_[at] = row_value_[e];
+      }
+  }
+  // 3. E = Z^T (K Z), column by column: column k sums the rows of K Z of
+  // aggregate k (E is symmetric, so these are its columns too).
+  std::vector<int> outer(m + 1, 0), inner;
+  std::vector<double> value;
+  std::vector<double> sum(m, 0.0);
+  std::vector<int> touched;
+  for (std::size_t k = 0; k < m; ++k) {
+    touched.clear();
+    for (std::int64_t q = member_start_[k]; q < member_start_[k + 1]; ++q) {
+      const auto r = static_cast<std::size_t>(row_at[static_cast<std::size_t>(member_[q])]);
+      for (std::int64_t e = row_start_[r]; e < row_start_[r + 1]; ++e) {
+        const auto to = static_cast<std::size_t>(row_aggregate_[e]);
+        if (sum[to] == 0.0) touched.push_back(static_cast<int>(to));
+        sum[to] += row_value_[e];
+        if (sum[to] == 0.0) sum[to] = std::numeric_limits<double>::min();  // stays touched (cancelled sums)
+      }
+    }
+    std::sort(touched.begin(), touched.end());
+    for (int to : touched) {
+      inner.push_back(to);
+      value.push_back(sum[static_cast<std::size_t>(to)]);
+      sum[static_cast<std::size_t>(to)] = 0.0;
+    }
+    outer[k + 1] = static_cast<int>(inner.size());
+  }
+  const Eigen::Map<const Eigen::SparseMatrix<double>> E(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m),
+                                                         static_cast<Eigen::Index>(inner.size()), outer.data(),
+                                                         inner.data(), value.data());
+  if (m > 0) coarse_.compute(E);
+  if (m > 0 && coarse_.info() != Eigen::Success)
+    throw InputError("deflated-ssor-cg: the coarse matrix of " + std::to_string(m) +
+                     " aggregates is not positive definite (a part of the network without an imposed potential?)");
+
+  // 4. K Z's rows in position order for the product: each row's first two
+  // entries side by side (a row with fewer padded with 0 at its own
+  // aggregate, or at aggregate 0 outside the system), the rest apart.
+  paired_aggregate_.assign(2 * n, 0);
+  paired_value_.assign(2 * n, 0.0);
+  more_start_.assign(1, 0);
+  more_position_.clear();
+  more_aggregate_.clear();
+  more_value_.clear();
+  for (std::size_t a = 0; a < n; ++a) {
+    const auto r = static_cast<std::size_t>(row_at[a]);
+    const std::int64_t from = row_start_[r], count = row_start_[r + 1] - from;
+    for (std::int64_t e = 0; e < 2; ++e) {
+      paired_aggregate_[2 * a + static_cast<std::size_t>(e)] =
+          e < count ? row_aggregate_[from + e] : (count > 0 ? row_aggregate_[from] : 0);
+      paired_value_[2 * a + static_cast<std::size_t>(e)] = e < count ? row_value_[from + e] : 0.0;
+    }
+    if (count > 2) {
+      more_position_.push_back(static_cast<index_t>(a));
+      more_aggregate_.insert(more_aggregate_.end(), row_aggregate_.begin() + from + 2, row_aggregate_.begin() + from + count);
+      more_value_.insert(more_value_.end(), row_value_.begin() + from + 2, row_value_.begin() + from + count);
+      more_start_.push_back(static_cast<std::int64_t>(more_aggregate_.size()));
+    }
+  }
+  row_start_ = {};
+  row_aggregate_ = {};
+  row_value_ = {};
+  position_ = {};
+}
+
+void Deflation::solve_coarse(std::vector<double>& y) const {
+  if (y.empty()) return;
+  Eigen::Map<Eigen::VectorXd> v(y.data(), static_cast<Eigen::Index>(y.size()));
+  v = coarse_.solve(v);
+}
+
+namespace {
+// sum over e in [begin, end) of term(e), in four running sums (a single
+// one waits on each add): a fixed order, so the same bits on any thread.
+template <class Term>
+double sum_of(std::int64_t begin, std::int64_t end, Term&& term) {
+  double s[4] = {0.0, 0.0, 0.0, 0.0};
+  std::int64_t e = begin;
+  for (; e + 4 <= end; e += 4) {
+    s[0] += term(e);
+    s[1] += term(e + 1);
+    s[2] += term(e + 2);
+    s[3] += term(e + 3);
+  }
+  for (int l = 0; e < end; ++e, ++l) s[l] += term(e);
+  return (s[0] + s[1]) + (s[2] + s[3]);
+}
+}  // namespace
+
+void Deflation::coarse_of_product(const double* v, std::vector<double>& y) const {
+  y.resize(aggregates());
+  const std::int64_t* start = column_start_.data();
+  const index_t* at = column_position_.data();
+  const double* value = column_value_.data();
+  parallel_for(aggregates(), member_.size(), [&](std::size_t k) {
+    y[k] = sum_of(start[k], start[k + 1], [&](std::int64_t e) { return value[e] * v[at[e]]; });
+  });
+  solve_coarse(y);
+}
+
+void Deflation::coarse_of(const double* v, std::vector<double>& y) const {
+  y.resize(aggregates());
+  const std::int64_t* start = member_start_.data();
+  const index_t* member = member_.data();
+  parallel_for(aggregates(), member_.size(), [&](std::size_t k) {
+    y[k] = sum_of(start[k], start[k + 1], [&](std::int64_t e) { return v[member[e]]; });
+  });
+  solve_coarse(y);
+}
+
+void Deflation::product(const std::vector<double>& y, double* out) const {
+  if (aggregates() == 0) {
+    std::fill(out, out + aggregate_of_.size(), 0.0);
+    return;
+  }
+  const index_t* to = paired_aggregate_.data();
+  const double* value = paired_value_.data();
+  const double* coarse = y.data();
+  parallel_for(aggregate_of_.size(), [&](std::size_t a) {
+    out[a] = value[2 * a] * coarse[to[2 * a]] + value[2 * a + 1] * coarse[to[2 * a + 1]];
+  });
+  parallel_for(more_position_.size(), [&](std::size_t p) {
+    double s = out[more_position_[p]];
+    for (std::int64_t e = more_start_[p]; e < more_start_[p + 1]; ++e) s += more_value_[e] * coarse[more_aggregate_[e]];
+    out[more_position_[p]] = s;
+  });
+}
+
+void Deflation::add_prolonged(const std::vector<double>& y, double* x) const {
+  parallel_for(aggregate_of_.size(), [&](std::size_t a) {
+    if (aggregate_of_[a] >= 0) x[a] += y[static_cast<std::size_t>(aggregate_of_[a])];
+  });
+}
+
+std::vector<std::int32_t> coarse_cells(const Domain& d, std::size_t rows) {
+  const std::size_t n = d.count();
+  std::vector<std::int32_t> cell(n, 0);
+  if (n == 0) return cell;
+  double mean = 0.0;
+  for (double r : d.radius) mean += r;
+  mean /= static_cast<double>(n);
+  const double edge = 2.0 * mean * std::cbrt(static_cast<double>(std::max<std::size_t>(rows, 1)));
+  const std::vector<double>* x[3] = {&d.x, &d.y, &d.z};
+  double low[3];
+  std::int64_t count[3];
+  for (int k = 0; k < 3; ++k) {
+    const auto [lo, hi] = std::minmax_element(x[k]->begin(), x[k]->end());
+    low[k] = *lo;
+    count[k] = static_cast<std::int64_t>((*hi - *lo) / edge) + 1;
+  }
+  // Cells numbered in the grid, then densely as the elements meet them:
+  // through a table where the grid is not much larger than the domain, else
+  // a hash (a domain that fills little of its box).
+  auto key_of = [&](std::size_t i) {
+    std::int64_t key = 0;
+    for (int k = 2; k >= 0; --k)
+      key = key * count[k] + std::min(count[k] - 1, static_cast<std::int64_t>(((*x[k])[i] - low[k]) / edge));
+    return key;
+  };
+  const double grid = static_cast<double>(count[0]) * static_cast<double>(count[1]) * static_cast<double>(count[2]);
+  std::int32_t next = 0;
+  if (grid <= 4.0 * static_cast<double>(n) + 1024.0) {
+    std::vector<std::int32_t> dense(static_cast<std::size_t>(grid), -1);
+    for (std::size_t i = 0; i < n; ++i) {
+      std::int32_t& to = dense[static_cast<std::size_t>(key_of(i))];
+      if (to < 0) to = next++;
+      cell[i] = to;
+    }
+  } else {
+    std::unordered_map<std::int64_t, std::int32_t> dense;
+    for (std::size_t i = 0; i < n; ++i) cell[i] = dense.try_emplace(key_of(i), next).first->second, next = static_cast<std::int32_t>(dense.size());
+  }
+  return cell;
+}
+
+}  // namespace ohm
