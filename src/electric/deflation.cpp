@@ -25,8 +25,8 @@ Deflation::Deflation(const NetworkLaplacian& K, const std::vector<index_t>& row_
   if (cells && cells->size() != free.size())
     throw std::logic_error("Deflation: " + std::to_string(cells->size()) + " cells for " +
                            std::to_string(free.size()) + " elements");
-  position_.resize(n);
-  for (std::size_t a = 0; a < n; ++a) position_[static_cast<std::size_t>(row_at[a])] = static_cast<index_t>(a);
+  std::vector<index_t> position(n);  // of each row
+  for (std::size_t a = 0; a < n; ++a) position[static_cast<std::size_t>(row_at[a])] = static_cast<index_t>(a);
   // On one rank local row r is element r of the graph (network_laplacian.h).
   // The passes below take the rows in that order, the graph's memory order.
   const double* diagonal = K.diagonal().data();
@@ -77,7 +77,7 @@ Deflation::Deflation(const NetworkLaplacian& K, const std::vector<index_t>& row_
     std::vector<std::int64_t> next(member_start_.begin(), member_start_.end() - 1);
     for (std::size_t r = 0; r < n; ++r)
       if (const index_t to = aggregate_of_row[r]; to >= 0)
-        member_[static_cast<std::size_t>(next[static_cast<std::size_t>(to)]++)] = position_[r];
+        member_[static_cast<std::size_t>(next[static_cast<std::size_t>(to)]++)] = position[r];
   }
 
   // 2. K Z by row, summed per aggregate in the order the couplings meet
@@ -92,8 +92,9 @@ Deflation::Deflation(const NetworkLaplacian& K, const std::vector<index_t>& row_
   const std::vector<double>& shift = K.shift();
   // (Written through a cursor into room for every coupling, left
   // uninitialised: resizing at each row was most of this pass, and zeroing
-  // the room, three times what is written, faulted in its pages.)
-  row_start_.assign(n + 1, 0);
+  // the room, three times what is written, faulted in its pages. The rows
+  // are read from there until the layouts below are made.)
+  std::vector<std::int64_t> row_start(n + 1, 0);
   const std::size_t room = n + static_cast<std::size_t>(g.offset[n] - g.offset[0]);
   const std::unique_ptr<index_t[]> aggregate_room(new index_t[room]);
   const std::unique_ptr<double[]> value_room(new double[room]);
@@ -124,24 +125,23 @@ Deflation::Deflation(const NetworkLaplacian& K, const std::vector<index_t>& row_
       for (int e = 0; e < count; ++e) slot[static_cast<std::size_t>(to_of[e])] = 0;
       cursor += static_cast<std::size_t>(count);
     }
-    row_start_[r + 1] = static_cast<std::int64_t>(cursor);
+    row_start[r + 1] = static_cast<std::int64_t>(cursor);
   }
-  row_aggregate_.assign(aggregate_room.get(), aggregate_room.get() + cursor);
-  row_value_.assign(value_room.get(), value_room.get() + cursor);
-  entries_ = row_aggregate_.size();
+  const index_t* row_aggregate = aggregate_room.get();
+  const double* row_value = value_room.get();
   // The same entries by aggregate (its rows increasing), with their positions.
   column_start_.assign(m + 1, 0);
-  for (index_t to : row_aggregate_) ++column_start_[static_cast<std::size_t>(to) + 1];
+  for (std::size_t e = 0; e < cursor; ++e) ++column_start_[static_cast<std::size_t>(row_aggregate[e]) + 1];
   for (std::size_t k = 0; k < m; ++k) column_start_[k + 1] += column_start_[k];
-  column_position_.resize(entries_);
-  column_value_.resize(entries_);
+  column_position_.resize(cursor);
+  column_value_.resize(cursor);
   {
     std::vector<std::int64_t> next(column_start_.begin(), column_start_.end() - 1);
     for (std::size_t r = 0; r < n; ++r)
-      for (std::int64_t e = row_start_[r]; e < row_start_[r + 1]; ++e) {
-        const auto at = static_cast<std::size_t>(next[static_cast<std::size_t>(row_aggregate_[e])]++);
-        column_position_[at] = position_[r];
-        column_value_[at] = row_value_[e];
+      for (std::int64_t e = row_start[r]; e < row_start[r + 1]; ++e) {
+        const auto at = static_cast<std::size_t>(next[static_cast<std::size_t>(row_aggregate[e])]++);
+        column_position_[at] = position[r];
+        column_value_[at] = row_value[e];
       }
   }
   // 3. E = Z^T (K Z), column by column: column k sums the rows of K Z of
@@ -154,10 +154,10 @@ Deflation::Deflation(const NetworkLaplacian& K, const std::vector<index_t>& row_
     touched.clear();
     for (std::int64_t q = member_start_[k]; q < member_start_[k + 1]; ++q) {
       const auto r = static_cast<std::size_t>(row_at[static_cast<std::size_t>(member_[q])]);
-      for (std::int64_t e = row_start_[r]; e < row_start_[r + 1]; ++e) {
-        const auto to = static_cast<std::size_t>(row_aggregate_[e]);
+      for (std::int64_t e = row_start[r]; e < row_start[r + 1]; ++e) {
+        const auto to = static_cast<std::size_t>(row_aggregate[e]);
         if (sum[to] == 0.0) touched.push_back(static_cast<int>(to));
-        sum[to] += row_value_[e];
+        sum[to] += row_value[e];
         if (sum[to] == 0.0) sum[to] = std::numeric_limits<double>::min();  // stays touched (cancelled sums)
       }
     }
@@ -188,23 +188,19 @@ Deflation::Deflation(const NetworkLaplacian& K, const std::vector<index_t>& row_
   more_value_.clear();
   for (std::size_t a = 0; a < n; ++a) {
     const auto r = static_cast<std::size_t>(row_at[a]);
-    const std::int64_t from = row_start_[r], count = row_start_[r + 1] - from;
+    const std::int64_t from = row_start[r], count = row_start[r + 1] - from;
     for (std::int64_t e = 0; e < 2; ++e) {
       paired_aggregate_[2 * a + static_cast<std::size_t>(e)] =
-          e < count ? row_aggregate_[from + e] : (count > 0 ? row_aggregate_[from] : 0);
-      paired_value_[2 * a + static_cast<std::size_t>(e)] = e < count ? row_value_[from + e] : 0.0;
+          e < count ? row_aggregate[from + e] : (count > 0 ? row_aggregate[from] : 0);
+      paired_value_[2 * a + static_cast<std::size_t>(e)] = e < count ? row_value[from + e] : 0.0;
     }
     if (count > 2) {
       more_position_.push_back(static_cast<index_t>(a));
-      more_aggregate_.insert(more_aggregate_.end(), row_aggregate_.begin() + from + 2, row_aggregate_.begin() + from + count);
-      more_value_.insert(more_value_.end(), row_value_.begin() + from + 2, row_value_.begin() + from + count);
+      more_aggregate_.insert(more_aggregate_.end(), row_aggregate + from + 2, row_aggregate + from + count);
+      more_value_.insert(more_value_.end(), row_value + from + 2, row_value + from + count);
       more_start_.push_back(static_cast<std::int64_t>(more_aggregate_.size()));
     }
   }
-  row_start_ = {};
-  row_aggregate_ = {};
-  row_value_ = {};
-  position_ = {};
 }
 
 void Deflation::solve_coarse(std::vector<double>& y) const {
@@ -312,7 +308,11 @@ std::vector<std::int32_t> coarse_cells(const Domain& d, std::size_t rows) {
     }
   } else {
     std::unordered_map<std::int64_t, std::int32_t> dense;
-    for (std::size_t i = 0; i < n; ++i) cell[i] = dense.try_emplace(key_of(i), next).first->second, next = static_cast<std::int32_t>(dense.size());
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto [at, made] = dense.try_emplace(key_of(i), next);
+      if (made) ++next;
+      cell[i] = at->second;
+    }
   }
   return cell;
 }

@@ -64,8 +64,8 @@ class Deflation {
             const std::vector<std::int32_t>* cells = nullptr);
 
   std::size_t aggregates() const { return member_start_.size() - 1; }
-  // Entries of K Z (each is stored twice: by row and by aggregate).
-  std::size_t entries() const { return entries_; }
+  // Entries of K Z (each is stored twice: by position and by aggregate).
+  std::size_t entries() const { return column_position_.size(); }
 
   // y = E^-1 (K Z)^T v: the coarse solution of the part of K v that P removes.
   void coarse_of_product(const double* v, std::vector<double>& y) const;
@@ -84,14 +84,9 @@ class Deflation {
   std::vector<index_t> member_;
   std::vector<index_t> aggregate_of_;  // per position, -1 outside the system
   // K Z by aggregate (column_start_, column_position_, column_value_).
-  std::size_t entries_ = 0;
   std::vector<std::int64_t> column_start_;
   std::vector<index_t> column_position_;
   std::vector<double> column_value_;
-  // K Z by row while it is built (CSR, K's rows), and each row's position.
-  std::vector<std::int64_t> row_start_;
-  std::vector<index_t> row_aggregate_, position_;
-  std::vector<double> row_value_;
   // K Z by position for the product: each row's first two entries side by
   // side, then the rows with more (their positions and further entries, as
   // CSR). A loop over each row's own count mispredicted its exit at nearly

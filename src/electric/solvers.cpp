@@ -27,7 +27,6 @@ struct NetworkSolver::Prepared {
   SsorSystem* ssor = nullptr;  // own_ssor's, or the caller's kept one
   double requested_relaxation = 0.0;  // the setting ssor was built for (0: automatic)
   const std::vector<std::int32_t>* requested_levels = nullptr;  // and its sweep levels
-  std::size_t requested_aggregates = 0;  // and its rows per aggregate (0: not deflated)
 };
 
 namespace {
@@ -73,7 +72,7 @@ SolveReport ssor_family(const NetworkLaplacian& K, const std::vector<double>& rh
   // K is this solver's for good, so the automatic omega (a pass over K) is
   // read once, with the split; a new setting builds the split again.
   if (!p.ssor || p.requested_relaxation != s.relaxation || p.requested_levels != s.sweep_levels ||
-      p.requested_aggregates != aggregate_rows) {
+      p.ssor->deflation_rows() != aggregate_rows) {
     const SsorSetup chosen = ssor_setup(K, s);
     constexpr std::size_t rows = SsorSystem::default_block_rows;
     if (s.kept && !K.halo()) {  // the caller's, made again in place where only the values changed
@@ -95,7 +94,6 @@ SolveReport ssor_family(const NetworkLaplacian& K, const std::vector<double>& rh
     if (p.ssor->deflation_rows() != aggregate_rows) p.ssor->deflate(K, aggregate_rows, s.coarse_cells);
     p.requested_relaxation = s.relaxation;
     p.requested_levels = s.sweep_levels;
-    p.requested_aggregates = aggregate_rows;
   }
   const double setup = std::chrono::duration<double>(Clock::now() - start).count();
   SolveReport report = ssor_cg(*p.ssor, K, rhs, x, s);

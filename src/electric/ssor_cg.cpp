@@ -781,14 +781,16 @@ void SsorSystem::deflate(const NetworkLaplacian& K, std::size_t rows, const std:
   deflated_.assign(n_, 0.0);
 }
 
+void SsorSystem::take_coarse_part(std::vector<double>& swept) const {
+  deflation_->coarse_of(swept.data(), coarse_);
+  deflation_->product(coarse_, deflated_.data());
+  for (std::size_t at = 0; at < n_; ++at) swept[at] -= deflated_[at];
+}
+
 void SsorSystem::transformed_rhs(const std::vector<double>& b, std::vector<double>& b_hat) const {
   std::vector<double> swept;
   to_sweep_order(b, swept);
-  if (deflation_) {  // P b = b - K Z E^-1 Z^T b
-    deflation_->coarse_of(swept.data(), coarse_);
-    deflation_->product(coarse_, deflated_.data());
-    for (std::size_t at = 0; at < n_; ++at) swept[at] -= deflated_[at];
-  }
+  if (deflation_) take_coarse_part(swept);  // P b
   forward_rows(swept, b_hat);
 }
 
@@ -796,9 +798,7 @@ void SsorSystem::coarse_correction(std::vector<double>& r, std::vector<double>& 
   std::vector<double> r_swept, x_swept;
   to_sweep_order(r, r_swept);
   to_sweep_order(x, x_swept);
-  deflation_->coarse_of(r_swept.data(), coarse_);
-  deflation_->product(coarse_, deflated_.data());
-  for (std::size_t at = 0; at < n_; ++at) r_swept[at] -= deflated_[at];
+  take_coarse_part(r_swept);
   deflation_->add_prolonged(coarse_, x_swept.data());
   from_sweep_order(r_swept.data(), r.data());
   from_sweep_order(x_swept.data(), x.data());

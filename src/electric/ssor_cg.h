@@ -229,6 +229,9 @@ class SsorSystem final : public LinearOperator {
 
   // out = A^ v; with passes, v is updated first and the partials summed.
   void product(const double* v, double* out, const DirectionPasses* passes, double* p) const;
+  // With deflation: swept (in sweep order) less its coarse part, P swept =
+  // swept - K Z c with c = E^-1 Z^T swept, left in coarse_.
+  void take_coarse_part(std::vector<double>& swept) const;
   // y = (D~ + L)^-1 swept, swept in sweep order.
   void forward_rows(const std::vector<double>& swept, std::vector<double>& y) const;
   // t = (D~ + U)^-1 in, and with passes in = p, updated row by row before it is read.
