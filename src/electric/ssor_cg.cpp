@@ -392,65 +392,54 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
   const std::vector<char>& free = K.free();
   std::vector<index_t> base_position(n_);  // where local row r is in the base order
   for (std::size_t k = 0; k < n_; ++k) base_position[static_cast<std::size_t>(base_row[k])] = static_cast<index_t>(k);
-  // Which kind the coupling e of global row i (in the block of global rows
-  // [begin, end)) is: 0 lower, 1 upper (before or after row i in the base
-  // order), 2 between blocks (or ranks), 3 not a coupling of the system.
-  // Without branches: j before i is a coin toss, and mispredicting it made
-  // this set-up as slow as five iterations.
-  const index_t* neighbor = g.neighbor.data();
-  const index_t* bond = g.bond.data();
-  const double* conductance_of = c.data();
-  const char* is_free = free.data();
-  const index_t* position = base_position.data();
-  auto kind = [=](std::size_t i, std::int64_t e, std::size_t begin, std::size_t end) {
-    const auto j = static_cast<std::size_t>(neighbor[e]);
-    const bool coupled = is_free[i] & is_free[j] & (conductance_of[bond[e]] != 0.0);
-    const bool outside = (j < begin) | (j >= end);
-    const std::size_t j_here = outside ? i : j;  // a row of this block, whose position exists
-    const int inside = position[j_here - g0] > position[i - g0] ? 1 : 0;
-    const int part = outside ? 2 : inside;
-    return coupled ? part : 3;
-  };
-  // Each bond's kind and each row's counts, rows in element order (their
-  // bonds in memory order), then each row's depth in the base order.
+  // Each coupling's kind, each row's counts and its depth, in one pass
+  // over each block's rows in the base order (a lower coupling's row is
+  // earlier, so its depth is known). The kind of coupling e of row i, in
+  // the block of global rows [begin, end): 0 lower, 1 upper (before or
+  // after row i in the base order), 2 between blocks (or ranks), 3 not a
+  // coupling of the system. Without branches: j before i is a coin toss,
+  // and mispredicting it made this set-up as slow as five iterations.
   struct Counts {
     std::uint16_t lower = 0, upper = 0, between = 0;
   };
-  std::vector<Counts> counts(n_);   // by base position
+  std::vector<Counts> counts(n_);          // by base position
   std::vector<std::int32_t> depth(n_, 0);  // by base position
   const std::int64_t first_bond = g.offset[g0];
   std::vector<std::uint8_t> kept_kind(static_cast<std::size_t>(g.offset[g0 + n_] - first_bond));
   parallel_for(blocks(), n_, [&](std::size_t block) {
-    // Local copies of what the loops read: their stores of bytes (kept_kind)
+    // Local copies of what the loop reads: its stores of bytes (kept_kind)
     // could alias anything reached through a reference, which the compiler
     // would then load again at every bond.
-    const auto kind_of = kind;
     const std::int64_t* offset = g.offset.data();
+    const index_t* neighbor = g.neighbor.data();
+    const index_t* bond = g.bond.data();
+    const double* conductance_of = c.data();
+    const char* is_free = free.data();
+    const index_t* position = base_position.data();
     const index_t* rows = base_row.data();
     std::uint8_t* kinds = kept_kind.data() - first_bond;
     std::int32_t* depth_at = depth.data();
     Counts* counts_at = counts.data();
     const std::size_t begin = g0 + block_first_[block], end = g0 + block_first_[block + 1];
-    for (std::size_t i = begin; i < end; ++i) {
-      std::uint64_t packed = 0;  // four 16-bit counters, one per kind
-      for (std::int64_t e = offset[i], e_end = offset[i + 1]; e < e_end; ++e) {
-        const int p = kind_of(i, e, begin, end);
-        kinds[e] = static_cast<std::uint8_t>(p);
-        packed += std::uint64_t{1} << (16 * p);
-      }
-      counts_at[static_cast<std::size_t>(position[i - g0])] = {static_cast<std::uint16_t>(packed),
-                                                               static_cast<std::uint16_t>(packed >> 16),
-                                                               static_cast<std::uint16_t>(packed >> 32)};
-    }
     for (std::size_t k = block_first_[block]; k < block_first_[block + 1]; ++k) {
       const std::size_t i = g0 + static_cast<std::size_t>(rows[k]);
+      const bool row_free = is_free[i];
+      std::uint64_t packed = 0;  // four 16-bit counters, one per kind
       std::int32_t deepest = 0;
       for (std::int64_t e = offset[i], e_end = offset[i + 1]; e < e_end; ++e) {
-        // Without branches: a lower coupling's row, else row i itself (read, not used).
-        const std::size_t lower = kinds[e] == 0;
-        const std::size_t waits_for = i + lower * (static_cast<std::size_t>(neighbor[e]) - i);
-        deepest = std::max(deepest, static_cast<std::int32_t>(lower) * (depth_at[position[waits_for - g0]] + 1));
+        const auto j = static_cast<std::size_t>(neighbor[e]);
+        const bool coupled = row_free & is_free[j] & (conductance_of[bond[e]] != 0.0);
+        const bool outside = (j < begin) | (j >= end);
+        // j's base position where j is a row of this block, else row i's own
+        const auto at_j = static_cast<std::size_t>(position[(outside ? i : j) - g0]);
+        const int part = outside ? 2 : (at_j > k ? 1 : 0);
+        const int p = coupled ? part : 3;
+        kinds[e] = static_cast<std::uint8_t>(p);
+        packed += std::uint64_t{1} << (16 * p);
+        deepest = std::max(deepest, static_cast<std::int32_t>(p == 0) * (depth_at[at_j] + 1));
       }
+      counts_at[k] = {static_cast<std::uint16_t>(packed), static_cast<std::uint16_t>(packed >> 16),
+                      static_cast<std::uint16_t>(packed >> 32)};
       depth_at[k] = deepest;
     }
   });
@@ -515,10 +504,12 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
     }
   if (betweens)
     for (std::size_t at = 0; at < n_; ++at) between_.row_start[at + 1] += between_.row_start[at];
+  // Padding's conductance 0 and bond -1 here; its columns, which depend on
+  // the block, in the fill below.
   for (Lanes* part : {&lower_, &upper_}) {
     part->column.resize(static_cast<std::size_t>(part->start.back()));
-    part->conductance.resize(static_cast<std::size_t>(part->start.back()));
-    if (refillable_) part->bond.resize(static_cast<std::size_t>(part->start.back()));
+    part->conductance.assign(static_cast<std::size_t>(part->start.back()), 0.0);
+    if (refillable_) part->bond.assign(static_cast<std::size_t>(part->start.back()), index_t{-1});
   }
   between_.column.resize(betweens);
   between_.conductance.resize(betweens);
@@ -537,9 +528,9 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
     // gcc loaded each of them again at every bond).
     const std::int64_t* offset = g.offset.data();
     const std::uint8_t* kinds = kept_kind.data() - first_bond;
-    const index_t* neighbor_of = neighbor;
-    const index_t* bond_of = bond;
-    const double* bond_conductance = conductance_of;
+    const index_t* neighbor_of = g.neighbor.data();
+    const index_t* bond_of = g.bond.data();
+    const double* bond_conductance = c.data();
     const index_t* swept_at = sweep_position.data();
     const index_t* row_swept = sweep_row_.data();
     const bool ranks = halo_ != nullptr;
@@ -551,40 +542,41 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
     for (int p = 0; p < 2; ++p) {  // every slot padding first, the couplings then written over it
       const std::int64_t from = parts[p]->start[block_chunk_[block]], to = parts[p]->start[block_chunk_[block + 1]];
       std::fill(parts[p]->column.begin() + from, parts[p]->column.begin() + to, pad_column[p]);
-      std::fill(parts[p]->conductance.begin() + from, parts[p]->conductance.begin() + to, 0.0);
-      if (refillable_) std::fill(parts[p]->bond.begin() + from, parts[p]->bond.begin() + to, index_t{-1});
     }
     for (std::size_t ch = block_chunk_[block]; ch < block_chunk_[block + 1]; ++ch) {
       const auto chunk_begin = static_cast<std::size_t>(chunk_first_[ch]);
       for (std::size_t at = chunk_begin; at < static_cast<std::size_t>(chunk_first_[ch + 1]); ++at) {
         const std::size_t i = g0 + static_cast<std::size_t>(row_swept[at]), l = at - chunk_begin;
-        // Lane l of the chunk's slots. Each bond writes one slot of each
-        // triangle, the next free one of lane l: its coupling where it is
-        // of that kind and advances, else padding, which a later coupling
-        // overwrites or which stays padding (at most one slot past the
-        // row's last: in the next chunk of the block, or in the last
-        // chunk's extra slot). So the loop has no branch on the kind.
+        // Lane l of the chunk's slots, over the padding written above. Each
+        // coupling takes the next slot of its triangle's lane; a bond of
+        // kind 2 or 3 writes padding into the lower one's next slot without
+        // taking it (a later coupling overwrites it, or it stays padding: at
+        // most one slot past the row's last, in the next chunk of the block
+        // or in the last chunk's extra slot). So the loop has no branch on
+        // the kind, and its two next slots stay in registers.
         index_t* column[2] = {lower_.column.data() + lower_.start[ch] + l, upper_.column.data() + upper_.start[ch] + l};
         double* conductance[2] = {lower_.conductance.data() + lower_.start[ch] + l,
                                   upper_.conductance.data() + upper_.start[ch] + l};
         // Each entry's bond, for refill (only when asked: 4 bytes more per entry).
         index_t* source[2] = {nullptr, nullptr};
         if (refillable_) source[0] = lower_.bond.data() + lower_.start[ch] + l, source[1] = upper_.bond.data() + upper_.start[ch] + l;
-        std::int64_t next[2] = {0, 0}, between = betweens ? between_.row_start[at] : 0;
+        std::int64_t next_lower = 0, next_upper = 0, between = betweens ? between_.row_start[at] : 0;
         for (std::int64_t e = offset[i], e_end = offset[i + 1]; e < e_end; ++e) {  // CSR order inside each kind
           const int p = kinds[e];
           const index_t j = neighbor_of[e];
           const double c_e = bond_conductance[bond_of[e]];
           // A row of this rank (p < 2, or p = 2 on one rank) by its sweep
           // position; kind 3 reads row i's, whose position exists.
-          const index_t own = swept_at[p < 2 || (p == 2 && !ranks) ? static_cast<std::size_t>(j) - g0 : i - g0];
-          for (int q = 0; q < 2; ++q) {
-            const bool kept = p == q;
-            column[q][next[q]] = kept ? own : pad_column[q];
-            conductance[q][next[q]] = kept ? c_e : 0.0;
-            if (refillable_) source[q][next[q]] = kept ? bond_of[e] : -1;
-            next[q] += kept ? static_cast<std::int64_t>(lanes) : 0;
-          }
+          // (Without branches, as above.)
+          const std::size_t by_j = (p < 2) | ((p == 2) & !ranks);
+          const index_t own = swept_at[i - g0 + by_j * (static_cast<std::size_t>(j) - i)];
+          const bool upper = p == 1, kept = p < 2;
+          const std::int64_t slot_at = upper ? next_upper : next_lower;
+          column[upper][slot_at] = kept ? own : pad_column[0];
+          conductance[upper][slot_at] = kept ? c_e : 0.0;
+          if (refillable_) source[upper][slot_at] = kept ? bond_of[e] : -1;
+          next_lower += p == 0 ? static_cast<std::int64_t>(lanes) : 0;
+          next_upper += upper ? static_cast<std::int64_t>(lanes) : 0;
           if (p == 2) {  // rows on a block's or rank's edge only
             between_.column[static_cast<std::size_t>(between)] = ranks ? (on_share_ ? j : slot(j)) : own;
             between_.conductance[static_cast<std::size_t>(between)] = c_e;
