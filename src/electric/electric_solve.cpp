@@ -335,13 +335,13 @@ ElectricSolution solve(const Domain& d, const ElectricalNetwork& net, const Elec
     // 4. Electrode currents (bonds inside the set cancel) and the resistance.
     // leaving_one needs every bond of i: only for this rank's own elements.
     // (The bond's direction picks the sign from a table, not a branch:
-    // which end i is is a coin toss.)
+    // which end i is is a coin toss. i is the bond's first element where
+    // its neighbour is the larger, since first < second.)
     auto leaving_one = [&](index_t i) {
       double total = 0.0;
       for (std::int64_t k = g.offset[i]; k < g.offset[i + 1]; ++k) {
-        const index_t b = g.bond[k];
-        const double current = out.current[b], signed_current[2] = {-current, current};
-        total += signed_current[g.first[b] == i];
+        const double current = out.current[g.bond[k]], signed_current[2] = {-current, current};
+        total += signed_current[g.neighbor[k] > i];
       }
       return total;
     };
