@@ -72,6 +72,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <numbers>
 #include <random>
@@ -232,6 +233,25 @@ struct FreeSystem {
         if (!free[d.bonds.neighbor[k]]) rhs[i] += net.conductance[d.bonds.bond[k]] * imposed[d.bonds.neighbor[k]];
     }
   }
+};
+
+// ssor-cg's split as solve_electric makes it on K: the sweep levels in
+// slabs across the field, the relaxation and levels ssor_setup chooses.
+struct SolveElectricSplit {
+  std::vector<std::int32_t> levels;
+  ohm::SolverSettings settings;
+  ohm::SsorSetup chosen;
+  std::unique_ptr<const ohm::SsorSystem> split;
+  SolveElectricSplit(const ohm::Domain& d, const ohm::ElectricalConditions& bc, const ohm::NetworkLaplacian& K,
+                     const ohm::SolverSettings& solver)
+      : levels(ohm::field_sweep_levels(d, bc, ohm::Communicator::self())), settings(solver) {
+    settings.sweep_levels = &levels;
+    chosen = ohm::ssor_setup(K, settings);
+    split = std::make_unique<const ohm::SsorSystem>(K, chosen.relaxation, ohm::SsorSystem::default_block_rows,
+                                                     chosen.levels);
+  }
+  SolveElectricSplit(const SolveElectricSplit&) = delete;  // settings point at levels
+  SolveElectricSplit& operator=(const SolveElectricSplit&) = delete;
 };
 
 // The operator's product (SELL-C-sigma: rows sorted by degree within
@@ -424,11 +444,8 @@ void solvers(double max_elements, std::size_t packed_count = 0, const std::strin
       // D - 2 D~ and 1 / D~ and writes y and q (48 B), the CG's pass reads r,
       // q and d and writes r (32 B); per stored coupling (padding included)
       // its column, conductance and the value it gathers (20 B, never cached).
-      const std::vector<std::int32_t> levels = ohm::field_sweep_levels(d, bc, ohm::Communicator::self());
-      ohm::SolverSettings swept = s.solver;
-      swept.sweep_levels = &levels;
-      const ohm::SsorSetup chosen = ohm::ssor_setup(K, swept);
-      const ohm::SsorSystem split(K, chosen.relaxation, ohm::SsorSystem::default_block_rows, chosen.levels);
+      const SolveElectricSplit made(d, bc, K, s.solver);
+      const ohm::SsorSystem& split = *made.split;
       const double ssor_bytes = static_cast<double>(n) * (64 + 48 + 32) +
                                 static_cast<double>(split.stored_couplings()) * (4 + 8 + 8);
       const double ssor_iteration = ssor1_solve / ssor1_iterations;
@@ -967,6 +984,64 @@ void deflated(double max_elements, const std::string& cache_20000) {
   }
   omp_set_num_threads(threads);
 }
+// Table 1's 5000-element ssor-cg call taken apart: each part timed on its
+// own with the arguments solve_electric gives it (the levels it makes, the
+// relaxation and levels ssor_setup chooses), best of 10 rounds of 50 calls
+// taking turns with the whole call, so that the machine's drift hits them
+// alike. The whole call less the parts is the rest of solve_electric.
+void breakdown(const std::string& cache) {
+  omp_set_num_threads(1);
+  ohm::Domain d;
+  table1_domain(table1_cases[0], 0, 5000, d, cache);
+  const ohm::TableSurfaces surfaces(ohm::terreros_table());
+  const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
+  const auto bc = end_faces(d);
+  const FreeSystem system(d, net, bc);
+  ohm::ElectricSettings s;
+  s.solver.tolerance = 1e-10;
+  s.solver.name = "ssor-cg";
+  const ohm::NetworkLaplacian K(d.bonds, net.conductance, system.free);
+  const SolveElectricSplit made(d, bc, K, s.solver);
+  const ohm::SolverSettings& swept = made.settings;
+  const ohm::SsorSetup& chosen = made.chosen;
+  std::vector<double> x;
+  int iterations = 0;
+  struct Part {
+    const char* name;
+    std::function<void()> run;
+    double best = 1e300;
+  };
+  std::vector<Part> parts = {
+      {"whole solve_electric", [&] { iterations = ohm::solve_electric(d, net, bc, s).report.iterations; }},
+      {"K (diagonal)", [&] { const ohm::NetworkLaplacian k(d.bonds, net.conductance, system.free); }},
+      {"sweep levels (slabs)", [&] { const auto l = ohm::field_sweep_levels(d, bc, ohm::Communicator::self()); }},
+      {"relaxation pass", [&] { ohm::ssor_setup(K, swept); }},
+      {"split of the couplings",
+       [&] { const ohm::SsorSystem a(K, chosen.relaxation, ohm::SsorSystem::default_block_rows, chosen.levels); }},
+      {"iterations",
+       [&] {
+         x.assign(d.count(), 0.0);
+         ohm::ssor_cg(*made.split, K, system.rhs, x, swept);
+       }},
+      {"residual check", [&] { ohm::check_residual(K, system.rhs, x); }},
+  };
+  for (int round = 0; round < 10; ++round)
+    for (Part& part : parts) part.best = std::min(part.best, best_of(50, part.run));
+  std::filesystem::create_directories("benchmarks/results");
+  std::ofstream csv("benchmarks/results/electric_breakdown.csv");
+  csv << "part,ms,share\n";
+  const double whole = parts[0].best;
+  double rest = whole;
+  std::printf("ssor-cg solve_electric, packed cylinder of %zu elements, 1 thread, %d iterations (best of 10 x 50):\n",
+              d.count(), iterations);
+  for (const Part& part : parts) {
+    if (&part != &parts[0]) rest -= part.best;
+    std::printf("  %-24s %8.3f ms %6.1f %%\n", part.name, 1e3 * part.best, 100 * part.best / whole);
+    csv << part.name << "," << 1e3 * part.best << "," << part.best / whole << "\n";
+  }
+  std::printf("  %-24s %8.3f ms %6.1f %%\n", "rest of the call", 1e3 * rest, 100 * rest / whole);
+  csv << "rest of the call," << 1e3 * rest << "," << rest / whole << "\n";
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -988,8 +1063,9 @@ int main(int argc, char** argv) {
   else if (what == "sweeps") ssor_sweeps(argc > 2 ? std::atof(argv[2]) : 1e5, argc > 3 ? argv[3] : "");
   else if (what == "kept") kept_resolves(argc > 2 ? std::atof(argv[2]) : 1e5, argc > 3 ? argv[3] : "");
   else if (what == "deflated") deflated(argc > 2 ? std::atof(argv[2]) : 1.1e6, argc > 3 ? argv[3] : "");
+  else if (what == "breakdown") breakdown(argc > 2 ? argv[2] : "");
   else {
-    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] [min_count] | solvers [max_elements] | solvers_packed [count] [domain.h5] | ssor [max_elements] [packing.h5] | regions [max_elements] | lanes [max_elements] [packing_20000.h5] [packing_100000.h5] | warm [packing.h5] | sweeps [max_elements] [packing_20000.h5] | kept [max_elements] [packing_20000.h5] | deflated [max_elements] [packing_20000.h5]\n");
+    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] [min_count] | solvers [max_elements] | solvers_packed [count] [domain.h5] | ssor [max_elements] [packing.h5] | regions [max_elements] | lanes [max_elements] [packing_20000.h5] [packing_100000.h5] | warm [packing.h5] | sweeps [max_elements] [packing_20000.h5] | kept [max_elements] [packing_20000.h5] | deflated [max_elements] [packing_20000.h5] | breakdown [packing_5000.h5]\n");
     return 2;
   }
 }
