@@ -81,7 +81,7 @@
 #include <vector>
 
 #include "core/parallel_for.h"
-#include "kept_rows.h"
+#include "results_csv.h"
 #include "electric/deflation.h"
 #include "electric/electric_solve.h"
 #include "electric/network_laplacian.h"
@@ -134,13 +134,10 @@ void accuracy(double max_count, int seeds, double min_count) {
                             {20000, 49, 2.60, 2.92, 3.04},
                             {40000, NAN, NAN, NAN, NAN},
                             {80000, NAN, NAN, NAN, NAN}};
-  const char* path = "benchmarks/results/electric_accuracy.csv";
-  std::filesystem::create_directories("benchmarks/results");
-  const std::vector<std::string> kept = rows_below(path, min_count);  // from an earlier run
-  std::ofstream csv(path);
-  csv << "elements,seed,mean_radius_um,bonds,resistance,analytic,error_percent,iterations,pack_seconds,solve_seconds,"
-         "paper_radius_um,paper_error_percent\n";
-  for (const std::string& line : kept) csv << line << "\n";
+  std::ofstream csv = results_csv("electric_accuracy.csv",
+                                  "elements,seed,mean_radius_um,bonds,resistance,analytic,error_percent,iterations,"
+                                  "pack_seconds,solve_seconds,paper_radius_um,paper_error_percent",
+                                  min_count);  // the rows below min_count from an earlier run
   std::printf("Table 3, uniform cylinder: error of R against rho_e l / A = %.6e ohm; OMP_NUM_THREADS=%d\n", r_th,
               omp_get_max_threads());
   std::printf("%8s | %6s %24s %7s | %6s %24s %7s | %8s %8s\n", "elements", "r um", "errors % (seeds 1..3)", "mean",
@@ -373,10 +370,9 @@ bool table1_domain(const Table1Case& c, double max_elements, std::size_t packed_
 void solvers(double max_elements, std::size_t packed_count = 0, const std::string& cache = "") {
   const ohm::TableSurfaces surfaces(ohm::terreros_table());
   const double bandwidth = triad_bandwidth(1);
-  std::filesystem::create_directories("benchmarks/results");
-  std::ofstream csv(packed_count ? "benchmarks/results/electric_solvers_packed.csv"
-                                 : "benchmarks/results/electric_solvers.csv");
-  csv << "domain,elements,bonds,solver,threads,setup_seconds,solve_seconds,total_seconds,iterations,ratio_to_cg\n";
+  std::ofstream csv = results_csv(packed_count ? "electric_solvers_packed.csv" : "electric_solvers.csv",
+                                  "domain,elements,bonds,solver,threads,setup_seconds,solve_seconds,total_seconds,"
+                                  "iterations,ratio_to_cg");
   std::printf("Table 1 on this machine: triad bandwidth %.1f GB/s (1 thread), relative residual 1e-10\n", bandwidth);
   const std::size_t cases = packed_count ? 1 : std::size(table1_cases);
   for (std::size_t k = 0; k < cases; ++k) {
@@ -501,9 +497,8 @@ void solvers(double max_elements, std::size_t packed_count = 0, const std::strin
 // CSV: benchmarks/results/electric_ssor.csv.
 void ssor_choices(double max_elements, const std::string& packing) {
   const ohm::TableSurfaces surfaces(ohm::terreros_table());
-  std::filesystem::create_directories("benchmarks/results");
-  std::ofstream csv("benchmarks/results/electric_ssor.csv");
-  csv << "domain,elements,solver,relaxation,block_rows,threads,iterations,seconds\n";
+  std::ofstream csv = results_csv("electric_ssor.csv",
+                                  "domain,elements,solver,relaxation,block_rows,threads,iterations,seconds");
   std::printf("ssor-cg: relaxation factor and block size; relative residual 1e-10, solves from zero\n");
   std::vector<std::pair<const char*, ohm::Domain>> domains;
   for (const Table1Case& c : table1_cases) {
@@ -556,8 +551,7 @@ void ssor_relaxation_variants(double max_elements) {
   ohm::Domain d;
   if (!table1_domain(table1_cases[1], max_elements, 0, d)) return;
   const ohm::TableSurfaces surfaces(ohm::terreros_table());
-  std::ofstream csv("benchmarks/results/electric_ssor_variants.csv");
-  csv << "system,unknowns,relaxation,automatic,iterations\n";
+  std::ofstream csv = results_csv("electric_ssor_variants.csv", "system,unknowns,relaxation,automatic,iterations");
   ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
   const std::size_t n = d.count();
   std::vector<char> free(n, 1);
@@ -605,9 +599,9 @@ void ssor_relaxation_variants(double max_elements) {
 // the couplings.
 void ssor_lanes(double max_elements, const std::string& cache_20000, const std::string& cache_100000) {
   const ohm::TableSurfaces surfaces(ohm::terreros_table());
-  std::filesystem::create_directories("benchmarks/results");
-  std::ofstream csv("benchmarks/results/electric_ssor_lanes.csv");
-  csv << "domain,elements,rows_per_chunk,padding,lanes,iterations,setup_seconds,solve_seconds,ratio_to_plain\n";
+  std::ofstream csv = results_csv("electric_ssor_lanes.csv",
+                                  "domain,elements,rows_per_chunk,padding,lanes,iterations,setup_seconds,"
+                                  "solve_seconds,ratio_to_plain");
   std::printf("ssor-cg: sweeps in 256-bit vectors against row by row; 1 thread, relative residual 1e-10, solves from zero\n");
   struct Case {
     const char* name;
@@ -686,9 +680,9 @@ void regions(double max_elements) {
     std::printf("  %d thread(s): %.2f us per region\n", threads, 1e6 * t / 100000);
   }
   const ohm::TableSurfaces surfaces(ohm::terreros_table());
-  std::filesystem::create_directories("benchmarks/results");
-  std::ofstream csv("benchmarks/results/electric_regions.csv");
-  csv << "domain,elements,solver,threads,short_loops_one_thread_ms,every_loop_shared_ms,ratio\n";
+  std::ofstream csv = results_csv("electric_regions.csv",
+                                  "domain,elements,solver,threads,short_loops_one_thread_ms,every_loop_shared_ms,"
+                                  "ratio");
   const std::size_t default_rows = ohm::serial_below_rows;
   for (const Table1Case& c : table1_cases) {
     ohm::Domain d;
@@ -745,9 +739,9 @@ bool ssor_case_domain(const SsorCase& c, double max_elements, const std::string&
 // saved to `cache`. CSV electric_ssor_sweeps.csv.
 void ssor_sweeps(double max_elements, const std::string& cache) {
   const ohm::TableSurfaces surfaces(ohm::terreros_table());
-  std::filesystem::create_directories("benchmarks/results");
-  std::ofstream csv("benchmarks/results/electric_ssor_sweeps.csv");
-  csv << "domain,elements,order,iterations,relaxation,setup_ms,solve_ms,total_ms,total_ratio_to_curve\n";
+  std::ofstream csv = results_csv("electric_ssor_sweeps.csv",
+                                  "domain,elements,order,iterations,relaxation,setup_ms,solve_ms,total_ms,"
+                                  "total_ratio_to_curve");
   std::printf("ssor-cg: sweeps in slabs across the field against the curve order; whole solve_electric, 1 thread, "
               "relative residual 1e-10, best of the rounds taken in turns\n");
   const int threads = omp_get_max_threads();
@@ -827,10 +821,9 @@ void warm_starts(const std::string& packing) {
     return std::sqrt(rr / bb);
   };
   omp_set_num_threads(1);
-  std::filesystem::create_directories("benchmarks/results");
-  std::ofstream csv("benchmarks/results/electric_warm_starts.csv");
-  csv << "elements,tolerance,start_scale,solver,iterations,restarts,reported_residual,measured_residual,residual_floor,"
-         "resistance_error\n";
+  std::ofstream csv = results_csv("electric_warm_starts.csv",
+                                  "elements,tolerance,start_scale,solver,iterations,restarts,reported_residual,"
+                                  "measured_residual,residual_floor,resistance_error");
   std::printf("%zu packed elements, 1 V, 1 thread; warm starts: random potentials of |u| up to scale x 1 V\n",
               d.count());
   std::printf("%9s %7s %8s %6s %8s %12s %12s %12s %10s\n", "tolerance", "scale", "solver", "iter", "restarts",
@@ -874,9 +867,9 @@ void warm_starts(const std::string& packing) {
 // potentials of the last solve must be the same bits. CSV electric_kept.csv.
 void kept_resolves(double max_elements, const std::string& cache_20000) {
   const ohm::TableSurfaces surfaces(ohm::terreros_table());
-  std::filesystem::create_directories("benchmarks/results");
-  std::ofstream csv("benchmarks/results/electric_kept.csv");
-  csv << "domain,elements,solves,iterations,kept_ms_per_solve,afresh_ms_per_solve,ratio,splits_reused\n";
+  std::ofstream csv = results_csv("electric_kept.csv",
+                                  "domain,elements,solves,iterations,kept_ms_per_solve,afresh_ms_per_solve,ratio,"
+                                  "splits_reused");
   std::printf("ssor-cg re-solves with the split kept (SolverKept) against set up afresh: 20 warm-started solves of "
               "drifting conductances, 1 thread, relative residual 1e-10, best of 5 in turns\n");
   const int threads = omp_get_max_threads();
@@ -931,9 +924,9 @@ void kept_resolves(double max_elements, const std::string& cache_20000) {
 // up to max_elements, the ~10^6 one. CSV electric_deflated.csv.
 void deflated(double max_elements, const std::string& cache_20000) {
   const ohm::TableSurfaces surfaces(ohm::terreros_table());
-  std::filesystem::create_directories("benchmarks/results");
-  std::ofstream csv("benchmarks/results/electric_deflated.csv");
-  csv << "domain,elements,solver,aggregate_rows,aggregates,iterations,setup_ms,solve_ms,total_ms,ratio_to_ssor_cg\n";
+  std::ofstream csv = results_csv("electric_deflated.csv",
+                                  "domain,elements,solver,aggregate_rows,aggregates,iterations,setup_ms,solve_ms,"
+                                  "total_ms,ratio_to_ssor_cg");
   std::printf("deflated-ssor-cg against ssor-cg: whole solve_electric from zero, 1 thread, relative residual 1e-10, "
               "best of the rounds taken in turns\n");
   const int threads = omp_get_max_threads();
@@ -1023,13 +1016,11 @@ void breakdown(const std::string& cache) {
          x.assign(d.count(), 0.0);
          ohm::ssor_cg(*made.split, K, system.rhs, x, swept);
        }},
-      {"residual check", [&] { ohm::check_residual(K, system.rhs, x); }},
+      {"residual check", [&] { ohm::check_residual(K, system.rhs, x); }},  // of the iterations' x
   };
   for (int round = 0; round < 10; ++round)
     for (Part& part : parts) part.best = std::min(part.best, best_of(50, part.run));
-  std::filesystem::create_directories("benchmarks/results");
-  std::ofstream csv("benchmarks/results/electric_breakdown.csv");
-  csv << "part,ms,share\n";
+  std::ofstream csv = results_csv("electric_breakdown.csv", "part,ms,share");
   const double whole = parts[0].best;
   double rest = whole;
   std::printf("ssor-cg solve_electric, packed cylinder of %zu elements, 1 thread, %d iterations (best of 10 x 50):\n",

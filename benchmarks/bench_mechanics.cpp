@@ -34,6 +34,7 @@
 #include "scene/time_loop.h"
 #include "geometry/cylinder.h"
 #include "packing/lattice.h"
+#include "results_csv.h"
 
 namespace {
 using Clock = std::chrono::steady_clock;
@@ -125,9 +126,9 @@ void coupled_row(ohm::Domain d, int steps, std::ofstream& csv) {
 
 int coupled(double max_elements) {
   omp_set_num_threads(2);
-  std::ofstream csv("benchmarks/results/mechanics_coupled.csv");
-  csv << "elements,bonds,steps,speed,electric_solves,broken_bonds,mechanics_seconds,electric_seconds,run_seconds,"
-         "electric_share\n";
+  std::ofstream csv = results_csv("mechanics_coupled.csv",
+                                  "elements,bonds,steps,speed,electric_solves,broken_bonds,mechanics_seconds,"
+                                  "electric_seconds,run_seconds,electric_share");
   std::printf("%9s %9s %6s %7s %9s %9s %10s %10s %10s %8s\n", "elements", "bonds", "steps", "m/s", "solves",
               "broken", "mech s", "electric s", "run s", "electric");
   for (const auto& [target, steps] : {std::pair{1e4, 2000}, std::pair{1e5, 800}, std::pair{1e6, 300}}) {
@@ -142,10 +143,9 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories("benchmarks/results");
   if (argc > 1 && std::string(argv[1]) == "coupled") return coupled(argc > 2 ? std::atof(argv[2]) : 1.1e5);
   const double max_elements = argc > 1 ? std::atof(argv[1]) : 1.1e6;
-  std::filesystem::create_directories("benchmarks/results");
-  std::ofstream csv("benchmarks/results/mechanics.csv");
-  csv << "elements,bonds,threads,contacts,steps,seconds,element_steps_per_second,ratio_to_1_thread_no_contacts,"
-         "identical\n";
+  std::ofstream csv = results_csv("mechanics.csv",
+                                  "elements,bonds,threads,contacts,steps,seconds,element_steps_per_second,"
+                                  "ratio_to_1_thread_no_contacts,identical");
   std::printf("%9s %9s %7s %6s %9s %14s %7s %s\n", "elements", "bonds", "threads", "steps", "seconds",
               "elem-steps/s", "ratio", "same bits");
   for (double target : {1e4, 1e5, 1e6}) {

@@ -51,6 +51,7 @@
 #include "packing/lattice.h"
 #include "parallel/communicator.h"
 #include "parallel/subdomain.h"
+#include "results_csv.h"
 #include "thermal/heat_conduction.h"
 
 namespace {
@@ -177,12 +178,8 @@ std::vector<double> lattice_spacings(double max_elements) {
 
 // On rank 0: benchmarks/results/NAME with its header line (other ranks: not open).
 std::ofstream results_csv(int rank, const char* name, const char* header) {
-  std::ofstream csv;
-  if (rank != 0) return csv;
-  std::filesystem::create_directories("benchmarks/results");
-  csv.open(std::string("benchmarks/results/") + name);
-  csv << header << "\n";
-  return csv;
+  if (rank != 0) return std::ofstream{};
+  return ::results_csv(name, header);
 }
 
 // Each rank's share against the whole domain (see the header).

@@ -36,6 +36,7 @@
 #include "geometry/torus.h"
 #include "packing/compaction.h"
 #include "scene/time_loop.h"
+#include "results_csv.h"
 
 namespace {
 constexpr double radius = 1e-3, length = 5e-3, notch = 0.5e-3;
@@ -100,10 +101,11 @@ int main(int argc, char** argv) {
               "max %", "grad %", "pack s", "run s");
   std::filesystem::create_directories("benchmarks/results");
   const bool models = variants.size() > 1;  // their rows go to a CSV of their own (the plots read notched.csv)
-  std::ofstream csv(models ? "benchmarks/results/notched_models.csv" : "benchmarks/results/notched.csv");
-  csv << "elements,seed,mean_radius_um,weakest_section,resistance_ohm,resistance_error_percent,centre_rise_K,"
-         "centre_error_percent,max_rise_K,max_error_percent,gradient_V_per_m,gradient_error_percent,pack_seconds,"
-         "run_seconds,surfaces,electrodes\n";
+  std::ofstream csv = results_csv(models ? "notched_models.csv" : "notched.csv",
+                                  "elements,seed,mean_radius_um,weakest_section,resistance_ohm,"
+                                  "resistance_error_percent,centre_rise_K,centre_error_percent,max_rise_K,"
+                                  "max_error_percent,gradient_V_per_m,gradient_error_percent,pack_seconds,run_seconds,"
+                                  "surfaces,electrodes");
   std::ofstream prof(models ? "/dev/null" : "benchmarks/results/notched_profiles.csv");
   prof << "z_m,elements_in_bin,potential_V,temperature_K,fem_potential_V,fem_temperature_K\n";
   for (double count : {5000.0, 10000.0, 20000.0, 40000.0}) {

@@ -21,15 +21,15 @@
 #include "io/ngspice_runner.h"
 #include "io/spice_check.h"
 #include "packing/compaction.h"
+#include "results_csv.h"
 
 int main(int argc, char** argv) {
   const double max_elements = argc > 1 ? std::atof(argv[1]) : 16000;
   const double limit = argc > 2 ? std::atof(argv[2]) : 120;
   omp_set_num_threads(1);  // ngspice is single-threaded
-  std::filesystem::create_directories("benchmarks/results");
-  std::ofstream csv("benchmarks/results/spice.csv");
-  csv << "elements,bonds,ngspice_seconds,ohmdem_netlist_seconds,ohmdem_scene_seconds,ratio_netlist,ratio_scene,"
-         "potential_error,current_error\n";
+  std::ofstream csv = results_csv("spice.csv",
+                                  "elements,bonds,ngspice_seconds,ohmdem_netlist_seconds,ohmdem_scene_seconds,"
+                                  "ratio_netlist,ratio_scene,potential_error,current_error");
   std::printf("ngspice (%s) against ohmdem (1 thread, CG to 1e-12) on packed cylinders, 1 V\n",
               ohm::find_ngspice().c_str());
   std::printf("%8s %8s %12s %14s %12s %9s %9s %10s %10s\n", "elements", "bonds", "ngspice s", "ohmdem net s",

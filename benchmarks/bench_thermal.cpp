@@ -34,6 +34,7 @@
 #include "packing/compaction.h"
 #include "packing/lattice.h"
 #include "scene/time_loop.h"
+#include "results_csv.h"
 
 namespace {
 constexpr double radius = 1e-3, length = 5e-3, rho_e = 0.73e-6, density = 7900, heat = 500, lambda = 15;
@@ -120,9 +121,7 @@ void sweeps(const std::string& packing) {
   const ohm::TableSurfaces surfaces(ohm::terreros_table());
   const std::vector<std::int32_t> one_level(d.count(), 0);
   const std::vector<double> Q(d.count(), 0.0);
-  std::filesystem::create_directories("benchmarks/results");
-  std::ofstream csv("benchmarks/results/thermal_sweeps.csv");
-  csv << "elements,solve,dt,order,iterations,seconds\n";
+  std::ofstream csv = results_csv("thermal_sweeps.csv", "elements,solve,dt,order,iterations,seconds");
   std::printf("ssor-cg in heat conduction, %zu packed elements, ends at 400 and 300 K, tolerance 1e-10, 1 thread\n",
               d.count());
   std::printf("%22s %10s %10s %10s %10s %8s\n", "solve", "slabs it", "curve it", "slabs ms", "curve ms", "ratio");
@@ -167,10 +166,9 @@ int main(int argc, char** argv) {
     return 0;
   }
   const double max_elements = argc > 1 ? std::atof(argv[1]) : 10000;
-  std::filesystem::create_directories("benchmarks/results");
-  std::ofstream csv("benchmarks/results/thermal.csv");
-  csv << "elements,mean_radius_um,rise_error_percent,heat_error_percent,capacity_error_percent,peak_error_percent,"
-         "run_seconds,steady_seconds\n";
+  std::ofstream csv = results_csv("thermal.csv",
+                                  "elements,mean_radius_um,rise_error_percent,heat_error_percent,"
+                                  "capacity_error_percent,peak_error_percent,run_seconds,steady_seconds");
   const double area = std::numbers::pi * radius * radius;
   const double rate = (1.0 / length) * (1.0 / length) / (rho_e * density * heat);  // K/s at 1 V
   const double peak = 0.05 * 0.05 / (8 * rho_e * lambda);                          // K at 0.05 V

@@ -42,7 +42,7 @@
 #include <numbers>
 #include <string>
 
-#include "kept_rows.h"
+#include "results_csv.h"
 #include "electric/electric_solve.h"
 #include "electric/face_electrode.h"
 #include "electric/voronoi_surfaces.h"
@@ -158,15 +158,9 @@ double mean_radius(const ohm::Domain& d) {
   return s;
 }
 
-// min_count > 0 keeps the rows of an earlier run below it.
+// tradeoff_<study>.csv; min_count > 0 keeps the rows of an earlier run below it.
 std::ofstream open_csv(const std::string& study, const char* header, double min_count = 0) {
-  std::filesystem::create_directories("benchmarks/results");
-  const std::string path = "benchmarks/results/tradeoff_" + study + ".csv";
-  const std::vector<std::string> kept = rows_below(path, min_count);
-  std::ofstream csv(path);
-  csv << header << "\n";
-  for (const std::string& row : kept) csv << row << "\n";
-  return csv;
+  return results_csv("tradeoff_" + study + ".csv", header, min_count);
 }
 
 // (a, c, e) element count x surface model x electrode layer.
