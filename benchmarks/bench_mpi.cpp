@@ -15,6 +15,7 @@
 //
 // Run:    mpirun -np 2 ./build/benchmarks/bench_mpi [max_elements]      (default 1.1e6)
 //         mpirun -np 2 ./build/benchmarks/bench_mpi shares [max_elements]
+//         mpirun -np 2 ./build/benchmarks/bench_mpi deflated [max_elements]
 //         (as root add --allow-run-as-root)
 // Prints: per size and way: CG time, iterations, whole solve, time per
 //         explicit heat step (gathered after each step, and exchanging only the
@@ -29,7 +30,10 @@
 //         the whole domain's rows, and the whole electrical solve both ways
 //         (same bits, times side by side), and the ghosts of 8 and 64
 //         shares of the same domain against the 6 m^(2/3) of a cube.
-// CSV:    benchmarks/results/mpi_scaling.csv, benchmarks/results/mpi_shares.csv
+//         deflated: deflated-ssor-cg against ssor-cg on one rank and on
+//         both ranks' shares, whole solves, the ratio on the same ranks.
+// CSV:    benchmarks/results/mpi_scaling.csv, benchmarks/results/mpi_shares.csv,
+//         benchmarks/results/mpi_deflated.csv
 #include <mpi.h>
 #include <omp.h>
 #include <unistd.h>
@@ -157,6 +161,14 @@ double bytes(const ohm::ElectricalNetwork& n) {
          bytes(n.first_share) + bytes(n.resistivity);
 }
 
+// 1 V on the end face z = 0, 0 V on the other.
+ohm::ElectricalConditions end_faces(const ohm::Domain& d) {
+  ohm::ElectricalConditions bc;
+  bc.potentials.push_back({"top", ohm::face_elements(d, ohm::Face::zmin).elements, 1.0});
+  bc.potentials.push_back({"bottom", ohm::face_elements(d, ohm::Face::zmax).elements, 0.0});
+  return bc;
+}
+
 ohm::Domain cylinder_lattice(double spacing) {
   ohm::LatticeParameters p;
   p.shape = std::make_shared<ohm::Cylinder>(ohm::Vec3::Zero(), 2, 1e-3, 5e-3);
@@ -253,9 +265,7 @@ void shares(double max_elements) {
     // The whole electrical solve (classification, components, right-hand
     // side, CG, currents, electrode currents, R): on the whole domain with
     // the CG across the ranks, and on the shares.
-    ohm::ElectricalConditions bc;
-    bc.potentials.push_back({"top", ohm::face_elements(d, ohm::Face::zmin).elements, 1.0});
-    bc.potentials.push_back({"bottom", ohm::face_elements(d, ohm::Face::zmax).elements, 0.0});
+    const ohm::ElectricalConditions bc = end_faces(d);
     ohm::ElectricSettings electric;
     electric.solver.name = "cg";  // the figures in benchmarks/README.md
     electric.solver.tolerance = 1e-10;
@@ -319,6 +329,63 @@ void shares(double max_elements) {
 }
 }  // namespace
 
+// deflated-ssor-cg against ssor-cg, one rank alone and both ranks on their
+// shares (one thread each), whole solve_electric calls from zero on the
+// lattices, taking turns over three rounds, each keeping its best.
+void deflated(double max_elements) {
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  omp_set_num_threads(1);
+  const ohm::Communicator& world = ohm::Communicator::world();
+  const ohm::TableSurfaces surfaces(ohm::terreros_table());
+  std::ofstream csv = results_csv(rank, "mpi_deflated.csv",
+                                  "elements,solver,ranks,solve_seconds,cg_seconds,iterations,aggregates,ratio_to_ssor_cg");
+  if (rank == 0)
+    std::printf("deflated-ssor-cg against ssor-cg, whole solve_electric from zero, 1 thread per rank, tolerance 1e-10\n");
+  for (double spacing : lattice_spacings(max_elements)) {
+    const ohm::Domain d = cylinder_lattice(spacing);
+    const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
+    const ohm::ElectricalConditions bc = end_faces(d);
+    const ohm::Subdomain share = ohm::extract_subdomain(d, world.partition(d.count()), rank);
+    const ohm::ElectricalNetwork share_net = ohm::build_network(share.domain, surfaces);
+    const int repeats = d.count() > 200000 ? 1 : 3;
+    struct Way {
+      const char* solver;
+      int ranks;
+      Timing t;
+      std::size_t aggregates = 0;
+    };
+    Way ways[] = {{"ssor-cg", 1, {}}, {"deflated-ssor-cg", 1, {}}, {"ssor-cg", 2, {}}, {"deflated-ssor-cg", 2, {}}};
+    for (int round = 0; round < 3; ++round)
+      for (Way& w : ways) {
+        Timing t;
+        std::size_t aggregates = 0;
+        auto solve_here = [&](const ohm::ElectricSettings& s) {
+          ohm::ElectricSolution r = w.ranks == 1 ? ohm::solve_electric(d, net, bc, s)
+                                                 : ohm::solve_electric(share, share_net, bc, s, world);
+          aggregates = r.report.aggregates;
+          return r;
+        };
+        if (w.ranks == 1)
+          on_rank0_alone([&] { time_solves(solve_here, ohm::Communicator::self(), w.solver, repeats, t); });
+        else
+          time_solves(solve_here, world, w.solver, repeats, t);
+        if (round == 0 || t.solve < w.t.solve) w.t = t, w.aggregates = aggregates;
+      }
+    if (rank == 0) {
+      std::printf("\ncubic lattice: %zu elements\n%18s %6s %12s %10s %6s %11s %8s\n", d.count(), "solver", "ranks",
+                  "solve ms", "cg ms", "iter", "aggregates", "ratio");
+      for (const Way& w : ways) {
+        const double ratio = w.t.solve / ways[w.ranks == 1 ? 0 : 2].t.solve;
+        std::printf("%18s %6d %12.2f %10.2f %6d %11zu %8.2f\n", w.solver, w.ranks, 1e3 * w.t.solve, 1e3 * w.t.cg,
+                    w.t.iterations, w.aggregates, ratio);
+        csv << d.count() << "," << w.solver << "," << w.ranks << "," << w.t.solve << "," << w.t.cg << ","
+            << w.t.iterations << "," << w.aggregates << "," << ratio << "\n";
+      }
+    }
+  }
+}
+
 int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
   int rank = 0, size = 1;
@@ -334,6 +401,11 @@ int main(int argc, char** argv) {
     MPI_Finalize();
     return 0;
   }
+  if (argc > 1 && std::string(argv[1]) == "deflated") {
+    deflated(argc > 2 ? std::atof(argv[2]) : 1.1e6);
+    MPI_Finalize();
+    return 0;
+  }
   const double max_elements = argc > 1 ? std::atof(argv[1]) : 1.1e6;
   const ohm::Communicator& world = ohm::Communicator::world();
   const ohm::TableSurfaces surfaces(ohm::terreros_table());
@@ -345,9 +417,7 @@ int main(int argc, char** argv) {
   for (double spacing : lattice_spacings(max_elements)) {
     const ohm::Domain d = cylinder_lattice(spacing);
     const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
-    ohm::ElectricalConditions bc;
-    bc.potentials.push_back({"top", ohm::face_elements(d, ohm::Face::zmin).elements, 1.0});
-    bc.potentials.push_back({"bottom", ohm::face_elements(d, ohm::Face::zmax).elements, 0.0});
+    const ohm::ElectricalConditions bc = end_faces(d);
     const ohm::ThermalConditions tc;
     const ohm::HeatConduction heat(d, ohm::build_thermal_network(d, surfaces), tc);
     const ohm::Subdomain share = ohm::extract_subdomain(d, world.partition(d.count()), rank);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -14,63 +15,105 @@
 namespace ohm {
 
 Deflation::Deflation(const NetworkLaplacian& K, const std::vector<index_t>& row_at, std::size_t rows,
-                     const std::vector<std::int32_t>* cells) {
-  if (K.halo() || K.on_share())
-    throw std::logic_error("Deflation: one rank, the whole domain (K is distributed)");
+                     const std::vector<std::int32_t>* cells)
+    : ranks_(K.communicator()) {
   if (rows == 0) throw std::logic_error("Deflation: aggregates of at least one row");
+  if (K.on_share() && !cells) throw std::logic_error("Deflation: on a share, aggregates need the cells");
   const BondGraph& g = K.graph();
   const std::vector<double>& c = K.conductance();
   const std::vector<char>& free = K.free();
-  const std::size_t n = K.size();
-  if (cells && cells->size() != free.size())
+  const std::size_t n = K.size(), elements = free.size();
+  const std::size_t g0 = K.row_element(0);  // local row r is element g0 + r of the graph
+  if (cells && cells->size() != elements)
     throw std::logic_error("Deflation: " + std::to_string(cells->size()) + " cells for " +
-                           std::to_string(free.size()) + " elements");
+                           std::to_string(elements) + " elements");
   std::vector<index_t> position(n);  // of each row
   for (std::size_t a = 0; a < n; ++a) position[static_cast<std::size_t>(row_at[a])] = static_cast<index_t>(a);
-  // On one rank local row r is element r of the graph (network_laplacian.h).
-  // The passes below take the rows in that order, the graph's memory order.
+  // The passes below take the rows in element order, the graph's memory order.
+  // A row is in the system if it is free and not empty (its diagonal positive).
   const double* diagonal = K.diagonal().data();
-  auto in_system = [&](std::size_t r) { return free[r] && diagonal[r] > 0.0; };
+  const std::vector<double>& shift = K.shift();
+  auto row_in_system = [&](std::size_t r) { return free[g0 + r] && diagonal[r] > 0.0; };
 
-  // 1. Aggregates: the cells, numbered as the rows meet them; or grown
-  // breadth-first from the first row without one.
-  std::vector<index_t> aggregate_of_row(n, -1);
+  // 1. Aggregates of the graph's elements, numbered as on one rank: the
+  // cells, numbered as the elements of the system meet them; or grown
+  // breadth-first from the first element without one.
+  std::vector<index_t> aggregate_of_element(elements, -1);
   std::size_t m = 0;
   if (cells) {
-    const std::int32_t most = n ? *std::max_element(cells->begin(), cells->end()) : 0;
-    std::vector<index_t> id(static_cast<std::size_t>(std::max(most, 0)) + 1, -1);
-    for (std::size_t r = 0; r < n; ++r) {
-      if (!in_system(r)) continue;
-      const std::int32_t cell = (*cells)[r];
+    // A cell is an aggregate if it holds a row of the system, numbered by
+    // its first such row in the domain's order (its global index): found
+    // over this rank's rows, then the least over the ranks (as doubles,
+    // exact below 2^53, the least the largest of their negatives). On one
+    // rank that numbers them as the rows meet them.
+    std::int32_t most = -1;
+    for (std::int32_t cell : *cells) {
       if (cell < 0) throw std::logic_error("Deflation: a negative cell");
-      index_t& to = id[static_cast<std::size_t>(cell)];
-      if (to < 0) to = static_cast<index_t>(m++);
-      aggregate_of_row[r] = to;
+      most = std::max(most, cell);
+    }
+    if (K.distributed()) most = static_cast<std::int32_t>(ranks_.largest(static_cast<double>(most)));
+    const Subdomain* share = K.share();
+    constexpr double none = -std::numeric_limits<double>::infinity();
+    std::vector<double> least(static_cast<std::size_t>(most + 1), none);  // the negated first row
+    for (std::size_t r = n; r-- > 0;)
+      if (row_in_system(r)) {
+        const std::size_t e = g0 + r;
+        least[static_cast<std::size_t>((*cells)[e])] = -static_cast<double>(share ? share->element[e] : e);
+      }
+    if (K.distributed()) ranks_.largest(least);
+    std::vector<std::pair<double, std::int32_t>> first;
+    for (std::size_t cell = 0; cell < least.size(); ++cell)
+      if (least[cell] != none) first.emplace_back(-least[cell], static_cast<std::int32_t>(cell));
+    std::sort(first.begin(), first.end());
+    std::vector<index_t> id(least.size(), -1);
+    for (const auto& [row, cell] : first) id[static_cast<std::size_t>(cell)] = static_cast<index_t>(m++);
+    // Elements not in the system belong to none. Elements that are not
+    // rows here take their cell's where free: one that couples to a row
+    // here through a bond that conducts is in the system.
+    for (std::size_t e = 0; e < elements; ++e) {
+      const bool row_here = e >= g0 && e < g0 + n;
+      if (row_here ? row_in_system(e - g0) : free[e] != 0) aggregate_of_element[e] = id[static_cast<std::size_t>((*cells)[e])];
     }
   } else {
+    // Over every element of the graph (the whole domain): on several
+    // ranks, where a rank holds the diagonal of its own rows only, an
+    // element is in the system if it is free with a shift or a bond that
+    // conducts, which is the same (conductances are not negative).
+    std::vector<char> counted(elements);
+    for (std::size_t e = 0; e < elements; ++e) {
+      if (e >= g0 && e < g0 + n) {
+        counted[e] = row_in_system(e - g0);
+        continue;
+      }
+      bool conducts = free[e] && !shift.empty() && shift[e] > 0.0;
+      for (std::int64_t k = g.offset[e]; free[e] && !conducts && k < g.offset[e + 1]; ++k) conducts = c[g.bond[k]] != 0.0;
+      counted[e] = conducts;
+    }
     std::vector<index_t> queue;
-    for (std::size_t seed = 0; seed < n; ++seed) {
-      if (aggregate_of_row[seed] >= 0 || !in_system(seed)) continue;
+    for (std::size_t seed = 0; seed < elements; ++seed) {
+      if (aggregate_of_element[seed] >= 0 || !counted[seed]) continue;
       const auto id = static_cast<index_t>(m++);
       queue.assign(1, static_cast<index_t>(seed));
-      aggregate_of_row[seed] = id;
+      aggregate_of_element[seed] = id;
       for (std::size_t head = 0; head < queue.size() && queue.size() < rows; ++head) {
         const auto r = static_cast<std::size_t>(queue[head]);
         for (std::int64_t k = g.offset[r]; k < g.offset[r + 1] && queue.size() < rows; ++k) {
           const auto j = static_cast<std::size_t>(g.neighbor[k]);
-          if (aggregate_of_row[j] >= 0 || !in_system(j) || c[g.bond[k]] == 0.0) continue;
-          aggregate_of_row[j] = id;
+          if (aggregate_of_element[j] >= 0 || !counted[j] || c[g.bond[k]] == 0.0) continue;
+          aggregate_of_element[j] = id;
           queue.push_back(static_cast<index_t>(j));
         }
       }
     }
   }
+  // This rank's rows: their aggregates, and each aggregate's positions
+  // here, its rows in increasing order (a counting sort).
+  const index_t* aggregate_of_row = aggregate_of_element.data() + g0;
   aggregate_of_.resize(n);
   for (std::size_t a = 0; a < n; ++a) aggregate_of_[a] = aggregate_of_row[static_cast<std::size_t>(row_at[a])];
-  // Each aggregate's positions, its rows in increasing order (a counting sort).
   member_start_.assign(m + 1, 0);
-  for (index_t to : aggregate_of_row)
-    if (to >= 0) ++member_start_[static_cast<std::size_t>(to) + 1];
+  for (std::size_t r = 0; r < n; ++r)
+    if (aggregate_of_row[r] >= 0) ++member_start_[static_cast<std::size_t>(aggregate_of_row[r]) + 1];
   for (std::size_t k = 0; k < m; ++k) member_start_[k + 1] += member_start_[k];
   member_.resize(static_cast<std::size_t>(member_start_[m]));
   {
@@ -89,13 +132,12 @@ Deflation::Deflation(const NetworkLaplacian& K, const std::vector<index_t>& row_
   // aggregate less the couplings to it. slot[k]: 1 + the entry of
   // aggregate k in the row being made, 0 if none (chosen by conditional
   // moves: whether an aggregate is new to the row is a coin toss).
-  const std::vector<double>& shift = K.shift();
   // (Written through a cursor into room for every coupling, left
   // uninitialised: resizing at each row was most of this pass, and zeroing
   // the room, three times what is written, faulted in its pages. The rows
   // are read from there until the layouts below are made.)
   std::vector<std::int64_t> row_start(n + 1, 0);
-  const std::size_t room = n + static_cast<std::size_t>(g.offset[n] - g.offset[0]);
+  const std::size_t room = n + static_cast<std::size_t>(g.offset[g0 + n] - g.offset[g0]);
   const std::unique_ptr<index_t[]> aggregate_room(new index_t[room]);
   const std::unique_ptr<double[]> value_room(new double[room]);
   std::vector<int> slot(m, 0);
@@ -106,11 +148,11 @@ Deflation::Deflation(const NetworkLaplacian& K, const std::vector<index_t>& row_
       double* value_of = value_room.get() + cursor;
       const index_t own = aggregate_of_row[r];
       to_of[0] = own;
-      value_of[0] = shift.empty() ? 0.0 : shift[r];
+      value_of[0] = shift.empty() ? 0.0 : shift[g0 + r];
       slot[static_cast<std::size_t>(own)] = 1;
       int count = 1;
-      for (std::int64_t k = g.offset[r], end = g.offset[r + 1]; k < end; ++k) {
-        const index_t to = aggregate_of_row[static_cast<std::size_t>(g.neighbor[k])];
+      for (std::int64_t k = g.offset[g0 + r], end = g.offset[g0 + r + 1]; k < end; ++k) {
+        const index_t to = aggregate_of_element[static_cast<std::size_t>(g.neighbor[k])];
         const double coupling = c[g.bond[k]];
         if (to == own || coupling == 0.0) continue;  // inside the aggregate, or broken
         value_of[0] += coupling;
@@ -169,6 +211,32 @@ Deflation::Deflation(const NetworkLaplacian& K, const std::vector<index_t>& row_
     }
     outer[k + 1] = static_cast<int>(inner.size());
   }
+  if (K.distributed()) {
+    // Each rank summed its own rows' part of each column; E's entries are
+    // the sums of the ranks' parts in rank order, the same on every rank.
+    std::vector<std::int64_t> keys;  // k m + to
+    keys.reserve(inner.size());
+    for (std::size_t k = 0; k < m; ++k)
+      for (int q = outer[k]; q < outer[k + 1]; ++q)
+        keys.push_back(static_cast<std::int64_t>(k * m) + inner[static_cast<std::size_t>(q)]);
+    const std::vector<std::int64_t> all_keys = ranks_.concatenate(keys);
+    const std::vector<double> all_values = ranks_.concatenate(value);
+    std::vector<std::size_t> order(all_keys.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t p, std::size_t q) { return all_keys[p] < all_keys[q]; });
+    outer.assign(m + 1, 0);
+    inner.clear();
+    value.clear();
+    for (std::size_t q = 0; q < order.size();) {
+      const std::int64_t key = all_keys[order[q]];
+      double total = all_values[order[q]];
+      for (++q; q < order.size() && all_keys[order[q]] == key; ++q) total += all_values[order[q]];
+      inner.push_back(static_cast<int>(key % static_cast<std::int64_t>(m)));
+      value.push_back(total == 0.0 ? std::numeric_limits<double>::min() : total);
+      ++outer[static_cast<std::size_t>(key / static_cast<std::int64_t>(m)) + 1];
+    }
+    for (std::size_t k = 0; k < m; ++k) outer[k + 1] += outer[k];
+  }
   const Eigen::Map<const Eigen::SparseMatrix<double>> E(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m),
                                                          static_cast<Eigen::Index>(inner.size()), outer.data(),
                                                          inner.data(), value.data());
@@ -201,10 +269,31 @@ Deflation::Deflation(const NetworkLaplacian& K, const std::vector<index_t>& row_
       more_start_.push_back(static_cast<std::int64_t>(more_aggregate_.size()));
     }
   }
+
+  // 5. On several ranks: the aggregates this rank's sums reach (its rows'
+  // own, and those its rows of K Z reach), and every rank's list.
+  if (K.distributed()) {
+    std::vector<std::int64_t> reached;
+    for (std::size_t k = 0; k < m; ++k)
+      if (member_start_[k + 1] > member_start_[k] || column_start_[k + 1] > column_start_[k])
+        reached.push_back(static_cast<std::int64_t>(k));
+    reached_.assign(reached.begin(), reached.end());
+    reached_by_all_ = ranks_.concatenate(reached);
+  }
 }
 
 void Deflation::solve_coarse(std::vector<double>& y) const {
   if (y.empty()) return;
+  if (ranks_.distributed()) {
+    // Each rank's parts of the aggregates it reaches (the others' parts are
+    // zero here), gathered and summed in rank order: about one value per
+    // aggregate in all, not one per aggregate and rank.
+    std::vector<double> mine(reached_.size());
+    for (std::size_t q = 0; q < reached_.size(); ++q) mine[q] = y[static_cast<std::size_t>(reached_[q])];
+    const std::vector<double> all = ranks_.concatenate(mine);
+    std::fill(y.begin(), y.end(), 0.0);
+    for (std::size_t q = 0; q < all.size(); ++q) y[static_cast<std::size_t>(reached_by_all_[q])] += all[q];
+  }
   Eigen::Map<Eigen::VectorXd> v(y.data(), static_cast<Eigen::Index>(y.size()));
   v = coarse_.solve(v);
 }
@@ -270,6 +359,66 @@ void Deflation::add_prolonged(const std::vector<double>& y, double* x) const {
   parallel_for(aggregate_of_.size(), [&](std::size_t a) {
     if (aggregate_of_[a] >= 0) x[a] += y[static_cast<std::size_t>(aggregate_of_[a])];
   });
+}
+
+std::vector<std::int32_t> coarse_cells(const Subdomain& share, std::size_t rows, const Communicator& ranks) {
+  const Domain& d = share.domain;
+  const std::size_t n = d.count();
+  // The grid of the whole domain: the mean radius, the corner and the
+  // extent over every rank's own elements.
+  double radii = 0.0;
+  for (std::size_t l = share.owned_begin; l < share.owned_end; ++l) radii += d.radius[l];
+  const std::vector<double> parts = ranks.concatenate(std::vector<double>{radii});
+  radii = parts[0];
+  for (std::size_t r = 1; r < parts.size(); ++r) radii += parts[r];
+  const auto total = static_cast<double>(ranks.total(share.owned()));
+  if (total == 0) return std::vector<std::int32_t>(n, 0);
+  const double edge = 2.0 * (radii / total) * std::cbrt(static_cast<double>(std::max<std::size_t>(rows, 1)));
+  const std::vector<double>* x[3] = {&d.x, &d.y, &d.z};
+  std::vector<double> extreme(6, -std::numeric_limits<double>::infinity());  // -low, high per axis
+  for (std::size_t l = share.owned_begin; l < share.owned_end; ++l)
+    for (int k = 0; k < 3; ++k) {
+      extreme[k] = std::max(extreme[k], -(*x[k])[l]);
+      extreme[3 + k] = std::max(extreme[3 + k], (*x[k])[l]);
+    }
+  ranks.largest(extreme);
+  double low[3];
+  std::int64_t count[3];
+  for (int k = 0; k < 3; ++k) {
+    low[k] = -extreme[k];
+    count[k] = static_cast<std::int64_t>((extreme[3 + k] - low[k]) / edge) + 1;
+  }
+  auto key_of = [&](std::size_t l) {
+    std::int64_t key = 0;
+    for (int k = 2; k >= 0; --k)
+      key = key * count[k] + std::min(count[k] - 1, static_cast<std::int64_t>(((*x[k])[l] - low[k]) / edge));
+    return key;
+  };
+  // Each key numbered by its first element in the domain's order (global
+  // indices increase with the local ones): this rank's own first, then the
+  // least over the ranks, key and element side by side.
+  std::vector<std::int64_t> firsts;
+  std::unordered_map<std::int64_t, std::size_t> slot;
+  for (std::size_t l = share.owned_begin; l < share.owned_end; ++l)
+    if (slot.try_emplace(key_of(l), firsts.size()).second) {
+      firsts.push_back(key_of(l));
+      firsts.push_back(share.element[l]);
+    }
+  const std::vector<std::int64_t> all = ranks.concatenate(firsts);
+  std::unordered_map<std::int64_t, std::int64_t> first_of;
+  for (std::size_t q = 0; q < all.size(); q += 2) {
+    const auto [at, made] = first_of.try_emplace(all[q], all[q + 1]);
+    if (!made) at->second = std::min(at->second, all[q + 1]);
+  }
+  std::vector<std::pair<std::int64_t, std::int64_t>> order;  // (first element, key)
+  order.reserve(first_of.size());
+  for (const auto& [key, first] : first_of) order.emplace_back(first, key);
+  std::sort(order.begin(), order.end());
+  std::unordered_map<std::int64_t, std::int32_t> number;
+  for (std::size_t q = 0; q < order.size(); ++q) number[order[q].second] = static_cast<std::int32_t>(q);
+  std::vector<std::int32_t> cell(n);
+  for (std::size_t l = 0; l < n; ++l) cell[l] = number.at(key_of(l));  // a ghost's key is its owner's
+  return cell;
 }
 
 std::vector<std::int32_t> coarse_cells(const Domain& d, std::size_t rows) {

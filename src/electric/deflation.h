@@ -56,10 +56,21 @@ class Deflation {
     return asked ? asked : std::max(default_rows, elements / 1024);
   }
 
-  // K on one rank (the whole domain); row_at[a]: K's local row at position
-  // a (the sweep order), which numbers every vector below. Rows outside
-  // the system (not free, or with no diagonal) belong to no aggregate.
-  // cells: one per element of K's graph (coarse_cells), or null.
+  // K on one rank or several, on the whole domain or on the ranks' shares
+  // of it (there cells are needed: coarse_cells of the share); row_at[a]:
+  // K's local row at position a (the sweep order), which numbers every
+  // vector below. Rows outside the system (not free, or with no diagonal)
+  // belong to no aggregate. cells: one per element of K's graph
+  // (coarse_cells), or null.
+  //
+  // On several ranks the aggregates are numbered as on one rank (a cell by
+  // its first row, the least over the ranks), each rank keeps its own
+  // rows' part of Z and K Z, and E's entries and Z^T v are the ranks'
+  // parts summed in rank order (a gather), so every rank holds the same E
+  // and the same coarse solutions. The sums are taken in another order
+  // than on one rank, so the answer agrees with one rank's to the
+  // tolerance, as ssor-cg's does; on the shares it is the bits of the
+  // whole domain's rows on the same ranks.
   Deflation(const NetworkLaplacian& K, const std::vector<index_t>& row_at, std::size_t rows = default_rows,
             const std::vector<std::int32_t>* cells = nullptr);
 
@@ -67,6 +78,7 @@ class Deflation {
   // Entries of K Z (each is stored twice: by position and by aggregate).
   std::size_t entries() const { return column_position_.size(); }
 
+  // (On several ranks every rank calls these two together: they sum over the ranks.)
   // y = E^-1 (K Z)^T v: the coarse solution of the part of K v that P removes.
   void coarse_of_product(const double* v, std::vector<double>& y) const;
   // y = E^-1 Z^T v.
@@ -77,7 +89,14 @@ class Deflation {
   void add_prolonged(const std::vector<double>& y, double* x) const;
 
  private:
+  // y = E^-1 y, y first summed over the ranks (each rank's part).
   void solve_coarse(std::vector<double>& y) const;
+
+  const Communicator& ranks_;
+  // Several ranks: the aggregates this rank's sums reach, and every rank's
+  // list in rank order (how the gathered parts line up).
+  std::vector<index_t> reached_;
+  std::vector<std::int64_t> reached_by_all_;
 
   // The aggregates' positions (their rows in increasing order).
   std::vector<std::int64_t> member_start_;
@@ -101,5 +120,13 @@ class Deflation {
 // radius (about `rows` elements each in a dense packing or a lattice),
 // numbered as the elements meet them.
 std::vector<std::int32_t> coarse_cells(const Domain& d, std::size_t rows);
+// The same cells on a rank's share of the domain (parallel/subdomain.h),
+// one per element it holds, ghosts included, numbered as on the whole
+// domain: the grid's corner and extent are taken over all the ranks, and
+// the mean radius too, its sum in rank order (an edge that may differ from
+// the whole domain's in its last bit, which moves an element to another
+// cell only where it lies within round-off of a cell's face). Every rank
+// calls it together.
+std::vector<std::int32_t> coarse_cells(const Subdomain& share, std::size_t rows, const Communicator& ranks);
 
 }  // namespace ohm

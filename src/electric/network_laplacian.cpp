@@ -228,7 +228,7 @@ NetworkLaplacian::CompactRows NetworkLaplacian::compact_rows() const {
 Eigen::SparseMatrix<double> NetworkLaplacian::assemble(std::vector<std::int64_t>& compact) const {
   if (halo_)
     throw InputError("the assembled matrix (direct solvers, eigen-cg) is built on one rank only; with " +
-                     std::to_string(communicator_.size()) + " ranks use \"cg\", \"ssor-cg\" or \"amg-cg\"");
+                     std::to_string(communicator_.size()) + " ranks use \"cg\", \"ssor-cg\", \"deflated-ssor-cg\" or \"amg-cg\"");
   // One rank holds every row: the CSR of compact_rows() is the whole block.
   CompactRows rows = compact_rows();
   std::vector<Eigen::Triplet<double>> entries;

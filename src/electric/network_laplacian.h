@@ -74,6 +74,7 @@ class NetworkLaplacian final : public LinearOperator {
   std::size_t first_row() const { return first_row_; }
   std::size_t row_element(std::size_t r) const { return graph_first_ + r; }
   bool on_share() const { return share_ != nullptr; }
+  const Subdomain* share() const { return share_; }
   // Row sums of all conductances at each free element of this rank's rows,
   // plus the shift (K's diagonal).
   const std::vector<double>& diagonal() const { return diagonal_; }

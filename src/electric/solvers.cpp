@@ -186,7 +186,7 @@ const SolverEntry registry[] = {
     {"cg", matrix_free_cg, true, true, true, false},
     {"amg-cg", multigrid_cg, true, true, true, false},
     {"ssor-cg", ssor_preconditioned_cg, true, true, true, true},
-    {"deflated-ssor-cg", deflated_ssor_cg, true, false, true, true, true},
+    {"deflated-ssor-cg", deflated_ssor_cg, true, true, true, true, true},
     {"cholesky", cholesky, false, false, false, false},
     {"ldlt", ldlt, false, false, false, false},
     {"lu", lu, false, false, false, false},
@@ -224,7 +224,7 @@ void check_runs_on(const std::string& name, const Communicator& ranks) {
   const SolverEntry* e = find_solver(name);
   if (ranks.distributed() && e && !e->distributed)
     throw InputError("solver '" + name + "' runs on one rank only; with " + std::to_string(ranks.size()) +
-                     " ranks use \"cg\", \"ssor-cg\" or \"amg-cg\"");
+                     " ranks use \"cg\", \"ssor-cg\", \"deflated-ssor-cg\" or \"amg-cg\"");
 }
 
 bool is_iterative(const std::string& name) {

@@ -1027,7 +1027,8 @@ SolveReport ssor_cg(const SsorSystem& A, const NetworkLaplacian& K, const std::v
           // temperatures near 293 K): the projection's round-off, of the
           // order of b's, then overtook the CG below 1e-13 and broke it down.
           std::vector<double> r0 = b, d(u.size(), 0.0);
-          if (!all_zero(u)) {
+          const Communicator& ranks = K.communicator();
+          if (ranks.any(!all_zero(u))) {  // (a product with K on several ranks is made by all)
             K.apply(u, d);
             for (std::size_t i = 0; i < r0.size(); ++i) r0[i] -= d[i];
             std::fill(d.begin(), d.end(), 0.0);
@@ -1035,7 +1036,13 @@ SolveReport ssor_cg(const SsorSystem& A, const NetworkLaplacian& K, const std::v
           A.coarse_correction(r0, u);
           A.transformed_rhs(r0, b_hat);
           u_hat.assign(A.size(), 0.0);
-          cg.reference_norm = std::sqrt(std::inner_product(b.begin(), b.end(), b.begin(), 0.0));
+          double b_squared = std::inner_product(b.begin(), b.end(), b.begin(), 0.0);
+          if (ranks.distributed()) {  // each rank's part, summed in rank order
+            const std::vector<double> parts = ranks.concatenate(std::vector<double>{b_squared});
+            b_squared = parts[0];
+            for (std::size_t r = 1; r < parts.size(); ++r) b_squared += parts[r];
+          }
+          cg.reference_norm = std::sqrt(b_squared);
           const SolveReport r = conjugate_gradient(A, b_hat, u_hat, scaling, cg);
           A.original_solution(r0, u_hat, d);
           for (std::size_t i = 0; i < u.size(); ++i) u[i] += d[i];

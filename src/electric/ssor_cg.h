@@ -105,7 +105,10 @@
 // at 5000 elements the two passes and the coarse set-up cost more than
 // the iterations save (1.12-1.27). The CG solves for the correction of
 // its start and stops relative to b, not to the deflated P b (ssor_cg).
-// One rank only.
+// On several ranks each rank keeps its rows' part of Z and K Z and every
+// rank solves the same coarse system (deflation.h): 150 iterations of
+// ssor-cg become 57 on the 974 400-element lattice on two ranks, as on
+// one (benchmarks/README.md, "Deflation on two ranks").
 //
 // On several ranks each rank sweeps its own rows: the global blocks are cut
 // at the rank boundaries, and t's ghosts are exchanged (K's halo) before
@@ -182,9 +185,9 @@ class SsorSystem final : public LinearOperator {
   void backward_sweep(const std::vector<double>& x_hat, std::vector<double>& x) const;
   // Deflation of the smoothest errors ("deflated-ssor-cg", deflation.h):
   // aggregates of K's rows, the cells where given (one per element of K's
-  // graph), else grown in sweep order up to `rows` rows; rows 0: none. One
-  // rank, the whole domain (throws std::logic_error otherwise). refill
-  // drops it (deflate again for the new K).
+  // graph), else grown in sweep order up to `rows` rows; rows 0: none. On one
+  // rank or several (on a share with its cells). refill drops it (deflate
+  // again for the new K).
   void deflate(const NetworkLaplacian& K, std::size_t rows, const std::vector<std::int32_t>* cells = nullptr);
   const Deflation* deflation() const { return deflation_.get(); }
   std::size_t deflation_rows() const { return deflation_ ? deflation_rows_ : 0; }

@@ -267,8 +267,13 @@ SolveReport HeatConduction::steady(std::vector<double>& T, const std::vector<dou
 
 SolverSettings HeatConduction::swept(const SolverSettings& solver) const {
   SolverSettings s = solver;
-  if (uses_coarse_cells(s.name) && !s.coarse_cells && !share_) {
-    if (coarse_cells_.empty()) coarse_cells_ = coarse_cells(d_, Deflation::rows_for(d_.count(), s.aggregate_rows));
+  if (uses_coarse_cells(s.name) && !s.coarse_cells) {
+    // (on a share the grid of the whole domain, made by all its ranks together)
+    if (coarse_cells_.empty())
+      coarse_cells_ =
+          share_ ? coarse_cells(*share_, Deflation::rows_for(share_ranks_->total(share_->owned()), s.aggregate_rows),
+                                *share_ranks_)
+                 : coarse_cells(d_, Deflation::rows_for(d_.count(), s.aggregate_rows));
     s.coarse_cells = &coarse_cells_;
   }
   if (!uses_sweep_levels(s.name) || s.sweep_levels) return s;

@@ -18,8 +18,12 @@
 //     brings every ghost its owner's value, and has the ghosts and
 //     messages of the halo built from the whole domain; a CG on the shares
 //     (each rank's network built on its share alone) gives the one-rank
-//     potentials, ghosts included, bit for bit, and ssor-cg and amg-cg the
-//     bits they give on the whole domain's rows on the same ranks; the connected components
+//     potentials, ghosts included, bit for bit, and ssor-cg, amg-cg and
+//     deflated-ssor-cg (on the whole domain's cells, made on the shares)
+//     the bits they give on the whole domain's rows on the same ranks;
+//     deflated-ssor-cg on all ranks (cells or aggregates grown from the
+//     graph) has one rank's aggregates and agrees with one rank to the
+//     tolerance, in few more iterations than one rank's; the connected components
 //     found on the shares are the one-rank ones, with bonds cut so that
 //     components cross ranks and single elements float; the whole
 //     electrical solve on the shares (held and face electrodes, an
@@ -41,6 +45,7 @@
 #include "core/error.h"
 #include "electric/components.h"
 #include "electric/electric_solve.h"
+#include "electric/deflation.h"
 #include "electric/face_electrode.h"
 #include "geometry/box.h"
 #include "geometry/cylinder.h"
@@ -179,17 +184,38 @@ void check_share_cg(const Domain& d, const std::string& name) {
   // ssor-cg and amg-cg: their blocks and hierarchy follow the ranks, so the
   // shares give the bits each gives on the whole domain's rows on the same
   // ranks (hypre gets the same rows, numbered over the ranks).
+  // deflated-ssor-cg: on the cells of the whole domain, made on the shares
+  // by their ranks together (the same cells here: no element lies within
+  // round-off of a cell's face), the same aggregates, the same coarse sums.
   const NetworkLaplacian together(d.bonds, net.conductance, system.free, {}, all);
-  for (const char* solver : {"ssor-cg", "amg-cg"}) {
-    SolverSettings settings = cg;
-    settings.name = solver;
+  const std::vector<std::int32_t> cells = coarse_cells(d, 64), share_cells = coarse_cells(s, 64, all);
+  bool same_cells = true;
+  for (std::size_t l = 0; l < s.element.size(); ++l) same_cells &= share_cells[l] == cells[s.element[l]];
+  check(same_cells, name + ": the cells made on the shares are the whole domain's, ghosts included");
+  for (const char* solver : {"ssor-cg", "amg-cg", "deflated-ssor-cg"}) {
+    SolverSettings settings = cg, settings_here = cg;
+    settings.name = settings_here.name = solver;
+    settings.coarse_cells = &cells;
+    settings_here.coarse_cells = &share_cells;
     std::vector<double> on_rows(d.count(), 0.0), on_shares(s.element.size(), 0.0);
     const SolveReport w = solve_network(together, system.rhs, on_rows, settings);
-    const SolveReport r = solve_network(shared, rhs, on_shares, settings);
+    const SolveReport r = solve_network(shared, rhs, on_shares, settings_here);
     check(r.converged && same_bits_at(on_shares, on_rows, s.element) && r.iterations == w.iterations,
           name + ": " + solver + " on the shares gives the bits it gives on the whole domain's rows (" +
               std::to_string(r.iterations) + " iterations)");
   }
+  // Without cells the aggregates grow from the graph, over the whole
+  // domain on every rank as on one: the same ones, and x to the tolerance.
+  SolverSettings grown = cg;
+  grown.name = "deflated-ssor-cg";
+  grown.tolerance = 1e-12;
+  std::vector<double> x_rows(d.count(), 0.0), x_alone(d.count(), 0.0);
+  const SolveReport g_rows = solve_network(together, system.rhs, x_rows, grown);
+  const SolveReport g_alone = solve_network(alone, system.rhs, x_alone, grown);
+  check(g_rows.converged && g_rows.aggregates == g_alone.aggregates && g_alone.aggregates > 1 &&
+            relative_difference(x_rows, x_alone) <= 1e-9,
+        name + ": deflated-ssor-cg with aggregates grown from the graph: one rank's aggregates (" +
+            std::to_string(g_rows.aggregates) + ") on all ranks, and its x to the tolerance");
 }
 
 void check_share_components(const Domain& d, const std::string& name) {
@@ -291,6 +317,22 @@ void check_share_electric(const Domain& d, const std::string& name, bool face) {
             std::to_string(on_shares.report.iterations) + " iterations)");
   check(std::abs(on_shares.resistance - a.resistance) <= 1e-8 * a.resistance,
         what + ": ssor-cg's R on the shares agrees with cg's to the tolerance");
+  // deflated-ssor-cg deflates on the whole domain's cells, made on the
+  // shares by their ranks together: again the bits of the whole domain's
+  // rows, with its aggregates.
+  ElectricSettings deflated = ssor, deflated_on_rows = ssor_on_rows;
+  deflated.solver.name = deflated_on_rows.solver.name = "deflated-ssor-cg";
+  deflated.solver.aggregate_rows = deflated_on_rows.solver.aggregate_rows = 64;
+  const ElectricSolution f_rows = solve_electric(d, net, bc, deflated_on_rows);
+  const ElectricSolution f_shares = solve_electric(s, local, bc, deflated, all);
+  check(same_bits_at(f_shares.potential, f_rows.potential, s.element) &&
+            f_shares.report.iterations == f_rows.report.iterations &&
+            f_shares.report.aggregates == f_rows.report.aggregates && f_rows.report.aggregates > 1,
+        what + ": deflated-ssor-cg on the shares gives the bits of the whole domain's rows (" +
+            std::to_string(f_shares.report.iterations) + " iterations, " + std::to_string(f_shares.report.aggregates) +
+            " aggregates)");
+  check(std::abs(f_shares.resistance - a.resistance) <= 1e-8 * a.resistance,
+        what + ": deflated-ssor-cg's R on the shares agrees with cg's to the tolerance");
   // The share's fields made whole on every rank: the one-rank fields.
   check(same_bits(whole_element_field(s, t.potential, all), a.potential) &&
             same_bits(whole_bond_field(s, t.current, all), a.current) &&
@@ -391,6 +433,18 @@ void check_share_thermal(const Domain& d, const std::string& name) {
         name + ": ssor-cg's thermal steady state on the shares agrees with the whole domain's (" +
             std::to_string(relative_difference(T_share, whole_at)) + ")");
   check(relative_difference(T_whole, a.steady) <= 1e-8, name + ": ssor-cg's thermal steady state agrees with cg's");
+  // The same deflated (the whole domain's cells, made on the shares by
+  // their ranks together).
+  ssor.name = "deflated-ssor-cg";
+  ssor.aggregate_rows = 64;
+  const auto [D_whole, d_whole] = steady_with(whole, nullptr);
+  const auto [D_share, d_share] = steady_with(shared, &s.element);
+  for (std::size_t l = 0; l < s.element.size(); ++l) whole_at[l] = D_whole[s.element[l]];
+  check(d_whole.converged && d_share.converged && d_share.aggregates == d_whole.aggregates && d_whole.aggregates > 1,
+        name + ": deflated-ssor-cg's thermal steady state converges, whole and on the shares, on the same aggregates");
+  check(relative_difference(D_share, whole_at) <= 1e-8 && relative_difference(D_whole, a.steady) <= 1e-8,
+        name + ": deflated-ssor-cg's thermal steady state on the shares agrees with the whole domain's and with cg's (" +
+            std::to_string(relative_difference(D_share, whole_at)) + ")");
 }
 
 // A 320-element bar: two reduction blocks, so on 3 ranks one rank's share
@@ -571,6 +625,31 @@ void check_domain(const Domain& d, const std::string& name) {
   check(s.report.iterations < 0.6 * c.report.iterations, name + ": ssor-cg on all ranks needs under 0.6 of cg's iterations (" +
                                                            std::to_string(s.report.iterations) + " against " +
                                                            std::to_string(c.report.iterations) + ")");
+  // Deflation across the ranks: every rank numbers the same aggregates as
+  // one rank and solves the same coarse system, its E and Z^T v summed over
+  // the ranks; the blocks follow the ranks as for ssor-cg, so to the
+  // tolerance. Every rank must hold the same E, or the ranks' coarse
+  // solutions would differ and the CG lose its way: the iterations stay
+  // within a few of one rank's, and fewer than ssor-cg's on the same ranks.
+  ElectricSettings deflated = ssor, deflated_alone = ssor_alone;
+  deflated.solver.name = deflated_alone.solver.name = "deflated-ssor-cg";
+  deflated.solver.aggregate_rows = deflated_alone.solver.aggregate_rows = 64;
+  const ElectricSolution f = solve_electric(d, net, bc, deflated);
+  const ElectricSolution f1 = solve_electric(d, net, bc, deflated_alone);
+  check(f.report.converged && f.report.residual <= 1e-12, name + ": deflated-ssor-cg on all ranks converges to 1e-12");
+  check(f.report.aggregates == f1.report.aggregates && f.report.aggregates > 1,
+        name + ": deflated-ssor-cg on all ranks has one rank's aggregates (" + std::to_string(f.report.aggregates) + ")");
+  check(relative_difference(f.potential, c.potential) <= 1e-9,
+        name + ": deflated-ssor-cg on all ranks agrees with cg on one (" +
+            std::to_string(relative_difference(f.potential, c.potential)) + ")");
+  check(relative_difference(f.current, c.current) <= 1e-7 && std::abs(f.resistance / c.resistance - 1) <= 1e-9,
+        name + ": and so do its currents and R");
+  const double saved = static_cast<double>(f.report.iterations) / s.report.iterations,
+               saved_alone = static_cast<double>(f1.report.iterations) / s1.report.iterations;
+  check(saved <= 1.25 * saved_alone,
+        name + ": deflated-ssor-cg on all ranks takes " + std::to_string(f.report.iterations) + " iterations against ssor-cg's " +
+            std::to_string(s.report.iterations) + " (one rank: " + std::to_string(f1.report.iterations) + " against " +
+            std::to_string(s1.report.iterations) + ")");
 
   // Heat: Joule sources, one face held, an implicit step and the steady state.
   ThermalConditions tc;
@@ -619,8 +698,10 @@ void check_domain(const Domain& d, const std::string& name) {
           name + ": a rank with other conductances is refused (got \"" + message + "\")");
   }
   if (all.rank() == 0)
-    std::printf("%s: %zu elements, %d ranks: R = %.12e ohm, %d CG iterations\n", name.c_str(), d.count(), all.size(),
-                t.resistance, t.report.iterations);
+    std::printf("%s: %zu elements, %d ranks: R = %.12e ohm, %d CG iterations; ssor-cg %d (one rank %d), "
+                "deflated-ssor-cg %d on %zu aggregates (one rank %d)\n",
+                name.c_str(), d.count(), all.size(), t.resistance, t.report.iterations, s.report.iterations,
+                s1.report.iterations, f.report.iterations, f.report.aggregates, f1.report.iterations);
 }
 }  // namespace
 
