@@ -137,7 +137,7 @@ class HeatConduction {
   // (levels collective on a share, where nothing deflates).
   SolverSettings swept(const SolverSettings& solver) const;
   mutable std::vector<std::int32_t> sweep_levels_, coarse_cells_;
-  mutable bool sweep_levels_made_ = false;
+  mutable bool sweep_levels_made_ = false, coarse_cells_made_ = false;  // (a share may hold no element)
 
   void impose_conditions();  // free_ and imposed_ from bc_, checked
   std::unique_ptr<NetworkLaplacian> operator_on(const std::vector<char>& free, const std::vector<double>& shift,

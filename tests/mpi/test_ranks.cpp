@@ -23,7 +23,8 @@
 //     the bits they give on the whole domain's rows on the same ranks;
 //     deflated-ssor-cg on all ranks (cells or aggregates grown from the
 //     graph) has one rank's aggregates and agrees with one rank to the
-//     tolerance, in few more iterations than one rank's; the connected components
+//     tolerance, in few more iterations than one rank's, also where a
+//     share holds no element (its collectives taken by every rank); the connected components
 //     found on the shares are the one-rank ones, with bonds cut so that
 //     components cross ranks and single elements float; the whole
 //     electrical solve on the shares (held and face electrodes, an
@@ -504,6 +505,26 @@ void check_empty_share() {
   check(same_bits(whole_element_field(s, T_share, all), T_whole) &&
             same_bits(whole_element_field(s, steady_share, all), steady_whole),
         name + ": explicit steps and the steady state on the shares");
+  // deflated-ssor-cg with a share that holds nothing: its collectives (the
+  // cells, the coarse matrix, the coarse sums) taken by every rank, twice
+  // (the cells are made once and kept), and the answer cg's to the tolerance.
+  ElectricSettings deflated = cg;
+  deflated.solver.name = "deflated-ssor-cg";
+  deflated.solver.aggregate_rows = 16;
+  const ElectricSolution f = solve_electric(s, build_network(s.domain, surfaces), bc, deflated, all);
+  check(f.report.converged && f.report.aggregates > 1 && std::abs(f.resistance / a.resistance - 1) <= 1e-8,
+        name + ": deflated-ssor-cg on the shares (" + std::to_string(f.report.aggregates) + " aggregates): cg's R");
+  SolverSettings deflated_heat = solver;
+  deflated_heat.name = "deflated-ssor-cg";
+  deflated_heat.aggregate_rows = 16;
+  std::vector<double> T_twice(shared.free().size(), 300.0);
+  shared.impose(T_twice);
+  for (int k = 0; k < 2; ++k) shared.step_implicit(T_twice, shared.sources({}), 1e-3, deflated_heat);
+  std::vector<double> T_cg(whole.free().size(), 300.0);
+  whole.impose(T_cg);
+  for (int k = 0; k < 2; ++k) whole.step_implicit(T_cg, whole.sources({}), 1e-3, solver);
+  check(relative_difference(whole_element_field(s, T_twice, all), T_cg) <= 1e-8,
+        name + ": two implicit heat steps with deflated-ssor-cg on the shares: cg's temperatures");
 }
 
 template <class T>
