@@ -277,8 +277,8 @@ Deflation::Deflation(const NetworkLaplacian& K, const std::vector<index_t>& row_
     for (std::size_t k = 0; k < m; ++k)
       if (member_start_[k + 1] > member_start_[k] || column_start_[k + 1] > column_start_[k])
         reached.push_back(static_cast<std::int64_t>(k));
-    reached_.assign(reached.begin(), reached.end());
     reached_by_all_ = ranks_.concatenate(reached);
+    reached_ = std::move(reached);
   }
 }
 
@@ -361,19 +361,42 @@ void Deflation::add_prolonged(const std::vector<double>& y, double* x) const {
   });
 }
 
+namespace {
+// The grid of coarse_cells: cubes of edge 2 r (rows)^(1/3), r the mean
+// radius, from the domain's lowest corner; key(i) numbers element i's
+// cube in the grid.
+struct CellGrid {
+  const std::vector<double>* x[3];
+  double low[3], edge;
+  std::int64_t count[3];
+  // low and high: the domain's corners; mean: its mean radius.
+  CellGrid(const Domain& d, const double (&lowest)[3], const double (&highest)[3], double mean, std::size_t rows)
+      : x{&d.x, &d.y, &d.z}, edge(2.0 * mean * std::cbrt(static_cast<double>(std::max<std::size_t>(rows, 1)))) {
+    for (int k = 0; k < 3; ++k) {
+      low[k] = lowest[k];
+      count[k] = static_cast<std::int64_t>((highest[k] - lowest[k]) / edge) + 1;
+    }
+  }
+  std::int64_t key(std::size_t i) const {
+    std::int64_t at = 0;
+    for (int k = 2; k >= 0; --k)
+      at = at * count[k] + std::min(count[k] - 1, static_cast<std::int64_t>(((*x[k])[i] - low[k]) / edge));
+    return at;
+  }
+  double cells() const { return static_cast<double>(count[0]) * static_cast<double>(count[1]) * static_cast<double>(count[2]); }
+};
+}  // namespace
+
 std::vector<std::int32_t> coarse_cells(const Subdomain& share, std::size_t rows, const Communicator& ranks) {
   const Domain& d = share.domain;
   const std::size_t n = d.count();
   // The grid of the whole domain: the mean radius, the corner and the
   // extent over every rank's own elements.
-  double radii = 0.0;
-  for (std::size_t l = share.owned_begin; l < share.owned_end; ++l) radii += d.radius[l];
-  const std::vector<double> parts = ranks.concatenate(std::vector<double>{radii});
-  radii = parts[0];
-  for (std::size_t r = 1; r < parts.size(); ++r) radii += parts[r];
   const auto total = static_cast<double>(ranks.total(share.owned()));
   if (total == 0) return std::vector<std::int32_t>(n, 0);
-  const double edge = 2.0 * (radii / total) * std::cbrt(static_cast<double>(std::max<std::size_t>(rows, 1)));
+  double radii = 0.0;
+  for (std::size_t l = share.owned_begin; l < share.owned_end; ++l) radii += d.radius[l];
+  radii = ranks.ordered_total(radii);
   const std::vector<double>* x[3] = {&d.x, &d.y, &d.z};
   std::vector<double> extreme(6, -std::numeric_limits<double>::infinity());  // -low, high per axis
   for (std::size_t l = share.owned_begin; l < share.owned_end; ++l)
@@ -382,30 +405,17 @@ std::vector<std::int32_t> coarse_cells(const Subdomain& share, std::size_t rows,
       extreme[3 + k] = std::max(extreme[3 + k], (*x[k])[l]);
     }
   ranks.largest(extreme);
-  double low[3];
-  std::int64_t count[3];
-  for (int k = 0; k < 3; ++k) {
-    low[k] = -extreme[k];
-    count[k] = static_cast<std::int64_t>((extreme[3 + k] - low[k]) / edge) + 1;
-  }
-  auto key_of = [&](std::size_t l) {
-    std::int64_t key = 0;
-    for (int k = 2; k >= 0; --k)
-      key = key * count[k] + std::min(count[k] - 1, static_cast<std::int64_t>(((*x[k])[l] - low[k]) / edge));
-    return key;
-  };
-  // Each key numbered by its first element in the domain's order (global
+  const double low[3] = {-extreme[0], -extreme[1], -extreme[2]}, high[3] = {extreme[3], extreme[4], extreme[5]};
+  const CellGrid grid(d, low, high, radii / total, Deflation::rows_for(static_cast<std::size_t>(total), rows));
+  // Each cube numbered by its first element in the domain's order (global
   // indices increase with the local ones): this rank's own first, then the
-  // least over the ranks, key and element side by side.
-  std::vector<std::int64_t> firsts;
-  std::unordered_map<std::int64_t, std::size_t> slot;
-  for (std::size_t l = share.owned_begin; l < share.owned_end; ++l)
-    if (slot.try_emplace(key_of(l), firsts.size()).second) {
-      firsts.push_back(key_of(l));
-      firsts.push_back(share.element[l]);
-    }
-  const std::vector<std::int64_t> all = ranks.concatenate(firsts);
+  // least over the ranks, gathered as (key, element) pairs.
   std::unordered_map<std::int64_t, std::int64_t> first_of;
+  for (std::size_t l = share.owned_begin; l < share.owned_end; ++l) first_of.try_emplace(grid.key(l), share.element[l]);
+  std::vector<std::int64_t> pairs;
+  for (const auto& [key, first] : first_of) pairs.insert(pairs.end(), {key, first});
+  const std::vector<std::int64_t> all = ranks.concatenate(pairs);
+  first_of.clear();
   for (std::size_t q = 0; q < all.size(); q += 2) {
     const auto [at, made] = first_of.try_emplace(all[q], all[q + 1]);
     if (!made) at->second = std::min(at->second, all[q + 1]);
@@ -417,7 +427,7 @@ std::vector<std::int32_t> coarse_cells(const Subdomain& share, std::size_t rows,
   std::unordered_map<std::int64_t, std::int32_t> number;
   for (std::size_t q = 0; q < order.size(); ++q) number[order[q].second] = static_cast<std::int32_t>(q);
   std::vector<std::int32_t> cell(n);
-  for (std::size_t l = 0; l < n; ++l) cell[l] = number.at(key_of(l));  // a ghost's key is its owner's
+  for (std::size_t l = 0; l < n; ++l) cell[l] = number.at(grid.key(l));  // a ghost's key is its owner's
   return cell;
 }
 
@@ -428,37 +438,29 @@ std::vector<std::int32_t> coarse_cells(const Domain& d, std::size_t rows) {
   double mean = 0.0;
   for (double r : d.radius) mean += r;
   mean /= static_cast<double>(n);
-  const double edge = 2.0 * mean * std::cbrt(static_cast<double>(std::max<std::size_t>(rows, 1)));
   const std::vector<double>* x[3] = {&d.x, &d.y, &d.z};
-  double low[3];
-  std::int64_t count[3];
+  double low[3], high[3];
   for (int k = 0; k < 3; ++k) {
     const auto [lo, hi] = std::minmax_element(x[k]->begin(), x[k]->end());
     low[k] = *lo;
-    count[k] = static_cast<std::int64_t>((*hi - *lo) / edge) + 1;
+    high[k] = *hi;
   }
-  // Cells numbered in the grid, then densely as the elements meet them:
-  // through a table where the grid is not much larger than the domain, else
-  // a hash (a domain that fills little of its box).
-  auto key_of = [&](std::size_t i) {
-    std::int64_t key = 0;
-    for (int k = 2; k >= 0; --k)
-      key = key * count[k] + std::min(count[k] - 1, static_cast<std::int64_t>(((*x[k])[i] - low[k]) / edge));
-    return key;
-  };
-  const double grid = static_cast<double>(count[0]) * static_cast<double>(count[1]) * static_cast<double>(count[2]);
+  const CellGrid grid(d, low, high, mean, Deflation::rows_for(n, rows));
+  // Cubes numbered densely as the elements meet them: through a table
+  // where the grid is not much larger than the domain, else a hash (a
+  // domain that fills little of its box).
   std::int32_t next = 0;
-  if (grid <= 4.0 * static_cast<double>(n) + 1024.0) {
-    std::vector<std::int32_t> dense(static_cast<std::size_t>(grid), -1);
+  if (grid.cells() <= 4.0 * static_cast<double>(n) + 1024.0) {
+    std::vector<std::int32_t> dense(static_cast<std::size_t>(grid.cells()), -1);
     for (std::size_t i = 0; i < n; ++i) {
-      std::int32_t& to = dense[static_cast<std::size_t>(key_of(i))];
+      std::int32_t& to = dense[static_cast<std::size_t>(grid.key(i))];
       if (to < 0) to = next++;
       cell[i] = to;
     }
   } else {
     std::unordered_map<std::int64_t, std::int32_t> dense;
     for (std::size_t i = 0; i < n; ++i) {
-      const auto [at, made] = dense.try_emplace(key_of(i), next);
+      const auto [at, made] = dense.try_emplace(grid.key(i), next);
       if (made) ++next;
       cell[i] = at->second;
     }

@@ -95,8 +95,7 @@ class Deflation {
   const Communicator& ranks_;
   // Several ranks: the aggregates this rank's sums reach, and every rank's
   // list in rank order (how the gathered parts line up).
-  std::vector<index_t> reached_;
-  std::vector<std::int64_t> reached_by_all_;
+  std::vector<std::int64_t> reached_, reached_by_all_;
 
   // The aggregates' positions (their rows in increasing order).
   std::vector<std::int64_t> member_start_;
@@ -117,8 +116,9 @@ class Deflation {
 };
 
 // One cell per element of d: cubes of edge 2 r (rows)^(1/3), r the mean
-// radius (about `rows` elements each in a dense packing or a lattice),
-// numbered as the elements meet them.
+// radius (about `rows` elements each in a dense packing or a lattice; rows
+// 0: Deflation::rows_for the element count), numbered as the elements
+// meet them.
 std::vector<std::int32_t> coarse_cells(const Domain& d, std::size_t rows);
 // The same cells on a rank's share of the domain (parallel/subdomain.h),
 // one per element it holds, ghosts included, numbered as on the whole

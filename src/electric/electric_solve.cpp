@@ -304,9 +304,8 @@ ElectricSolution solve(const Domain& d, const ElectricalNetwork& net, const Elec
   // on a share, the whole domain's grid, made by its ranks together.
   std::vector<std::int32_t> cells;
   if (uses_coarse_cells(solver_settings.name) && !solver_settings.coarse_cells) {
-    const std::size_t asked = solver_settings.aggregate_rows;
-    cells = at.share ? coarse_cells(*at.share, Deflation::rows_for(at.ranks->total(at.share->owned()), asked), *at.ranks)
-                     : coarse_cells(d, Deflation::rows_for(d.count(), asked));
+    const std::size_t rows = solver_settings.aggregate_rows;
+    cells = at.share ? coarse_cells(*at.share, rows, *at.ranks) : coarse_cells(d, rows);
     solver_settings.coarse_cells = &cells;
   }
   NetworkSolver solver(K, solver_settings.name);  // set up once for the refinement rounds too

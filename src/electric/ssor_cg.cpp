@@ -1036,13 +1036,7 @@ SolveReport ssor_cg(const SsorSystem& A, const NetworkLaplacian& K, const std::v
           A.coarse_correction(r0, u);
           A.transformed_rhs(r0, b_hat);
           u_hat.assign(A.size(), 0.0);
-          double b_squared = std::inner_product(b.begin(), b.end(), b.begin(), 0.0);
-          if (ranks.distributed()) {  // each rank's part, summed in rank order
-            const std::vector<double> parts = ranks.concatenate(std::vector<double>{b_squared});
-            b_squared = parts[0];
-            for (std::size_t r = 1; r < parts.size(); ++r) b_squared += parts[r];
-          }
-          cg.reference_norm = std::sqrt(b_squared);
+          cg.reference_norm = std::sqrt(ranks.ordered_total(std::inner_product(b.begin(), b.end(), b.begin(), 0.0)));
           const SolveReport r = conjugate_gradient(A, b_hat, u_hat, scaling, cg);
           A.original_solution(r0, u_hat, d);
           for (std::size_t i = 0; i < u.size(); ++i) u[i] += d[i];

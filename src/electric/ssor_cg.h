@@ -185,7 +185,7 @@ class SsorSystem final : public LinearOperator {
   void backward_sweep(const std::vector<double>& x_hat, std::vector<double>& x) const;
   // Deflation of the smoothest errors ("deflated-ssor-cg", deflation.h):
   // aggregates of K's rows, the cells where given (one per element of K's
-  // graph), else grown in sweep order up to `rows` rows; rows 0: none. On one
+  // graph), else grown from the graph up to `rows` rows; rows 0: none. On one
   // rank or several (on a share with its cells). refill drops it (deflate
   // again for the new K).
   void deflate(const NetworkLaplacian& K, std::size_t rows, const std::vector<std::int32_t>* cells = nullptr);

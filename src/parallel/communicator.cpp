@@ -165,6 +165,14 @@ std::uint64_t Communicator::total(std::uint64_t mine) const {
   return mine;
 }
 
+double Communicator::ordered_total(double mine) const {
+  if (!distributed()) return mine;
+  const std::vector<double> all = concatenate(std::vector<double>{mine});
+  double total = all[0];
+  for (std::size_t r = 1; r < all.size(); ++r) total += all[r];
+  return total;
+}
+
 double Communicator::largest(double mine) const {
   require_all("a reduction");
   if (distributed()) MPI_Allreduce(MPI_IN_PLACE, &mine, 1, MPI_DOUBLE, MPI_MAX, comm_);

@@ -69,6 +69,9 @@ class Communicator {
   std::vector<std::int64_t> union_of(std::vector<std::int64_t> mine) const;
   // The sum over the ranks (exact: integers).
   std::uint64_t total(std::uint64_t mine) const;
+  // The sum over the ranks, in rank order (each rank's value gathered):
+  // the same bits on every rank, for a given number of ranks.
+  double ordered_total(double mine) const;
   // The largest value over the ranks (exact).
   double largest(double mine) const;
   // The largest of each entry over the ranks (exact), in place: several

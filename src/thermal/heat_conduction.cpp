@@ -270,10 +270,7 @@ SolverSettings HeatConduction::swept(const SolverSettings& solver) const {
   if (uses_coarse_cells(s.name) && !s.coarse_cells) {
     // (on a share the grid of the whole domain, made by all its ranks together)
     if (!coarse_cells_made_)
-      coarse_cells_ =
-          share_ ? coarse_cells(*share_, Deflation::rows_for(share_ranks_->total(share_->owned()), s.aggregate_rows),
-                                *share_ranks_)
-                 : coarse_cells(d_, Deflation::rows_for(d_.count(), s.aggregate_rows));
+      coarse_cells_ = share_ ? coarse_cells(*share_, s.aggregate_rows, *share_ranks_) : coarse_cells(d_, s.aggregate_rows);
     coarse_cells_made_ = true;
     s.coarse_cells = &coarse_cells_;
   }
