@@ -269,9 +269,9 @@ SolverSettings HeatConduction::swept(const SolverSettings& solver) const {
   SolverSettings s = solver;
   if (uses_coarse_cells(s.name) && !s.coarse_cells) {
     // (on a share the grid of the whole domain, made by all its ranks together)
-    if (!coarse_cells_made_)
+    if (coarse_cells_rows_ != s.aggregate_rows)
       coarse_cells_ = share_ ? coarse_cells(*share_, s.aggregate_rows, *share_ranks_) : coarse_cells(d_, s.aggregate_rows);
-    coarse_cells_made_ = true;
+    coarse_cells_rows_ = s.aggregate_rows;
     s.coarse_cells = &coarse_cells_;
   }
   if (!uses_sweep_levels(s.name) || s.sweep_levels) return s;

@@ -16,6 +16,7 @@
 // Both time steps conserve sum_i C_i T_i + (heat in) exactly in exact
 // arithmetic: the conduction terms cancel pairwise.
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -134,10 +135,12 @@ class HeatConduction {
   // (electric/sweep_order.h), unless the settings name levels; and
   // deflated-ssor-cg deflates on cubes of the domain (electric/deflation.h)
   // unless they name cells: solver with those levels and cells, made once
-  // (levels collective on a share, where nothing deflates).
+  // (levels collective on a share, where nothing deflates), the cells again
+  // for other aggregate_rows.
   SolverSettings swept(const SolverSettings& solver) const;
   mutable std::vector<std::int32_t> sweep_levels_, coarse_cells_;
-  mutable bool sweep_levels_made_ = false, coarse_cells_made_ = false;  // (a share may hold no element)
+  mutable bool sweep_levels_made_ = false;  // (a share may hold no element)
+  mutable std::optional<std::size_t> coarse_cells_rows_;  // the aggregate_rows coarse_cells_ were made for
 
   void impose_conditions();  // free_ and imposed_ from bc_, checked
   std::unique_ptr<NetworkLaplacian> operator_on(const std::vector<char>& free, const std::vector<double>& shift,

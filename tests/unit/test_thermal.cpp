@@ -128,7 +128,10 @@ TEST_CASE("implicit steps keep their solver's set-up: the same bits as a solver 
     const std::vector<double> Q = kept.sources(s.joule_power());
     const double dt = 4 * kept.explicit_step_limit();
     std::vector<double> T_kept = s.temperature(), T_fresh = s.temperature();
-    for (int step = 0; step < 3; ++step) {
+    for (int step = 0; step < 4; ++step) {
+      // (the last step deflates on cubes of 8 elements, 9 of them, where the
+      // automatic size makes one: the kept cells must follow)
+      if (step == 3) settings.aggregate_rows = 8;
       kept.step_implicit(T_kept, Q, dt, settings);
       s.heat_conduction().step_implicit(T_fresh, Q, dt, settings);
     }
