@@ -385,6 +385,24 @@ struct CellGrid {
   }
   double cells() const { return static_cast<double>(count[0]) * static_cast<double>(count[1]) * static_cast<double>(count[2]); }
 };
+
+// The mean radius of elements [begin, end) over the ranks, summed exactly:
+// each radius in whole units of 2^-32 of the power of two above the largest
+// (at most 2^32 units each, so 2^31 elements fit in 64 bits). Integers add
+// in any order to the same total, so the edge is the same bits however the
+// elements are numbered or shared out, and an element within round-off of
+// a cube's face falls in the same cube on any number of ranks. (The units
+// drop 2^-32 of a radius: nothing, for a cube's edge.)
+double mean_radius(const Domain& d, std::size_t begin, std::size_t end, const Communicator& ranks) {
+  double largest = 0.0;
+  for (std::size_t i = begin; i < end; ++i) largest = std::max(largest, d.radius[i]);
+  int exponent = 0;
+  std::frexp(ranks.largest(largest), &exponent);
+  const double unit = std::ldexp(1.0, exponent - 32);
+  std::uint64_t units = 0;
+  for (std::size_t i = begin; i < end; ++i) units += static_cast<std::uint64_t>(d.radius[i] / unit);
+  return static_cast<double>(ranks.total(units)) * unit / static_cast<double>(ranks.total(end - begin));
+}
 }  // namespace
 
 std::vector<std::int32_t> coarse_cells(const Subdomain& share, std::size_t rows, const Communicator& ranks) {
@@ -394,9 +412,7 @@ std::vector<std::int32_t> coarse_cells(const Subdomain& share, std::size_t rows,
   // extent over every rank's own elements.
   const auto total = static_cast<double>(ranks.total(share.owned()));
   if (total == 0) return std::vector<std::int32_t>(n, 0);
-  double radii = 0.0;
-  for (std::size_t l = share.owned_begin; l < share.owned_end; ++l) radii += d.radius[l];
-  radii = ranks.ordered_total(radii);
+  const double mean = mean_radius(d, share.owned_begin, share.owned_end, ranks);
   const std::vector<double>* x[3] = {&d.x, &d.y, &d.z};
   std::vector<double> extreme(6, -std::numeric_limits<double>::infinity());  // -low, high per axis
   for (std::size_t l = share.owned_begin; l < share.owned_end; ++l)
@@ -406,7 +422,7 @@ std::vector<std::int32_t> coarse_cells(const Subdomain& share, std::size_t rows,
     }
   ranks.largest(extreme);
   const double low[3] = {-extreme[0], -extreme[1], -extreme[2]}, high[3] = {extreme[3], extreme[4], extreme[5]};
-  const CellGrid grid(d, low, high, radii / total, Deflation::rows_for(static_cast<std::size_t>(total), rows));
+  const CellGrid grid(d, low, high, mean, Deflation::rows_for(static_cast<std::size_t>(total), rows));
   // Each cube numbered by its first element in the domain's order (global
   // indices increase with the local ones): this rank's own first, then the
   // least over the ranks, gathered as (key, element) pairs.
@@ -435,9 +451,7 @@ std::vector<std::int32_t> coarse_cells(const Domain& d, std::size_t rows) {
   const std::size_t n = d.count();
   std::vector<std::int32_t> cell(n, 0);
   if (n == 0) return cell;
-  double mean = 0.0;
-  for (double r : d.radius) mean += r;
-  mean /= static_cast<double>(n);
+  const double mean = mean_radius(d, 0, n, Communicator::self());
   const std::vector<double>* x[3] = {&d.x, &d.y, &d.z};
   double low[3], high[3];
   for (int k = 0; k < 3; ++k) {

@@ -118,15 +118,14 @@ class Deflation {
 // One cell per element of d: cubes of edge 2 r (rows)^(1/3), r the mean
 // radius (about `rows` elements each in a dense packing or a lattice; rows
 // 0: Deflation::rows_for the element count), numbered as the elements
-// meet them.
+// meet them. The mean is summed exactly (in fixed point), so the cubes
+// are the same whatever the elements' numbering.
 std::vector<std::int32_t> coarse_cells(const Domain& d, std::size_t rows);
 // The same cells on a rank's share of the domain (parallel/subdomain.h),
 // one per element it holds, ghosts included, numbered as on the whole
-// domain: the grid's corner and extent are taken over all the ranks, and
-// the mean radius too, its sum in rank order (an edge that may differ from
-// the whole domain's in its last bit, which moves an element to another
-// cell only where it lies within round-off of a cell's face). Every rank
-// calls it together.
+// domain: the grid's corner, extent and mean radius are taken over all
+// the ranks, exactly (largest values and integer sums), so the edge is the
+// whole domain's to the bit. Every rank calls it together.
 std::vector<std::int32_t> coarse_cells(const Subdomain& share, std::size_t rows, const Communicator& ranks);
 
 }  // namespace ohm

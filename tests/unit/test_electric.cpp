@@ -14,6 +14,7 @@
 #include <numeric>
 #include <numbers>
 #include <random>
+#include <set>
 
 #include "core/parallel_for.h"
 #include "core/error.h"
@@ -701,6 +702,38 @@ TEST_CASE("deflated-ssor-cg: the direct solution in fewer iterations, the same b
   CHECK(r1.iterations == r2.iterations);
   CHECK(std::memcmp(x1.data(), x2.data(), x1.size() * sizeof(double)) == 0);
   for (std::size_t i = 0; i < p.d.count(); ++i) CHECK(std::abs(x1[i] - truth[i]) <= 1e-8);
+}
+
+TEST_CASE("coarse cells: a lattice's planes on the cubes' faces, the same cubes in any numbering") {
+  // Cubes of edge 2 r_mean rows^(1/3): 8 rows on a simple-cubic lattice of
+  // spacing s = 2 r make cubes of edge 2 s, whose faces run through every
+  // other plane of centres. Each cube then holds 2 x 2 x 2 elements.
+  const Domain block = test::cubic_block(8, 6, 4);
+  std::map<std::int32_t, int> held;
+  for (std::int32_t c : coarse_cells(block, 8)) ++held[c];
+  CHECK(held.size() == 4u * 3u * 2u);
+  for (const auto& [cell, count] : held) CHECK(count == 8);
+
+  // A packing renumbered at random: the same elements share a cube (the
+  // mean radius is summed exactly, so no order moves a face by a bit).
+  Domain d = test::packed_cylinder(2000);
+  std::vector<std::int64_t> order(d.count());
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), std::mt19937_64(7));
+  Domain shuffled = d;
+  permute_elements(shuffled, order);
+  for (const std::size_t rows : {8u, 32u, 256u}) {
+    INFO(rows << " rows per cube");
+    const std::vector<std::int32_t> cells = coarse_cells(d, rows), moved = coarse_cells(shuffled, rows);
+    std::map<std::int32_t, std::int32_t> as;  // a cube of d's as numbered in the shuffled domain
+    bool same = true;
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      const auto [at, made] = as.try_emplace(cells[static_cast<std::size_t>(order[k])], moved[k]);
+      same = same && at->second == moved[k];
+    }
+    CHECK(same);
+    CHECK(as.size() == std::set<std::int32_t>(moved.begin(), moved.end()).size());
+  }
 }
 
 TEST_CASE("ssor-cg keeps a lattice in its curve order: slabs orient every coupling alike, so SSOR is the same") {
