@@ -2,13 +2,122 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
 
 #include "core/parallel_for.h"
 
 namespace ohm {
 
+namespace {
+// What the contact sums read of the elements.
+struct ElementArrays {
+  const double *x, *y, *z, *vx, *vy, *vz, *radius;
+};
+// Element i's sums over its listed pairs.
+struct ContactSums {
+  double force[3] = {0, 0, 0};
+  double overlap = 0.0;  // of overlap / mean radius, over its pairs with j > i
+  index_t contacts = 0;  // its touching pairs with j > i (each contact once)
+};
+
+// Pair (i, j) added to i's sums: the linear law along the line of centres.
+[[gnu::always_inline]] inline void add_contact(const ElementArrays& e, const LinearContact& law, std::size_t i,
+                                               index_t j, ContactSums& s) {
+  const double d[3] = {e.x[i] - e.x[j], e.y[i] - e.y[j], e.z[i] - e.z[j]};  // from j to i
+  const double reach = e.radius[i] + e.radius[j], square = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+  // Most listed pairs are apart (within the skin, not touching): known
+  // without the square root where |d|^2 exceeds reach^2 by more than its
+  // round-off, so that the pairs kept are those the test below keeps.
+  if (square >= reach * reach * (1.0 + 1e-12)) return;
+  const double distance = std::sqrt(square);
+  const double overlap = reach - distance;
+  if (overlap <= 0.0 || distance == 0.0) return;
+  const double nrm[3] = {d[0] / distance, d[1] / distance, d[2] / distance};
+  const double approach =
+      -((e.vx[i] - e.vx[j]) * nrm[0] + (e.vy[i] - e.vy[j]) * nrm[1] + (e.vz[i] - e.vz[j]) * nrm[2]);
+  const double magnitude = law.normal_force(overlap, approach);
+  for (int a = 0; a < 3; ++a) s.force[a] += magnitude * nrm[a];
+  if (static_cast<std::size_t>(j) > i) {
+    s.overlap += overlap / (0.5 * reach);
+    ++s.contacts;
+  }
+}
+
+void sum_contacts_plain(const ElementArrays& e, const LinearContact& law, std::size_t i, const index_t* first,
+                        const index_t* last, ContactSums& s) {
+  for (const index_t* k = first; k < last; ++k) add_contact(e, law, i, *k, s);
+}
+
+#if defined(__x86_64__) || defined(__i386__)
+using Lanes = double __attribute__((vector_size(4 * sizeof(double))));
+using LaneMask = std::int64_t __attribute__((vector_size(4 * sizeof(std::int64_t))));
+
+bool cpu_has_wide_lanes() { return __builtin_cpu_supports("avx2"); }
+
+// v in every lane; a at four listed elements. (They return 256-bit vectors
+// but are always inlined into the AVX2 loop, so the calling convention gcc
+// warns of never applies.)
+#pragma GCC diagnostic ignored "-Wpsabi"
+template <class P>
+[[gnu::always_inline]] inline P all(double v) {
+  return P{v, v, v, v};
+}
+template <class P>
+[[gnu::always_inline]] inline P at(const double* a, const index_t* k) {
+  return P{a[k[0]], a[k[1]], a[k[2]], a[k[3]]};
+}
+
+// Four pairs at a time in 256-bit vectors: each lane makes the plain
+// path's operations in its order (no fused multiply-adds), a pair that
+// does not touch gives +0, which leaves a sum's bits as they were (a sum
+// that starts at +0 never holds -0), and the lanes are added to the sums
+// one after the other in the list's order: the same bits as
+// sum_contacts_plain, the many pairs apart costing no mispredicted branch.
+[[gnu::target("avx2")]] void sum_contacts_wide(const ElementArrays& e, const LinearContact& law, std::size_t i,
+                                               const index_t* first, const index_t* last, ContactSums& s) {
+  const Lanes x = all<Lanes>(e.x[i]), y = all<Lanes>(e.y[i]), z = all<Lanes>(e.z[i]);
+  const Lanes vx = all<Lanes>(e.vx[i]), vy = all<Lanes>(e.vy[i]), vz = all<Lanes>(e.vz[i]);
+  const Lanes r = all<Lanes>(e.radius[i]), zero = all<Lanes>(0.0);
+  const auto me = static_cast<std::int64_t>(i);
+  const index_t* k = first;
+  for (; last - k >= 4; k += 4) {
+    const Lanes d0 = x - at<Lanes>(e.x, k), d1 = y - at<Lanes>(e.y, k), d2 = z - at<Lanes>(e.z, k);
+    const Lanes reach = r + at<Lanes>(e.radius, k);
+    const Lanes distance = _mm256_sqrt_pd(d0 * d0 + d1 * d1 + d2 * d2);
+    const Lanes overlap = reach - distance;
+    const LaneMask touching = (overlap > zero) & (distance != zero);
+    const Lanes n0 = d0 / distance, n1 = d1 / distance, n2 = d2 / distance;
+    const Lanes approach =
+        -((vx - at<Lanes>(e.vx, k)) * n0 + (vy - at<Lanes>(e.vy, k)) * n1 + (vz - at<Lanes>(e.vz, k)) * n2);
+    const Lanes push = all<Lanes>(law.stiffness) * overlap + all<Lanes>(law.damping) * approach;
+    const Lanes magnitude = push > zero ? push : zero;  // std::max(0.0, push)
+    const Lanes f0 = touching ? magnitude * n0 : zero, f1 = touching ? magnitude * n1 : zero,
+                f2 = touching ? magnitude * n2 : zero;
+    const LaneMask counted = touching & (LaneMask{k[0], k[1], k[2], k[3]} > LaneMask{me, me, me, me});
+    const Lanes relative = counted ? overlap / (all<Lanes>(0.5) * reach) : zero;
+    for (int l = 0; l < 4; ++l) {
+      s.force[0] += f0[l];
+      s.force[1] += f1[l];
+      s.force[2] += f2[l];
+      s.overlap += relative[l];
+    }
+    s.contacts -= static_cast<index_t>(counted[0] + counted[1] + counted[2] + counted[3]);  // (true is -1)
+  }
+  for (; k < last; ++k) add_contact(e, law, i, *k, s);
+}
+#else
+bool cpu_has_wide_lanes() { return false; }
+constexpr auto sum_contacts_wide = sum_contacts_plain;
+#endif
+}  // namespace
+
 DemSystem::DemSystem(const Shape* container, double length_unit)
-    : container_(container), length_unit_(length_unit) {}
+    : container_(container), length_unit_(length_unit), wide_lanes_(cpu_has_wide_lanes()) {}
+
+void DemSystem::use_wide_lanes(bool wide) { wide_lanes_ = wide && cpu_has_wide_lanes(); }
 
 double DemSystem::wall_distance(const Vec3& p) const {
   return container_->distance(p * length_unit_) / length_unit_;
@@ -54,7 +163,18 @@ void DemSystem::drift() {
 }
 
 void DemSystem::refresh_neighbors() {
-  if (neighbors_.stale(x, y, z, radius)) neighbors_.build(x, y, z, radius, parameters_.skin);
+  if (!neighbors_.stale(x, y, z, radius)) return;
+  neighbors_.build(x, y, z, radius, parameters_.skin);
+  // Until the next build an element moves and grows by less than half the
+  // skin (NeighborList::stale), and the wall's distance, exact or a min / max
+  // of exact ones (geometry/shape.h), changes no faster than the element
+  // moves: one that can touch the wall before then lies within r + skin of
+  // it now. Only those look for the wall.
+  const double skin = parameters_.skin;
+  near_wall_.resize(count());
+  parallel_for(count(), [&](std::size_t i) {
+    near_wall_[i] = wall_distance(Vec3(x[i], y[i], z[i])) > -radius[i] - skin;
+  });
 }
 
 void DemSystem::compute_forces() {
@@ -69,28 +189,19 @@ void DemSystem::compute_forces() {
   const LinearContact& contact = parameters_.contact;
   const LinearContact& wall = parameters_.wall;
   const double gamma = parameters_.global_damping;
+  const ElementArrays elements{x.data(), y.data(), z.data(), vx.data(), vy.data(), vz.data(), radius.data()};
 #pragma omp parallel for schedule(dynamic, 512)
   for (std::size_t i = 0; i < n; ++i) {
-    double f[3] = {0, 0, 0};
-    for (std::int64_t k = neighbors_.offset[i]; k < neighbors_.offset[i + 1]; ++k) {
-      const index_t j = neighbors_.neighbor[k];
-      const double d[3] = {x[i] - x[j], y[i] - y[j], z[i] - z[j]};  // from j to i
-      const double distance = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-      const double overlap = radius[i] + radius[j] - distance;
-      if (overlap <= 0.0 || distance == 0.0) continue;
-      const double nrm[3] = {d[0] / distance, d[1] / distance, d[2] / distance};
-      const double approach = -((vx[i] - vx[j]) * nrm[0] + (vy[i] - vy[j]) * nrm[1] + (vz[i] - vz[j]) * nrm[2]);
-      const double magnitude = contact.normal_force(overlap, approach);
-      for (int a = 0; a < 3; ++a) f[a] += magnitude * nrm[a];
-      if (static_cast<std::size_t>(j) > i) {  // count each contact once
-        const double relative = overlap / (0.5 * (radius[i] + radius[j]));
-        overlap_sum_[i] += relative;
-        ++contact_count_[i];
-      }
-    }
+    ContactSums sums;
+    const index_t* first = neighbors_.neighbor.data() + neighbors_.offset[i];
+    const index_t* last = neighbors_.neighbor.data() + neighbors_.offset[i + 1];
+    (wide_lanes_ ? sum_contacts_wide : sum_contacts_plain)(elements, contact, i, first, last, sums);
+    double(&f)[3] = sums.force;
+    overlap_sum_[i] = sums.overlap;
+    contact_count_[i] = sums.contacts;
     // The container wall: contact with the nearest surface point.
     const Vec3 p(x[i], y[i], z[i]);
-    const double dw = wall_distance(p);
+    const double dw = near_wall_[i] ? wall_distance(p) : -radius[i];
     if (dw > -radius[i]) {
       const double overlap = radius[i] + dw;
       const Vec3 outward = wall_normal(p);

@@ -54,6 +54,10 @@ class DemSystem {
   // Forces only (after positions or radii change outside step()).
   void compute_forces();
   const ContactStatistics& statistics() const { return stats_; }
+  // The contact sums take four pairs at a time in 256-bit vectors where the
+  // CPU has AVX2, the same bits as pair by pair (false: pair by pair, which
+  // the tests compare them with).
+  void use_wide_lanes(bool wide);
 
  private:
   void half_kick();
@@ -70,6 +74,8 @@ class DemSystem {
   BlockSums sums_;
   std::vector<double> overlap_sum_;
   std::vector<index_t> contact_count_;
+  std::vector<char> near_wall_;  // may touch the wall before the next list build
+  bool wide_lanes_;
 };
 
 }  // namespace ohm
