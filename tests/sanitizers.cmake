@@ -1,7 +1,10 @@
 # The CI's sanitizer step (issue 8, point 5): builds a second copy of ohmdem
 # with AddressSanitizer and UndefinedBehaviorSanitizer (-O0, the hot loops at
-# -O1: ~2 min on 2 cores; the full sanitized test suite would take most of
-# the CI budget) and runs the Lua-level subset through it. Every sanitizer report is fatal
+# -O1; the full sanitized test suite would take most of the CI budget) and
+# runs the Lua-level subset through it. The copy is a unity build (the
+# sources compiled in batches, each header parsed once per batch): 2.8
+# against 4.3 min on 2 cores. Names in anonymous namespaces must then differ
+# between sources; a clash fails here as a redefinition. Every sanitizer report is fatal
 # (-fno-sanitize-recover=all), so a report fails the script's exit code; the
 # output is also searched for one, in case a report comes from a child.
 #
@@ -11,7 +14,7 @@ cmake_policy(SET CMP0007 NEW)  # keep the empty argument field of a run
 set(build ${WORKDIR}/sanitized)
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${build} -DCMAKE_BUILD_TYPE=None
                         -DCMAKE_CXX_FLAGS=-O0 -DOHMDEM_HOT_SOURCE_FLAGS=-O1
-                        -DOHMDEM_SANITIZE=address,undefined -DOHMDEM_TESTS=OFF
+                        -DOHMDEM_SANITIZE=address,undefined -DOHMDEM_TESTS=OFF -DCMAKE_UNITY_BUILD=ON
                 RESULT_VARIABLE code OUTPUT_QUIET)
 if(NOT code EQUAL 0)
   message(FATAL_ERROR "configuring the sanitized build failed (${code})")

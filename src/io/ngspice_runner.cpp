@@ -60,11 +60,6 @@ std::string tail(const std::string& log, std::size_t lines = 12) {
   return out;
 }
 
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 // Runs `program args...` in `folder` with stdout and stderr to `log`;
 // returns the exit status (or throws if it cannot start or was killed).
 int run_in(const std::string& program, const std::vector<std::string>& args, const fs::path& folder,
@@ -109,7 +104,7 @@ std::unordered_map<std::string, double> read_raw(const std::string& text, const 
         std::size_t index = 0;
         std::string name;
         if (!(w >> index >> name) || index != k) throw InputError("ngspice: " + where + ": bad variable line '" + line + "'");
-        names.push_back(lower(name));
+        names.push_back(spice_lower(name));
       }
     } else if (line.rfind("Values:", 0) == 0) {
       std::string word;
@@ -153,7 +148,7 @@ NgspiceResult run_ngspice(const Netlist& n, const std::string& deck_path) {
     throw InputError("ngspice: exited with status " + std::to_string(status) + " on " + out.deck + ":\n" + tail(out.log));
   std::istringstream lines(out.log);
   for (std::string line; std::getline(lines, line);) {
-    const std::string l = lower(line);
+    const std::string l = spice_lower(line);
     if (l.find("error") != std::string::npos || l.find("singular") != std::string::npos ||
         l.find("fatal") != std::string::npos || l.find("failed") != std::string::npos ||
         l.find("unknown") != std::string::npos)

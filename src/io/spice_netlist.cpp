@@ -26,11 +26,6 @@ int Netlist::find_node(const std::string& name) const {
 
 namespace {
 
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 std::string number(double v) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.17g", v);
@@ -69,7 +64,7 @@ std::string format_spice(const Netlist& n, const SpiceDeck& deck) {
 }
 
 double parse_spice_value(const std::string& token, const std::string& what) {
-  const std::string t = lower(token);
+  const std::string t = spice_lower(token);
   double v = 0.0;
   const char* begin = t.data();
   const char* end = t.data() + t.size();
@@ -143,7 +138,7 @@ std::vector<Card> read_cards(const std::string& text, const std::string& source,
       continue;
     }
     if (const auto semicolon = line.find(';'); semicolon != std::string::npos) line.erase(semicolon);
-    std::istringstream words(lower(line));
+    std::istringstream words(spice_lower(line));
     std::vector<std::string> w;
     for (std::string word; words >> word;) w.push_back(word);
     if (w.empty() || w[0][0] == '*') continue;
@@ -227,6 +222,11 @@ Netlist read_spice_file(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return parse_spice(text.str(), path);
+}
+
+std::string spice_lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
 }
 
 }  // namespace ohm

@@ -69,4 +69,8 @@ Netlist read_spice_file(const std::string& path);  // throws FileError if unread
 // "10u", "1kohm", "1e-3". Throws InputError with `what` if it is not one.
 double parse_spice_value(const std::string& token, const std::string& what);
 
+// s in lower case: SPICE's names, keywords and suffixes ignore case, and so
+// do ngspice's output files.
+std::string spice_lower(std::string s);
+
 }  // namespace ohm
