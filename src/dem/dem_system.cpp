@@ -139,7 +139,7 @@ void DemSystem::step() {
   half_kick();
   drift();
   refresh_neighbors();
-  compute_forces();
+  sum_forces();
   half_kick();
 }
 
@@ -179,6 +179,10 @@ void DemSystem::refresh_neighbors() {
 
 void DemSystem::compute_forces() {
   refresh_neighbors();
+  sum_forces();
+}
+
+void DemSystem::sum_forces() {
   const std::size_t n = count();
   overlap_sum_.assign(n, 0.0);
   contact_count_.assign(n, 0);

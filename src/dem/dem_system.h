@@ -2,7 +2,7 @@
 // The DEM loop: spheres under contact forces between themselves and against
 // the walls of a container shape, integrated with velocity Verlet.
 //
-//   step():  half_kick -> drift -> refresh_neighbors -> compute_forces -> half_kick
+//   step():  half_kick -> drift -> refresh_neighbors -> sum_forces -> half_kick
 //
 // Elements are a structure of arrays; forces are summed per element over its
 // Verlet list (no atomics, fixed order), so a run is bit-for-bit the same for
@@ -63,6 +63,7 @@ class DemSystem {
   void half_kick();
   void drift();
   void refresh_neighbors();
+  void sum_forces();  // on the current lists (compute_forces refreshes them first)
   Vec3 wall_normal(const Vec3& p) const;  // outward unit gradient of the distance
   double wall_distance(const Vec3& p) const;
 
