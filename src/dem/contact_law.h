@@ -13,6 +13,8 @@ struct LinearContact {
   double stiffness = 1.0;  // k, N/m (or reduced units)
   double damping = 0.0;    // c, N s/m
 
+  // (dem_system.cpp's contact sums make it in vectors too, four pairs at a
+  // time; a test holds them to the same bits.)
   double normal_force(double overlap, double approach_speed) const {
     return std::max(0.0, stiffness * overlap + damping * approach_speed);
   }

@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
 #endif
 
 #include "core/parallel_for.h"
+#include "core/wide_lanes.h"
 
 namespace ohm {
 
@@ -52,24 +52,6 @@ void sum_contacts_plain(const ElementArrays& e, const LinearContact& law, std::s
 }
 
 #if defined(__x86_64__) || defined(__i386__)
-using Lanes = double __attribute__((vector_size(4 * sizeof(double))));
-using LaneMask = std::int64_t __attribute__((vector_size(4 * sizeof(std::int64_t))));
-
-bool cpu_has_wide_lanes() { return __builtin_cpu_supports("avx2"); }
-
-// v in every lane; a at four listed elements. (They return 256-bit vectors
-// but are always inlined into the AVX2 loop, so the calling convention gcc
-// warns of never applies.)
-#pragma GCC diagnostic ignored "-Wpsabi"
-template <class P>
-[[gnu::always_inline]] inline P all(double v) {
-  return P{v, v, v, v};
-}
-template <class P>
-[[gnu::always_inline]] inline P at(const double* a, const index_t* k) {
-  return P{a[k[0]], a[k[1]], a[k[2]], a[k[3]]};
-}
-
 // Four pairs at a time in 256-bit vectors: each lane makes the plain
 // path's operations in its order (no fused multiply-adds), a pair that
 // does not touch gives +0, which leaves a sum's bits as they were (a sum
@@ -78,26 +60,27 @@ template <class P>
 // sum_contacts_plain, the many pairs apart costing no mispredicted branch.
 [[gnu::target("avx2")]] void sum_contacts_wide(const ElementArrays& e, const LinearContact& law, std::size_t i,
                                                const index_t* first, const index_t* last, ContactSums& s) {
-  const Lanes x = all<Lanes>(e.x[i]), y = all<Lanes>(e.y[i]), z = all<Lanes>(e.z[i]);
-  const Lanes vx = all<Lanes>(e.vx[i]), vy = all<Lanes>(e.vy[i]), vz = all<Lanes>(e.vz[i]);
-  const Lanes r = all<Lanes>(e.radius[i]), zero = all<Lanes>(0.0);
+  using P = WideLanes;
+  const P x = splat<P>(e.x[i]), y = splat<P>(e.y[i]), z = splat<P>(e.z[i]);
+  const P vx = splat<P>(e.vx[i]), vy = splat<P>(e.vy[i]), vz = splat<P>(e.vz[i]);
+  const P r = splat<P>(e.radius[i]), zero = splat<P>(0.0);
   const auto me = static_cast<std::int64_t>(i);
   const index_t* k = first;
   for (; last - k >= 4; k += 4) {
-    const Lanes d0 = x - at<Lanes>(e.x, k), d1 = y - at<Lanes>(e.y, k), d2 = z - at<Lanes>(e.z, k);
-    const Lanes reach = r + at<Lanes>(e.radius, k);
-    const Lanes distance = _mm256_sqrt_pd(d0 * d0 + d1 * d1 + d2 * d2);
-    const Lanes overlap = reach - distance;
-    const LaneMask touching = (overlap > zero) & (distance != zero);
-    const Lanes n0 = d0 / distance, n1 = d1 / distance, n2 = d2 / distance;
-    const Lanes approach =
-        -((vx - at<Lanes>(e.vx, k)) * n0 + (vy - at<Lanes>(e.vy, k)) * n1 + (vz - at<Lanes>(e.vz, k)) * n2);
-    const Lanes push = all<Lanes>(law.stiffness) * overlap + all<Lanes>(law.damping) * approach;
-    const Lanes magnitude = push > zero ? push : zero;  // std::max(0.0, push)
-    const Lanes f0 = touching ? magnitude * n0 : zero, f1 = touching ? magnitude * n1 : zero,
-                f2 = touching ? magnitude * n2 : zero;
-    const LaneMask counted = touching & (LaneMask{k[0], k[1], k[2], k[3]} > LaneMask{me, me, me, me});
-    const Lanes relative = counted ? overlap / (all<Lanes>(0.5) * reach) : zero;
+    const P d0 = x - gather<P>(e.x, k), d1 = y - gather<P>(e.y, k), d2 = z - gather<P>(e.z, k);
+    const P reach = r + gather<P>(e.radius, k);
+    const P distance = _mm256_sqrt_pd(d0 * d0 + d1 * d1 + d2 * d2);
+    const P overlap = reach - distance;
+    const WideMask touching = (overlap > zero) & (distance != zero);
+    const P n0 = d0 / distance, n1 = d1 / distance, n2 = d2 / distance;
+    const P approach = -((vx - gather<P>(e.vx, k)) * n0 + (vy - gather<P>(e.vy, k)) * n1 + (vz - gather<P>(e.vz, k)) * n2);
+    // LinearContact::normal_force, lane by lane
+    const P push = splat<P>(law.stiffness) * overlap + splat<P>(law.damping) * approach;
+    const P magnitude = push > zero ? push : zero;  // std::max(0.0, push)
+    const P f0 = touching ? magnitude * n0 : zero, f1 = touching ? magnitude * n1 : zero,
+            f2 = touching ? magnitude * n2 : zero;
+    const WideMask counted = touching & (WideMask{k[0], k[1], k[2], k[3]} > WideMask{me, me, me, me});
+    const P relative = counted ? overlap / (splat<P>(0.5) * reach) : zero;
     for (int l = 0; l < 4; ++l) {
       s.force[0] += f0[l];
       s.force[1] += f1[l];
@@ -109,7 +92,6 @@ template <class P>
   for (; k < last; ++k) add_contact(e, law, i, *k, s);
 }
 #else
-bool cpu_has_wide_lanes() { return false; }
 constexpr auto sum_contacts_wide = sum_contacts_plain;
 #endif
 }  // namespace

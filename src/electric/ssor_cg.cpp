@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "core/fingerprint.h"
 #include "core/parallel_for.h"
+#include "core/wide_lanes.h"
 #include "electric/free_row_sums.h"
 
 namespace ohm {
@@ -114,25 +115,14 @@ template <class P>
 [[gnu::always_inline]] inline void store(double* a, const P& p) {
   std::memcpy(a, &p, sizeof p);
 }
-template <class P>
-[[gnu::always_inline]] inline P splat(double a) {
-  return P{a, a, a, a};
-}
-// x at four columns: four loads (AMD's gather instruction was slower here).
-template <class P>
-[[gnu::always_inline]] inline P gather(const double* x, const index_t* column) {
-  return P{x[column[0]], x[column[1]], x[column[2]], x[column[3]]};
-}
 
 #if defined(__x86_64__) || defined(__i386__)
-// Four doubles in one 256-bit vector, for the AVX2 sweeps below.
-using WideLanes = double __attribute__((vector_size(lanes * sizeof(double))));
+static_assert(sizeof(WideLanes) == lanes * sizeof(double), "a chunk's rows are the vectors' lanes");
 // Lanes [0, w) of v, the others of other (w < lanes: a chunk of fewer
 // rows, whose other lanes belong to rows of the next depth).
 [[gnu::always_inline]] inline WideLanes first_lanes(const WideLanes& v, const WideLanes& other, std::size_t w) {
-  using Mask = std::int64_t __attribute__((vector_size(lanes * sizeof(std::int64_t))));
   const auto n = static_cast<std::int64_t>(w);
-  return (Mask{0, 1, 2, 3} < Mask{n, n, n, n}) ? v : other;
+  return (WideMask{0, 1, 2, 3} < WideMask{n, n, n, n}) ? v : other;
 }
 #endif
 // Stores lanes [0, w) of v, and only those: rewriting the others, rows of
@@ -367,11 +357,9 @@ void forward_plain(const SweepView& k, std::size_t block, const double* in, cons
                                           const DirectionPasses* passes) {
   forward_variant<WideLanes>(k, block, in, t, t_between, y, out, passes);
 }
-bool cpu_has_wide_lanes() { return __builtin_cpu_supports("avx2"); }
 #else
 constexpr auto backward_wide = backward_plain;
 constexpr auto forward_wide = forward_plain;
-bool cpu_has_wide_lanes() { return false; }
 #endif
 }  // namespace
 
