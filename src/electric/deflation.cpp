@@ -386,43 +386,46 @@ struct CellGrid {
   double cells() const { return static_cast<double>(count[0]) * static_cast<double>(count[1]) * static_cast<double>(count[2]); }
 };
 
-// The mean radius of elements [begin, end) over the ranks, summed exactly:
-// each radius in whole units of 2^-32 of the power of two above the largest
-// (at most 2^32 units each, so 2^31 elements fit in 64 bits). Integers add
-// in any order to the same total, so the edge is the same bits however the
+// The grid over elements [begin, end) of d and the other ranks' (total:
+// their count over the ranks, not 0): the corner and extent from the
+// largest and least coordinates, the mean radius summed exactly, each
+// radius in whole units of 2^-32 of the power of two above the largest (at
+// most 2^32 units each, so 2^31 elements fit in 64 bits). Integers add in
+// any order to the same total, so the edge is the same bits however the
 // elements are numbered or shared out, and an element within round-off of
 // a cube's face falls in the same cube on any number of ranks. (The units
 // drop 2^-32 of a radius: nothing, for a cube's edge.)
-double mean_radius(const Domain& d, std::size_t begin, std::size_t end, const Communicator& ranks) {
-  double largest = 0.0;
-  for (std::size_t i = begin; i < end; ++i) largest = std::max(largest, d.radius[i]);
+CellGrid grid_over(const Domain& d, std::size_t begin, std::size_t end, std::size_t total, std::size_t rows,
+                   const Communicator& ranks) {
+  const std::vector<double>* x[3] = {&d.x, &d.y, &d.z};
+  // -low and high per axis, then the largest radius
+  std::vector<double> extreme(7, -std::numeric_limits<double>::infinity());
+  for (std::size_t i = begin; i < end; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      extreme[k] = std::max(extreme[k], -(*x[k])[i]);
+      extreme[3 + k] = std::max(extreme[3 + k], (*x[k])[i]);
+    }
+    extreme[6] = std::max(extreme[6], d.radius[i]);
+  }
+  ranks.largest(extreme);
   int exponent = 0;
-  std::frexp(ranks.largest(largest), &exponent);
+  std::frexp(extreme[6], &exponent);
   const double unit = std::ldexp(1.0, exponent - 32);
   std::uint64_t units = 0;
   for (std::size_t i = begin; i < end; ++i) units += static_cast<std::uint64_t>(d.radius[i] / unit);
-  return static_cast<double>(ranks.total(units)) * unit / static_cast<double>(ranks.total(end - begin));
+  const double mean = static_cast<double>(ranks.total(units)) * unit / static_cast<double>(total);
+  const double low[3] = {-extreme[0], -extreme[1], -extreme[2]}, high[3] = {extreme[3], extreme[4], extreme[5]};
+  return CellGrid(d, low, high, mean, Deflation::rows_for(total, rows));
 }
 }  // namespace
 
 std::vector<std::int32_t> coarse_cells(const Subdomain& share, std::size_t rows, const Communicator& ranks) {
   const Domain& d = share.domain;
   const std::size_t n = d.count();
-  // The grid of the whole domain: the mean radius, the corner and the
-  // extent over every rank's own elements.
-  const auto total = static_cast<double>(ranks.total(share.owned()));
+  // The grid of the whole domain, over every rank's own elements.
+  const std::size_t total = ranks.total(share.owned());
   if (total == 0) return std::vector<std::int32_t>(n, 0);
-  const double mean = mean_radius(d, share.owned_begin, share.owned_end, ranks);
-  const std::vector<double>* x[3] = {&d.x, &d.y, &d.z};
-  std::vector<double> extreme(6, -std::numeric_limits<double>::infinity());  // -low, high per axis
-  for (std::size_t l = share.owned_begin; l < share.owned_end; ++l)
-    for (int k = 0; k < 3; ++k) {
-      extreme[k] = std::max(extreme[k], -(*x[k])[l]);
-      extreme[3 + k] = std::max(extreme[3 + k], (*x[k])[l]);
-    }
-  ranks.largest(extreme);
-  const double low[3] = {-extreme[0], -extreme[1], -extreme[2]}, high[3] = {extreme[3], extreme[4], extreme[5]};
-  const CellGrid grid(d, low, high, mean, Deflation::rows_for(static_cast<std::size_t>(total), rows));
+  const CellGrid grid = grid_over(d, share.owned_begin, share.owned_end, total, rows, ranks);
   // Each cube numbered by its first element in the domain's order (global
   // indices increase with the local ones): this rank's own first, then the
   // least over the ranks, gathered as (key, element) pairs.
@@ -451,15 +454,7 @@ std::vector<std::int32_t> coarse_cells(const Domain& d, std::size_t rows) {
   const std::size_t n = d.count();
   std::vector<std::int32_t> cell(n, 0);
   if (n == 0) return cell;
-  const double mean = mean_radius(d, 0, n, Communicator::self());
-  const std::vector<double>* x[3] = {&d.x, &d.y, &d.z};
-  double low[3], high[3];
-  for (int k = 0; k < 3; ++k) {
-    const auto [lo, hi] = std::minmax_element(x[k]->begin(), x[k]->end());
-    low[k] = *lo;
-    high[k] = *hi;
-  }
-  const CellGrid grid(d, low, high, mean, Deflation::rows_for(n, rows));
+  const CellGrid grid = grid_over(d, 0, n, n, rows, Communicator::self());
   // Cubes numbered densely as the elements meet them: through a table
   // where the grid is not much larger than the domain, else a hash (a
   // domain that fills little of its box).

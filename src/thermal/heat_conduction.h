@@ -135,8 +135,8 @@ class HeatConduction {
   // (electric/sweep_order.h), unless the settings name levels; and
   // deflated-ssor-cg deflates on cubes of the domain (electric/deflation.h)
   // unless they name cells: solver with those levels and cells, made once
-  // (levels collective on a share, where nothing deflates), the cells again
-  // for other aggregate_rows.
+  // (both collective on a share), the cells again for other
+  // aggregate_rows.
   SolverSettings swept(const SolverSettings& solver) const;
   mutable std::vector<std::int32_t> sweep_levels_, coarse_cells_;
   mutable bool sweep_levels_made_ = false;  // (a share may hold no element)
