@@ -186,8 +186,8 @@ void check_share_cg(const Domain& d, const std::string& name) {
   // shares give the bits each gives on the whole domain's rows on the same
   // ranks (hypre gets the same rows, numbered over the ranks).
   // deflated-ssor-cg: on the cells of the whole domain, made on the shares
-  // by their ranks together (the same cells here: no element lies within
-  // round-off of a cell's face), the same aggregates, the same coarse sums.
+  // by their ranks together (the same cells, the grid's reductions being
+  // exact), the same aggregates, the same coarse sums.
   const NetworkLaplacian together(d.bonds, net.conductance, system.free, {}, all);
   const std::vector<std::int32_t> cells = coarse_cells(d, 64), share_cells = coarse_cells(s, 64, all);
   bool same_cells = true;
