@@ -391,7 +391,7 @@ void solvers(double max_elements, std::size_t packed_count = 0, const std::strin
     // Setup: components, right-hand side, operator and (amg-cg) the
     // multigrid hierarchy or (ssor-cg) the split couplings; solve: the CG
     // iterations; total: the whole solve_electric call.
-    double cg1 = 0, cg1_solve = 0, ssor1_solve = 0;
+    double cg1 = 0, cg1_solve = 0, ssor1 = 0, ssor1_solve = 0;
     int cg1_iterations = 0, ssor1_iterations = 0;
     for (const char* solver : {"cg", "amg-cg", "ssor-cg"}) {
       s.solver.name = solver;
@@ -405,7 +405,7 @@ void solvers(double max_elements, std::size_t packed_count = 0, const std::strin
           solve = std::min(solve, r.report.seconds - r.report.setup_seconds);
         });
         if (threads == 1 && s.solver.name == "cg") cg1 = t, cg1_solve = solve, cg1_iterations = iterations;
-        if (threads == 1 && s.solver.name == "ssor-cg") ssor1_solve = solve, ssor1_iterations = iterations;
+        if (threads == 1 && s.solver.name == "ssor-cg") ssor1 = t, ssor1_solve = solve, ssor1_iterations = iterations;
         std::printf("%10s %7d %12.3f %12.3f %12.3f %6d %8.2f\n", solver, threads, 1e3 * (t - solve), 1e3 * solve,
                     1e3 * t, iterations, t / cg1);
         csv << c.name << "," << n << "," << m << "," << solver << "," << threads << "," << t - solve << "," << solve
@@ -485,6 +485,25 @@ void solvers(double max_elements, std::size_t packed_count = 0, const std::strin
                 1e3 * (assemble + solve), static_cast<long>(ecg.iterations()), (assemble + solve) / cg1);
     csv << c.name << "," << n << "," << m << ",eigen-cg,1," << assemble << "," << solve << "," << assemble + solve
         << "," << ecg.iterations() << "," << (assemble + solve) / cg1 << "\n";
+    // The paper's method on this machine: its code called Eigen's
+    // ConjugateGradient (section 2.2), here as Eigen ships it (the lower
+    // triangle, the diagonal preconditioner, tolerance machine epsilon),
+    // since the paper gives no settings. Its time in the same run measures
+    // this machine against the paper's i7-4980HQ for that method, so that
+    // the target (ssor-cg 20 times faster than the paper's 24 ms) can be
+    // read as a ratio here on any CPU the run lands on.
+    Eigen::ConjugateGradient<Eigen::SparseMatrix<double>> paper_cg;
+    paper_cg.compute(A);
+    const double paper_solve = best_of(n > 200000 ? 1 : 3, [&] { x = paper_cg.solve(b); });
+    const double paper_total = assemble + paper_solve;
+    std::printf("%10s %7d %12.3f %12.3f %12.3f %6ld %8.2f   (Eigen's defaults: residual %.1e)\n", "eigen-cg-d", 1,
+                1e3 * assemble, 1e3 * paper_solve, 1e3 * paper_total, static_cast<long>(paper_cg.iterations()),
+                paper_total / cg1, paper_cg.error());
+    csv << c.name << "," << n << "," << m << ",eigen-cg-defaults,1," << assemble << "," << paper_solve << ","
+        << paper_total << "," << paper_cg.iterations() << "," << paper_total / cg1 << "\n";
+    std::printf("  ssor-cg (1 thread) against Eigen's CG at its defaults: %.1f times faster (whole call), %.1f (solve "
+                "alone)\n",
+                paper_total / ssor1, paper_solve / ssor1_solve);
   }
   std::printf("\npaper (5000 elements, i7-4980HQ, 1 core): CG 24 ms, Cholesky 33 ms, LU 114 ms\n");
 }
@@ -783,6 +802,77 @@ void ssor_sweeps(double max_elements, const std::string& cache) {
   omp_set_num_threads(threads);
 }
 
+// ssor-cg's parts and their separator (ssor_cg.h): one part, then 2, 4
+// and 8, and the automatic count, each on 1 and 2 threads, whole ssor_cg
+// calls on K with the sweep levels solve_electric gives (slabs across the
+// field), relative residual 1e-10, from zero, the configurations taking
+// turns in one process (best of the rounds). The packing of 20 000
+// elements is read from `cache` or made (~5 min); the 974 400-element
+// lattice above 5 x 10^5 elements only.
+// CSV: benchmarks/results/electric_ssor_parts.csv.
+void ssor_parts(double max_elements, const std::string& cache) {
+  const ohm::TableSurfaces surfaces(ohm::terreros_table());
+  std::ofstream csv = results_csv("electric_ssor_parts.csv",
+                                  "domain,elements,parts,blocks,separator_rows,threads,iterations,setup_ms,solve_ms,"
+                                  "total_ms,ratio_to_one_part_one_thread");
+  std::printf("ssor-cg: parts and their separator; whole ssor_cg calls, relative residual 1e-10, best of the rounds "
+              "taken in turns\n");
+  const int threads = omp_get_max_threads();
+  const SsorCase cases[] = {{"packed cylinder", 20000}, {"cubic lattice", 0, 1}, {"cubic lattice", 0, 2}};
+  for (const SsorCase& c : cases) {
+    ohm::Domain d;
+    if (!ssor_case_domain(c, max_elements, cache, threads, d)) continue;
+    const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
+    const auto bc = end_faces(d);
+    const FreeSystem system(d, net, bc);
+    const ohm::NetworkLaplacian K(d.bonds, net.conductance, system.free);
+    const std::vector<std::int32_t> levels = ohm::field_sweep_levels(d, bc, ohm::Communicator::self());
+    ohm::SolverSettings settings;
+    settings.tolerance = 1e-10;
+    settings.sweep_levels = &levels;
+    const std::size_t n = d.count();
+    // rows per part: one part (more rows than K has), 2, 4, 8 parts, automatic
+    const std::size_t whole = n + 1;
+    const std::vector<std::size_t> rows = {whole, (n + 1) / 2, (n + 3) / 4, (n + 7) / 8,
+                                           ohm::SsorSystem::default_block_rows};
+    const int rounds = n > 500000 ? 2 : 5, solves = n > 500000 ? 1 : 3;
+    const std::size_t configs = rows.size() * 2;
+    std::vector<double> total(configs, 1e300), solve(configs, 1e300), setup(configs, 1e300);
+    std::vector<int> iterations(configs, 0);
+    for (int round = 0; round < rounds; ++round)
+      for (std::size_t k = 0; k < configs; ++k) {
+        omp_set_num_threads(static_cast<int>(k % 2) + 1);
+        for (int r = 0; r < solves; ++r) {
+          std::vector<double> x(n, 0.0);
+          const auto t0 = Clock::now();
+          const ohm::SolveReport report = ohm::ssor_cg(K, system.rhs, x, settings, rows[k / 2]);
+          total[k] = std::min(total[k], since(t0));
+          solve[k] = std::min(solve[k], report.seconds - report.setup_seconds);
+          setup[k] = std::min(setup[k], report.setup_seconds);
+          iterations[k] = report.iterations;
+        }
+      }
+    std::printf("\n%s: %zu elements\n", c.name, n);
+    std::printf("%10s %7s %10s %7s %6s %10s %10s %10s %8s\n", "parts", "blocks", "separator", "threads", "iter",
+                "setup ms", "solve ms", "total ms", "ratio");
+    for (std::size_t k = 0; k < configs; ++k) {
+      const ohm::SsorSetup chosen = ohm::ssor_setup(K, settings);
+      const ohm::SsorSystem A(K, chosen.relaxation, rows[k / 2], chosen.levels);
+      const std::size_t separator = A.separated() ? n - A.block_start(A.blocks() - 1) : 0;
+      const std::size_t parts = A.blocks() - (A.separated() ? 1 : 0);
+      const std::string label = rows[k / 2] == ohm::SsorSystem::default_block_rows
+                                    ? "auto (" + std::to_string(parts) + ")"
+                                    : std::to_string(parts);
+      std::printf("%10s %7zu %10zu %7zu %6d %10.3f %10.3f %10.3f %8.2f\n", label.c_str(), A.blocks(), separator,
+                  k % 2 + 1, iterations[k], 1e3 * setup[k], 1e3 * solve[k], 1e3 * total[k], total[k] / total[0]);
+      csv << c.name << "," << n << "," << label << "," << A.blocks() << "," << separator << "," << k % 2 + 1 << ","
+          << iterations[k] << "," << 1e3 * setup[k] << "," << 1e3 * solve[k] << "," << 1e3 * total[k] << ","
+          << total[k] / total[0] << "\n";
+    }
+  }
+  omp_set_num_threads(threads);
+}
+
 // The residual the solvers report against b - K u computed here from the
 // returned potentials and the bonds (an independent sum: every free
 // element's net current, sum over its bonds of c (u_j - u_i), against the
@@ -1052,11 +1142,12 @@ int main(int argc, char** argv) {
     ssor_lanes(argc > 2 ? std::atof(argv[2]) : 1e5, argc > 3 ? argv[3] : "", argc > 4 ? argv[4] : "");
   else if (what == "warm") warm_starts(argc > 2 ? argv[2] : "");
   else if (what == "sweeps") ssor_sweeps(argc > 2 ? std::atof(argv[2]) : 1e5, argc > 3 ? argv[3] : "");
+  else if (what == "parts") ssor_parts(argc > 2 ? std::atof(argv[2]) : 1.1e6, argc > 3 ? argv[3] : "");
   else if (what == "kept") kept_resolves(argc > 2 ? std::atof(argv[2]) : 1e5, argc > 3 ? argv[3] : "");
   else if (what == "deflated") deflated(argc > 2 ? std::atof(argv[2]) : 1.1e6, argc > 3 ? argv[3] : "");
   else if (what == "breakdown") breakdown(argc > 2 ? argv[2] : "");
   else {
-    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] [min_count] | solvers [max_elements] | solvers_packed [count] [domain.h5] | ssor [max_elements] [packing.h5] | regions [max_elements] | lanes [max_elements] [packing_20000.h5] [packing_100000.h5] | warm [packing.h5] | sweeps [max_elements] [packing_20000.h5] | kept [max_elements] [packing_20000.h5] | deflated [max_elements] [packing_20000.h5] | breakdown [packing_5000.h5]\n");
+    std::fprintf(stderr, "usage: bench_electric accuracy [max_count] [seeds] [min_count] | solvers [max_elements] | solvers_packed [count] [domain.h5] | ssor [max_elements] [packing.h5] | regions [max_elements] | lanes [max_elements] [packing_20000.h5] [packing_100000.h5] | warm [packing.h5] | sweeps [max_elements] [packing_20000.h5] | parts [max_elements] [packing_20000.h5] | kept [max_elements] [packing_20000.h5] | deflated [max_elements] [packing_20000.h5] | breakdown [packing_5000.h5]\n");
     return 2;
   }
 }

@@ -35,6 +35,7 @@ struct SweepView {
   const index_t* chunk_first;
   const std::size_t* block_chunk;
   const double *scaled, *inverse, *shift;
+  std::size_t rows;  // this rank's
   // Deflated products (deflation.h): K Z y, taken from each row's sum
   // before its couplings; null otherwise.
   const double* less = nullptr;
@@ -208,24 +209,32 @@ template <class P, bool update>
   return s;
 }
 
-// p . A^ p in row order, one partial per reduction block (whole ones in a
-// sweep block), as the CG sums it apart.
+// p . A^ p in row order, one partial per reduction block, as the CG sums
+// it apart: those that lie inside the sweep block [first, last) of `rows`;
+// a reduction block that an edge of a sweep block cuts is summed after
+// the sweep (SsorSystem::sum_cut_partials).
 struct DirectionDot {
   const DirectionPasses* passes;
-  std::size_t last, part, part_end;
+  std::size_t first, last, rows, part, part_end;
   double sum = 0.0;
-  DirectionDot(const DirectionPasses* p, std::size_t first, std::size_t last_row)
-      : passes(p), last(last_row), part(p ? first / p->sum_block : 0),
+  DirectionDot(const DirectionPasses* p, std::size_t first_row, std::size_t last_row, std::size_t all_rows)
+      : passes(p), first(first_row), last(last_row), rows(all_rows), part(p ? first_row / p->sum_block : 0),
         part_end(p ? std::min(last_row, (part + 1) * p->sum_block) : 0) {}
-  void add(std::size_t i, double term) {
+  [[gnu::always_inline]] bool whole() const {
+    return part * passes->sum_block >= first && part_end == std::min(rows, (part + 1) * passes->sum_block);
+  }
+  [[gnu::always_inline]] void add(std::size_t i, double term) {
     if (i == part_end) {
-      passes->partials[part++] = sum;
+      if (whole()) passes->partials[part] = sum;
+      ++part;
       sum = 0.0;
       part_end = std::min(last, part_end + passes->sum_block);
     }
     sum += term;
   }
-  void finish() { passes->partials[part] = sum; }
+  [[gnu::always_inline]] void finish() {
+    if (whole()) passes->partials[part] = sum;
+  }
 };
 
 // One chunk of the forward sweep in vectors (whole: all its lanes rows).
@@ -274,7 +283,7 @@ template <class P, bool product, bool between, bool dot>
   const std::size_t first = static_cast<std::size_t>(k.chunk_first[k.block_chunk[block]]);
   const std::size_t last = static_cast<std::size_t>(k.chunk_first[k.block_chunk[block + 1]]);
   if (first == last) return;
-  DirectionDot pq(dot ? passes : nullptr, first, last);
+  DirectionDot pq(dot ? passes : nullptr, first, last, k.rows);
   // A short chunk near the block's end goes row by row (its lanes beyond its rows would leave the block).
   const auto block_end = static_cast<std::size_t>(k.chunk_first[k.block_chunk[block + 1]]);
   for (std::size_t c = k.block_chunk[block]; c < k.block_chunk[block + 1]; ++c) {
@@ -363,6 +372,85 @@ constexpr auto forward_wide = forward_plain;
 #endif
 }  // namespace
 
+// Each block once: without a separator all side by side; with one, the
+// parts side by side, the separator after them forward, before them back.
+template <class Body>
+void SsorSystem::in_sweep_order(bool backward, Body&& body) const {
+  const std::size_t parts = blocks() - (separator_ ? 1 : 0);
+  if (separator_ && backward) body(parts);
+  parallel_for(parts, n_, body);
+  if (separator_ && !backward) body(parts);
+}
+
+std::size_t SsorSystem::parts_for(std::size_t rows, std::size_t block_rows) {
+  std::size_t parts = 1;
+  if (block_rows != default_block_rows)
+    parts = (rows + block_rows - 1) / block_rows;
+  else if (rows >= fewest_rows_cut)
+    parts = std::max<std::size_t>(2, (rows + rank_block_rows - 1) / rank_block_rows);
+  return std::max<std::size_t>(1, std::min(parts, rows));
+}
+
+// The base order cut into `parts` ranges of about equal length (each
+// ending at a change of level), and the rows of each range coupled to an
+// earlier range taken out of it into the separator, the last block, in
+// the base order. No two parts are then
+// coupled: forward, the parts are swept side by side and the separator
+// after them; backward, the separator first. The order is the base
+// order's with the separator moved to the end, so M is SSOR's on that
+// order, not block Jacobi's (ssor_cg.h).
+void SsorSystem::cut_into_parts(const NetworkLaplacian& K, std::size_t g0, std::size_t parts,
+                                const std::vector<std::int32_t>* levels, std::vector<index_t>& base_row) {
+  separator_ = false;
+  if (parts < 2) return;
+  const BondGraph& g = K.graph();
+  const std::vector<double>& c = K.conductance();
+  const std::vector<char>& free = K.free();
+  // Part q starts at base position q n / parts, or with levels at the next
+  // change of level, so that no level (a slab across the field) is cut:
+  // cutting one made the separator ragged (95 511-element lattice, 75
+  // iterations against 71).
+  std::vector<std::size_t> part_first(parts + 1, n_);
+  part_first[0] = 0;
+  for (std::size_t q = 1; q < parts; ++q) {
+    std::size_t k = std::max(part_first[q - 1], static_cast<std::size_t>(static_cast<std::uint64_t>(n_) * q / parts));
+    if (levels)
+      while (k > 0 && k < n_ && (*levels)[g0 + static_cast<std::size_t>(base_row[k])] ==
+                                    (*levels)[g0 + static_cast<std::size_t>(base_row[k - 1])])
+        ++k;
+    part_first[q] = k;
+  }
+  std::vector<std::uint32_t> part(n_);  // by local row
+  for (std::size_t q = 0; q < parts; ++q)
+    for (std::size_t k = part_first[q]; k < part_first[q + 1]; ++k)
+      part[static_cast<std::size_t>(base_row[k])] = static_cast<std::uint32_t>(q);
+  std::vector<char> in_separator(n_, 0);
+  for (std::size_t r = 0; r < n_; ++r) {
+    const std::size_t i = g0 + r;
+    if (!free[i]) continue;
+    for (std::int64_t e = g.offset[i]; e < g.offset[i + 1]; ++e) {
+      const auto j = static_cast<std::size_t>(g.neighbor[e]);
+      if (j >= g0 && j < g0 + n_ && free[j] && c[g.bond[e]] != 0.0 && part[j - g0] < part[r]) {
+        in_separator[r] = 1;
+        break;
+      }
+    }
+  }
+  std::vector<index_t> cut;
+  cut.reserve(n_);
+  block_first_.assign(1, 0);
+  for (std::size_t q = 0; q < parts; ++q) {
+    for (std::size_t k = part_first[q]; k < part_first[q + 1]; ++k)
+      if (!in_separator[static_cast<std::size_t>(base_row[k])]) cut.push_back(base_row[k]);
+    if (cut.size() > block_first_.back()) block_first_.push_back(cut.size());  // (a part left empty is none)
+  }
+  for (std::size_t k = 0; k < n_; ++k)
+    if (in_separator[static_cast<std::size_t>(base_row[k])]) cut.push_back(base_row[k]);
+  separator_ = cut.size() > block_first_.back();
+  if (separator_) block_first_.push_back(n_);
+  base_row = std::move(cut);
+}
+
 // The split of K's couplings into the sweeps' parts. The rows of each
 // block are first taken in base_row's order (the levels', or the rows'),
 // which fixes L and U: a coupling is lower where its other row comes
@@ -394,7 +482,14 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
   std::vector<std::int32_t> depth(n_, 0);  // by base position
   const std::int64_t first_bond = g.offset[g0];
   std::vector<std::uint8_t> kept_kind(static_cast<std::size_t>(g.offset[g0 + n_] - first_bond));
-  parallel_for(blocks(), n_, [&](std::size_t block) {
+  std::vector<std::uint32_t> block_of;  // each local row's block, where there are several
+  if (blocks() > 1) {
+    block_of.resize(n_);
+    for (std::size_t block = 0; block < blocks(); ++block)
+      for (std::size_t k = block_first_[block]; k < block_first_[block + 1]; ++k)
+        block_of[static_cast<std::size_t>(base_row[k])] = static_cast<std::uint32_t>(block);
+  }
+  in_sweep_order(false, [&](std::size_t block) {  // (the parts side by side, the small separator apart)
     // Local copies of what the loop reads: its stores of bytes (kept_kind)
     // could alias anything reached through a reference, which the compiler
     // would then load again at every bond.
@@ -408,7 +503,13 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
     std::uint8_t* kinds = kept_kind.data() - first_bond;
     std::int32_t* depth_at = depth.data();
     Counts* counts_at = counts.data();
-    const std::size_t begin = g0 + block_first_[block], end = g0 + block_first_[block + 1];
+    const std::uint32_t* block_at = block_of.data();
+    const bool cut = blocks() > 1;
+    const auto own_block = static_cast<std::uint32_t>(block);
+    // Couplings to the other side of the separator are the sweeps' own: a
+    // separator row's to a part are lower, a part row's to it upper.
+    const bool is_separator = separator_ && block + 1 == blocks();
+    const std::uint32_t separator_block = separator_ ? static_cast<std::uint32_t>(blocks() - 1) : ~std::uint32_t{0};
     for (std::size_t k = block_first_[block]; k < block_first_[block + 1]; ++k) {
       const std::size_t i = g0 + static_cast<std::size_t>(rows[k]);
       const bool row_free = is_free[i];
@@ -417,14 +518,18 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
       for (std::int64_t e = offset[i], e_end = offset[i + 1]; e < e_end; ++e) {
         const auto j = static_cast<std::size_t>(neighbor[e]);
         const bool coupled = row_free & is_free[j] & (conductance_of[bond[e]] != 0.0);
-        const bool outside = (j < begin) | (j >= end);
+        const bool on_rank = (j >= g0) & (j < g0 + n_);
+        const std::size_t own_j = (on_rank ? j : i) - g0;  // j's local row on this rank, else row i's
+        const std::uint32_t block_j = cut ? block_at[own_j] : own_block;
+        const bool same = on_rank & (block_j == own_block);
         // j's base position where j is a row of this block, else row i's own
-        const auto at_j = static_cast<std::size_t>(position[(outside ? i : j) - g0]);
-        const int part = outside ? 2 : (at_j > k ? 1 : 0);
+        const auto at_j = static_cast<std::size_t>(position[same ? own_j : i - g0]);
+        int part = same ? (at_j > k ? 1 : 0) : 2;
+        if (!same & on_rank & separator_) part = is_separator ? 0 : (block_j == separator_block ? 1 : 2);
         const int p = coupled ? part : 3;
         kinds[e] = static_cast<std::uint8_t>(p);
         packed += std::uint64_t{1} << (16 * p);
-        deepest = std::max(deepest, static_cast<std::int32_t>(p == 0) * (depth_at[at_j] + 1));
+        deepest = std::max(deepest, static_cast<std::int32_t>((p == 0) & same) * (depth_at[at_j] + 1));
       }
       counts_at[k] = {static_cast<std::uint16_t>(packed), static_cast<std::uint16_t>(packed >> 16),
                       static_cast<std::uint16_t>(packed >> 32)};
@@ -511,7 +616,7 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
   inverse_scaled_.assign(n_, 0.0);
   diagonal_shift_.assign(n_, 0.0);
   const double* diagonal = K.diagonal().data();
-  parallel_for(blocks(), n_, [&](std::size_t block) {
+  in_sweep_order(false, [&](std::size_t block) {  // (the parts side by side, the small separator apart)
     // Local copies of what the loop reads (through the lambda's references
     // gcc loaded each of them again at every bond).
     const std::int64_t* offset = g.offset.data();
@@ -522,10 +627,15 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
     const index_t* swept_at = sweep_position.data();
     const index_t* row_swept = sweep_row_.data();
     const bool ranks = halo_ != nullptr;
-    // Padding reads the row each sweep writes first, which has no coupling
-    // of that kind: the block's first row going forward, its last going back.
-    const index_t pad_column[2] = {static_cast<index_t>(block_first_[block]),
-                                   static_cast<index_t>(block_first_[block + 1] - 1)};
+    // Padding reads a row written before it in each sweep, and finite: the
+    // block's first row going forward, its last going back (the rows each
+    // sweep writes first, which have no coupling of that kind); across a
+    // separator, whose first rows have couplings to the other side, the
+    // first part's first row forward and the separator's first row back.
+    const bool is_separator = separator_ && block + 1 == blocks();
+    const index_t pad_column[2] = {
+        static_cast<index_t>(is_separator ? 0 : block_first_[block]),
+        static_cast<index_t>(separator_ && !is_separator ? block_first_[blocks() - 1] : block_first_[block + 1] - 1)};
     Lanes* parts[2] = {&lower_, &upper_};
     for (int p = 0; p < 2; ++p) {  // every slot padding first, the couplings then written over it
       const std::int64_t from = parts[p]->start[block_chunk_[block]], to = parts[p]->start[block_chunk_[block + 1]];
@@ -636,21 +746,26 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
                        const std::vector<std::int32_t>* levels, Sweeps sweeps, Reuse reuse)
     : n_(K.size()), omega_(omega), wide_(sweeps == Sweeps::wide && cpu_has_wide_lanes()), halo_(K.halo()),
       refillable_(reuse == Reuse::refillable && !K.halo() && !K.on_share()) {
-  block_rows = std::max<std::size_t>(1, block_rows);
   check_relaxation(omega);
   const std::vector<char>& free = K.free();
   const std::size_t first = K.first_row();  // global index of local row 0
   const std::size_t g0 = K.row_element(0);  // its element in K's graph (first, except on a share)
   on_share_ = K.on_share();
-  // This rank's rows cut at the global multiples of block_rows.
-  block_first_.push_back(0);
-  for (std::size_t i = (first / block_rows + 1) * block_rows; i < first + n_; i += block_rows)
-    block_first_.push_back(i - first);
-  block_first_.push_back(n_);
-  if (n_ == 0) block_first_.assign(1, 0);  // a rank with no rows has no block
   if (levels && levels->size() != free.size())
     throw std::logic_error("SsorSystem: " + std::to_string(levels->size()) + " sweep levels for " +
                            std::to_string(free.size()) + " elements");
+  // One rank: one block, cut below into parts and their separator.
+  // Several ranks: this rank's rows cut at the global multiples of
+  // block_rows (block Jacobi).
+  const bool one_rank = !halo_ && !on_share_;
+  block_first_.assign(1, 0);
+  if (!one_rank) {
+    if (block_rows == default_block_rows) block_rows = rank_block_rows;
+    for (std::size_t i = (first / block_rows + 1) * block_rows; i < first + n_; i += block_rows)
+      block_first_.push_back(i - first);
+  }
+  block_first_.push_back(n_);
+  if (n_ == 0) block_first_.assign(1, 0);  // a rank with no rows has no block
   // The base order inside each block (which fixes L and U): by level where
   // levels are given, else the rows' own.
   std::vector<index_t> base_row(n_);
@@ -658,6 +773,7 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
     base_row = level_order(*levels, g0, block_first_);
   else
     std::iota(base_row.begin(), base_row.end(), index_t{0});
+  if (one_rank) cut_into_parts(K, g0, parts_for(n_, block_rows), levels, base_row);
   split_couplings(K, g0, base_row);
   // What refill checks before it reuses the split.
   if (refillable_) {
@@ -681,7 +797,6 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
 bool SsorSystem::refill(const NetworkLaplacian& K, double omega, std::size_t block_rows,
                         const std::vector<std::int32_t>* levels) {
   check_relaxation(omega);
-  block_rows = std::max<std::size_t>(1, block_rows);
   if (!refillable_ || K.halo() || K.on_share() || K.size() != n_ || K.first_row() != first_row_ ||
       K.row_element(0) != graph_first_ || K.free() != free_ || structure_sum(K, block_rows, levels) != structure_)
     return false;
@@ -721,7 +836,8 @@ SweepView SsorSystem::view() const {
           block_chunk_.data(),
           scaled_diagonal_.data(),
           inverse_scaled_.data(),
-          diagonal_shift_.data()};
+          diagonal_shift_.data(),
+          n_};
 }
 
 void SsorSystem::to_sweep_order(const std::vector<double>& local, std::vector<double>& swept) const {
@@ -745,7 +861,7 @@ void SsorSystem::forward_sweep(const std::vector<double>& b, std::vector<double>
 void SsorSystem::forward_rows(const std::vector<double>& swept, std::vector<double>& y) const {
   y.resize(n_);
   const SweepView k = view();
-  parallel_for(blocks(), n_, [&](std::size_t block) {
+  in_sweep_order(false, [&](std::size_t block) {
     (wide_ ? forward_wide : forward_plain)(k, block, swept.data(), nullptr, nullptr, y.data(), nullptr, nullptr);
   });
 }
@@ -811,14 +927,14 @@ void SsorSystem::backward_sweep(const std::vector<double>& x_hat, std::vector<do
 
 void SsorSystem::backward_rows(const double* in, double* t, const DirectionPasses* passes, double* p) const {
   const SweepView k = view();
-  parallel_for(blocks(), n_, [&](std::size_t block) { (wide_ ? backward_wide : backward_plain)(k, block, in, t, passes, p); });
+  in_sweep_order(true, [&](std::size_t block) { (wide_ ? backward_wide : backward_plain)(k, block, in, t, passes, p); });
 }
 
 void SsorSystem::triangle_product(bool lower, const std::vector<double>& x, std::vector<double>& out) const {
   out.resize(n_);
   const SweepView k = view();
   const SweepView::Part& part = lower ? k.lower : k.upper;
-  parallel_for(blocks(), n_, [&](std::size_t block) {
+  in_sweep_order(false, [&](std::size_t block) {
     for (std::size_t c = block_chunk_[block]; c < block_chunk_[block + 1]; ++c) {
       const Chunk ch(k, part, c);
       for (std::size_t l = 0; l < ch.rows; ++l) {
@@ -847,11 +963,19 @@ void SsorSystem::apply(const std::vector<double>& v, std::vector<double>& out) c
   product(v.data(), out.data(), nullptr, nullptr);
 }
 
-bool SsorSystem::fuses_direction(std::size_t sum_block) const {
-  if (sum_block == 0) return false;
-  for (std::size_t b = 0; b < blocks(); ++b)  // each reduction block inside one sweep block
-    if (block_first_[b] % sum_block != 0) return false;
-  return true;
+bool SsorSystem::fuses_direction(std::size_t sum_block) const { return sum_block != 0; }
+
+void SsorSystem::sum_cut_partials(const double* p, const double* q, const DirectionPasses& passes) const {
+  const std::size_t sum_block = passes.sum_block;
+  std::size_t summed = n_;  // the last one summed (none yet)
+  for (std::size_t b = 1; b < blocks(); ++b) {
+    const std::size_t edge = block_first_[b], c = edge / sum_block;
+    if (edge % sum_block == 0 || edge >= n_ || c == summed) continue;
+    double sum = 0.0;  // in row order from 0, as the CG sums it apart
+    for (std::size_t i = c * sum_block; i < std::min(n_, (c + 1) * sum_block); ++i) sum += p[i] * q[i];
+    passes.partials[c] = sum;
+    summed = c;
+  }
 }
 
 void SsorSystem::apply_with_direction(const DirectionPasses& passes, std::vector<double>& p,
@@ -883,9 +1007,10 @@ void SsorSystem::product(const double* v, double* out, const DirectionPasses* pa
     deflation_->product(coarse_, deflated_.data());
     k.less = deflated_.data();
   }
-  parallel_for(blocks(), n_, [&](std::size_t block) {
+  in_sweep_order(false, [&](std::size_t block) {
     (wide_ ? forward_wide : forward_plain)(k, block, v, t_.data(), t_between, y_.data(), out, passes);
   });
+  if (passes) sum_cut_partials(v, out, *passes);
 }
 
 double automatic_relaxation(std::size_t unknowns, double shift, double imbalance) {
@@ -973,8 +1098,12 @@ SsorSetup ssor_setup(const NetworkLaplacian& K, const SolverSettings& settings) 
   const RowSplit split = row_split(K, settings.sweep_levels);
   double imbalance = split.imbalance;
   // Clearly more even (packings: 0.019 against 0.040); on a lattice the two
-  // are the same bits, and round-off in the levels must not tip it.
-  if (settings.sweep_levels && split.leveled_imbalance < 0.75 * split.imbalance) {
+  // are the same bits, and round-off in the levels must not tip it. Where
+  // one rank cuts its rows into parts, the levels are taken whatever v:
+  // parts across the field take fewer iterations than parts along the
+  // curve (95 511-element lattice: 71 against 79, as without parts).
+  const bool cut = !K.halo() && !K.on_share() && SsorSystem::parts_for(K.size(), SsorSystem::default_block_rows) > 1;
+  if (settings.sweep_levels && (cut || split.leveled_imbalance < 0.75 * split.imbalance)) {
     chosen.levels = settings.sweep_levels;
     imbalance = split.leveled_imbalance;
   }

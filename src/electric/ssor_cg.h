@@ -5,9 +5,10 @@
 // that an iteration costs about one product with K instead of two.
 //
 // Split K's free rows as K = D + L + U + E: D the diagonal, L and U the
-// couplings to earlier and later rows of the same block of consecutive rows,
-// E those between blocks. With D~ = D / omega the preconditioner is
-//   M = (D~ + L) D~^-1 (D~ + U)                     (block SSOR)
+// couplings to rows swept earlier and later, E those between blocks that
+// are swept apart (several ranks; on one rank E = 0, below). With
+// D~ = D / omega the preconditioner is
+//   M = (D~ + L) D~^-1 (D~ + U)                     (SSOR; block SSOR with E)
 // and CG runs on the transformed system, preconditioned by the diagonal D~:
 //   A^ x^ = b^,  A^ = (D~ + L)^-1 K (D~ + U)^-1,  b^ = (D~ + L)^-1 b,
 //   x = (D~ + U)^-1 x^.
@@ -17,15 +18,25 @@
 // tolerance applies to the residual of the original system,
 // r = b - K x = (D~ + L) r^.
 //
-// Blocks are a fixed number of rows (block_rows), not one per thread: each
-// block is swept by one thread in its order, so the iterates are the same
-// bits for any thread count. Below block_rows there is one block (plain
-// SSOR). Fewer blocks take fewer iterations, more blocks use more threads:
-// on the 974 400-element lattice, 119 iterations as one block, 144 in two
-// blocks of 2^19 rows, 228 in blocks of 2^15; on 2 threads two blocks solve
-// in 0.72 s against 1.11 s as one. 2^19 rows is that balance. Elements are
-// numbered along the Morton curve, so a block is a compact cluster and E is
-// small.
+// One rank cuts its rows into parts and a separator, so that threads share
+// the sweeps without changing M: the base order (below: slabs across the
+// field, or the element order) is cut into ranges of equal length, each
+// ending at a change of level, and every row of a range coupled to an
+// earlier range moves into the separator, last, in the base order. No two
+// parts are then coupled, so forward the parts are swept side by side and
+// the separator after them (its couplings to the parts are lower ones),
+// backward the separator first (the parts' couplings to it are upper
+// ones): exactly SSOR on the order "part 0, part 1, ..., separator", each
+// row's sums the same couplings in the same order, so the same bits on
+// any thread count. The number of parts is fixed by the row count, not the
+// thread count (parts_for: one below 2^15 rows, else max(2, ceil(n /
+// 2^19))). Iterations on the 974 400-element lattice (tolerance 1e-10): 119
+// as one part, 123 in two, 136 in four, 154 in eight, where blocks that
+// drop the couplings between them (block Jacobi: the scheme before, still
+// that of several ranks) took 144 in two blocks of 2^19 rows and 169 in
+// four; on the 95 511-element lattice 71 in two parts as in one (parts cut
+// along the curve instead: 79), on the 20 000 packing 64 against 62
+// (benchmarks/README.md, "Parts and their separator").
 //
 // Inside a block the rows are swept by increasing level where the caller
 // gives levels (SolverSettings::sweep_levels; ties in element order) and
@@ -110,13 +121,16 @@
 // ssor-cg become 57 on the 974 400-element lattice on two ranks, as on
 // one (benchmarks/README.md, "Deflation on two ranks").
 //
-// On several ranks each rank sweeps its own rows: the global blocks are cut
-// at the rank boundaries, and t's ghosts are exchanged (K's halo) before
-// the couplings between blocks are applied. The blocks then follow the
-// ranks, so the answer agrees with one rank's to the tolerance, not to the
-// bit (as for amg-cg). On the ranks' shares of the domain
-// (parallel/subdomain.h) the blocks and sums are the same, and so are the
-// bits of a solve on the whole domain's rows on the same ranks.
+// On several ranks each rank sweeps its own rows in blocks: the global
+// multiples of block_rows (2^19 unless given) and the rank boundaries cut
+// them, each block is swept by one thread, and the couplings between
+// blocks (E: between ranks, through t's ghosts exchanged by K's halo, and
+// between blocks of a rank) are applied after the backward sweep, as block
+// Jacobi. The blocks then follow the ranks, so the answer agrees with one
+// rank's to the tolerance, not to the bit (as for amg-cg). On the ranks'
+// shares of the domain (parallel/subdomain.h) the blocks and sums are the
+// same, and so are the bits of a solve on the whole domain's rows on the
+// same ranks.
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -132,12 +146,23 @@ struct SweepView;
 
 class SsorSystem final : public LinearOperator {
  public:
-  static constexpr std::size_t default_block_rows = 524288;
+  // block_rows: the automatic choice (parts_for; on several ranks blocks
+  // of rank_block_rows).
+  static constexpr std::size_t default_block_rows = 0;
+  static constexpr std::size_t rank_block_rows = 524288;
+  // One rank cuts its rows into two parts or more from this many rows.
+  static constexpr std::size_t fewest_rows_cut = 32768;
+  // The parts one rank's `rows` are cut into: as many as block_rows asks
+  // (ceil(rows / block_rows)), or automatically one below fewest_rows_cut,
+  // else max(2, ceil(rows / rank_block_rows)).
+  static std::size_t parts_for(std::size_t rows, std::size_t block_rows);
   // Rows swept together: up to this many consecutive rows of one depth.
   static constexpr std::size_t lanes = 4;
 
   // omega in (0, 2): the relaxation factor (1: symmetric Gauss-Seidel);
-  // block_rows: rows per block (smaller only to test or measure blocking);
+  // block_rows: rows per part on one rank, per block on several (smaller
+  // only to test or measure them; default_block_rows: parts_for's choice,
+  // rank_block_rows on several ranks);
   // levels: null, or one per element of K's graph: each block's rows
   // ordered by increasing level (ties in row order), which fixes L and U,
   // then swept by depth in that order (above);
@@ -173,8 +198,9 @@ class SsorSystem final : public LinearOperator {
   // y = A^ v.
   void apply(const std::vector<double>& v, std::vector<double>& y) const override;
   // The CG's update of its direction in the backward sweep, p . A^ p in the
-  // forward one (linear_operator.h), where each block holds whole reduction
-  // blocks (5000 packed elements: 35.7 us per iteration against 37.5).
+  // forward one (linear_operator.h; 5000 packed elements: 35.7 us per
+  // iteration against 37.5); the few reduction blocks that an edge of a
+  // sweep block cuts are summed after the sweep, in row order.
   bool fuses_direction(std::size_t sum_block) const override;
   void apply_with_direction(const DirectionPasses& passes, std::vector<double>& p,
                             std::vector<double>& q) const override;
@@ -204,8 +230,12 @@ class SsorSystem final : public LinearOperator {
   void upper_product(const std::vector<double>& x, std::vector<double>& x_hat) const;
   // D~ (zero outside the system): the diagonal preconditioner of A^.
   const std::vector<double>& scaled_diagonal() const { return scaled_diagonal_; }
-  // Blocks of this rank's rows (0 on a rank with none).
+  // Blocks of this rank's rows (0 on a rank with none), and the first
+  // sweep position of block b (b = blocks(): the end). With a separator
+  // (one rank cut into parts), the last block is it.
   std::size_t blocks() const { return block_first_.size() - 1; }
+  std::size_t block_start(std::size_t b) const { return block_first_[b]; }
+  bool separated() const { return separator_; }
   // Whether the sweeps run in 256-bit vectors.
   bool wide() const { return wide_; }
   // Groups of rows swept together, and the lower and upper couplings they
@@ -242,6 +272,15 @@ class SsorSystem final : public LinearOperator {
   // out = (D~ + L) x (lower) or (D~ + U) x.
   void triangle_product(bool lower, const std::vector<double>& x, std::vector<double>& out) const;
   void split_couplings(const NetworkLaplacian& K, std::size_t g0, const std::vector<index_t>& base_row);
+  // One rank: base_row cut into `parts` and their separator (block_first_, separator_).
+  void cut_into_parts(const NetworkLaplacian& K, std::size_t g0, std::size_t parts,
+                      const std::vector<std::int32_t>* levels, std::vector<index_t>& base_row);
+  // The partials of p . q over the reduction blocks that an edge of a
+  // sweep block cuts (the sweeps sum only those inside one).
+  void sum_cut_partials(const double* p, const double* q, const DirectionPasses& passes) const;
+  // body(block) for each block in a sweep's order (backward or forward).
+  template <class Body>
+  void in_sweep_order(bool backward, Body&& body) const;
   // Sweep position at's D~ = D / omega, 1 / D~ and D - 2 D~ from its
   // diagonal d; zero outside the system (d = 0, or not free).
   void scale_row(std::size_t at, double d);
@@ -277,7 +316,10 @@ class SsorSystem final : public LinearOperator {
   bool wide_ = false;
   std::vector<index_t> sweep_row_;        // the local row swept at-th
   const Halo* halo_ = nullptr;            // several ranks: K's ghosts
-  std::vector<std::size_t> block_first_;  // first local row of each block, then n_
+  // First base position of each block, then n_ (on several ranks also its
+  // first local row); with a separator, the last block is it.
+  std::vector<std::size_t> block_first_;
+  bool separator_ = false;
   std::vector<std::size_t> block_chunk_;  // first chunk of each block, then chunks()
   std::vector<index_t> chunk_first_;      // first sweep position of each chunk, then n_
   Lanes lower_, upper_;

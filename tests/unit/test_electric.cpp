@@ -283,8 +283,8 @@ TEST_CASE("SSOR-preconditioned CG (Eisenstat's trick): the direct solution in fe
   // A warm start from the solution converges at once.
   CHECK(solve_electric(d, net, bc, with_solver("ssor-cg"), &ssor.potential).report.iterations <= 1);
 
-  // The transformed operator against its definition, with blocks of 64 rows
-  // (10 blocks, so the couplings between blocks are exercised):
+  // The transformed operator against its definition, with parts of 64 rows
+  // (10 parts and their separator, so the couplings across it are exercised):
   // A^ v = (D~ + L)^-1 K (D~ + U)^-1 v, and the two products undo the sweeps.
   const std::vector<char> free = free_elements(d, bc, lu);
   const NetworkLaplacian K(d.bonds, net.conductance, free);
@@ -330,7 +330,7 @@ TEST_CASE("SSOR-preconditioned CG (Eisenstat's trick): the direct solution in fe
   CHECK(std::memcmp(t_plain.data(), t.data(), t.size() * sizeof(double)) == 0);
   CHECK(std::memcmp(f_plain.data(), f_wide.data(), f_wide.size() * sizeof(double)) == 0);
 
-  // A manufactured solution, blocks of 64 rows, 1 and 2 threads: x_true
+  // A manufactured solution, parts of 64 rows, 1 and 2 threads: x_true
   // back to the tolerance times K's condition number, the same bits.
   std::vector<double> truth(d.count(), 0.0), rhs;
   for (std::size_t i = 0; i < d.count(); ++i) truth[i] = free[i] ? 1.0 + std::cos(0.11 * static_cast<double>(i)) : 0.0;
@@ -353,6 +353,99 @@ TEST_CASE("SSOR-preconditioned CG (Eisenstat's trick): the direct solution in fe
   // Relaxation outside (0, 2), where SSOR diverges, is refused by name.
   settings.relaxation = 2.0;  // the bound itself
   CHECK_THROWS_WITH(ssor_cg(K, rhs, x1, settings), Catch::Contains("relaxation = 2 is outside") && Catch::Contains("(0, 2)"));
+}
+
+TEST_CASE("ssor-cg's parts and their separator: SSOR's matrix in that order, row for row the same bits") {
+  const Domain d = test::packed_cylinder(603);
+  const ElectricalNetwork net = build_network(d, terreros);
+  const auto bc = between_faces(d, Face::zmin, Face::zmax);
+  const std::vector<char> free = free_elements(d, bc, solve_electric(d, net, bc, with_solver("lu")));
+  const NetworkLaplacian K(d.bonds, net.conductance, free);
+  const std::vector<std::int32_t> slabs = field_sweep_levels(d, bc, Communicator::self());
+  const std::size_t n = d.count();
+  std::vector<double> w(n);  // in element order
+  for (std::size_t i = 0; i < n; ++i) w[i] = free[i] ? std::sin(0.37 * static_cast<double>(i)) + 0.1 : 0.0;
+  for (const std::vector<std::int32_t>* levels : {static_cast<const std::vector<std::int32_t>*>(nullptr), &slabs}) {
+    INFO("levels: " << (levels ? "slabs across the field" : "none (element order)"));
+    const SsorSystem parts(K, 1.3, 64, levels);
+    REQUIRE(parts.separated());
+    CHECK(parts.blocks() == SsorSystem::parts_for(n, 64) + 1);
+    std::vector<std::size_t> block_of(n);
+    std::vector<std::int32_t> position(n);  // each element's sweep position
+    for (std::size_t b = 0; b < parts.blocks(); ++b)
+      for (std::size_t at = parts.block_start(b); at < parts.block_start(b + 1); ++at)
+        block_of[parts.sweep_row(at)] = b, position[parts.sweep_row(at)] = static_cast<std::int32_t>(at);
+    // No bond that conducts joins two parts (ten parts of ~60 rows here,
+    // so the separator holds nearly half the rows).
+    const std::size_t separator = parts.blocks() - 1;
+    std::size_t across = 0, separator_rows = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      separator_rows += block_of[i] == separator;
+      for (std::int64_t e = d.bonds.offset[i]; e < d.bonds.offset[i + 1]; ++e) {
+        const auto j = static_cast<std::size_t>(d.bonds.neighbor[e]);
+        if (!free[i] || !free[j] || net.conductance[d.bonds.bond[e]] == 0.0) continue;
+        across += block_of[i] != block_of[j] && block_of[i] != separator && block_of[j] != separator;
+      }
+    }
+    CHECK(across == 0);
+    CHECK(separator_rows > 0);
+    CHECK(separator_rows < n / 2);
+    // With levels, no level is cut: each part's levels lie above the part's before.
+    if (levels)
+      for (std::size_t b = 0; b + 1 < separator; ++b) {
+        std::int32_t highest = std::numeric_limits<std::int32_t>::min(), lowest_next = std::numeric_limits<std::int32_t>::max();
+        for (std::size_t i = 0; i < n; ++i) {
+          if (block_of[i] == b) highest = std::max(highest, slabs[i]);
+          if (block_of[i] == b + 1) lowest_next = std::min(lowest_next, slabs[i]);
+        }
+        CHECK(highest < lowest_next);
+      }
+    // The same matrix as one block swept in that order (its levels the
+    // sweep positions): the parts side by side and the separator after
+    // them forward, before them back, give each row's sums the same
+    // couplings in the same order, so the same bits.
+    const SsorSystem one(K, 1.3, SsorSystem::default_block_rows, &position);
+    REQUIRE(one.blocks() == 1);
+    auto in_sweep_order = [&](const SsorSystem& A) {
+      std::vector<double> v(n);
+      for (std::size_t at = 0; at < n; ++at) v[at] = w[A.sweep_row(at)];
+      return v;
+    };
+    auto to_elements = [&](const SsorSystem& A, const std::vector<double>& swept) {
+      std::vector<double> by_element(n);
+      for (std::size_t at = 0; at < n; ++at) by_element[A.sweep_row(at)] = swept[at];
+      return by_element;
+    };
+    std::vector<double> y_parts, y_one, t_parts, t_one, f_parts, f_one;
+    parts.apply(in_sweep_order(parts), y_parts);
+    one.apply(in_sweep_order(one), y_one);
+    parts.backward_sweep(in_sweep_order(parts), t_parts);  // t in K's order
+    one.backward_sweep(in_sweep_order(one), t_one);
+    parts.forward_sweep(w, f_parts);  // b^ in sweep order
+    one.forward_sweep(w, f_one);
+    const std::vector<double> a = to_elements(parts, y_parts), b = to_elements(one, y_one);
+    const std::vector<double> fa = to_elements(parts, f_parts), fb = to_elements(one, f_one);
+    CHECK(std::memcmp(a.data(), b.data(), n * sizeof(double)) == 0);
+    CHECK(std::memcmp(t_parts.data(), t_one.data(), n * sizeof(double)) == 0);
+    CHECK(std::memcmp(fa.data(), fb.data(), n * sizeof(double)) == 0);
+    // Refilled for new conductances (none cut), the parts give the bits of
+    // parts built anew; with a bond cut the separator may differ, and the
+    // refill declines.
+    std::vector<double> conductance = net.conductance;
+    for (std::size_t e = 0; e < conductance.size(); ++e) conductance[e] *= 1.0 + 0.3 * std::sin(0.7 * static_cast<double>(e));
+    const NetworkLaplacian K2(d.bonds, conductance, free);
+    SsorSystem kept(K, 1.3, 64, levels, SsorSystem::Sweeps::wide, SsorSystem::Reuse::refillable);
+    REQUIRE(kept.refill(K2, 1.3, 64, levels));
+    const SsorSystem anew(K2, 1.3, 64, levels);
+    std::vector<double> y_kept, y_anew;
+    kept.apply(in_sweep_order(anew), y_kept);
+    anew.apply(in_sweep_order(anew), y_anew);
+    CHECK(std::memcmp(y_kept.data(), y_anew.data(), n * sizeof(double)) == 0);
+    std::size_t cut = 0;
+    while (!(free[d.bonds.first[cut]] && free[d.bonds.second[cut]])) ++cut;
+    conductance[cut] = 0.0;
+    CHECK_FALSE(kept.refill(NetworkLaplacian(d.bonds, conductance, free), 1.3, 64, levels));
+  }
 }
 
 namespace {
@@ -388,11 +481,13 @@ TEST_CASE("ssor-cg folds the CG's passes over its direction into the sweeps: the
   for (std::size_t i = 0; i < d.count(); ++i) truth[i] = free[i] ? 1.0 + std::cos(0.11 * static_cast<double>(i)) : 0.0;
   K.apply(truth, rhs);
   const std::size_t sum_block = reduction_block(d.count());  // 256 rows here
-  // One block, and blocks of one reduction block each (three, so that the
-  // couplings between blocks are exercised).
-  for (const std::size_t block_rows : {SsorSystem::default_block_rows, sum_block}) {
+  // One block, parts of one reduction block each (three, and their
+  // separator), and parts of a quarter of one: the parts and the separator
+  // end anywhere, so reduction blocks are cut by one edge or by several.
+  for (const std::size_t block_rows : {SsorSystem::default_block_rows, sum_block, sum_block / 4}) {
     INFO("sweep blocks of " << block_rows << " rows");
     const SsorSystem A(K, 1.3, block_rows);
+    CHECK(A.blocks() == (block_rows == SsorSystem::default_block_rows ? 1 : SsorSystem::parts_for(d.count(), block_rows) + 1));
     REQUIRE(A.fuses_direction(sum_block));
     const JacobiPreconditioner scaling(A.scaled_diagonal());
     std::vector<double> b_hat;
@@ -412,7 +507,7 @@ TEST_CASE("ssor-cg folds the CG's passes over its direction into the sweeps: the
       CHECK(f.residual == a.residual);
       CHECK(std::memcmp(fused.data(), apart.data(), fused.size() * sizeof(double)) == 0);
     }
-    // The whole solve, 1 and 2 threads (three blocks: each thread sweeps its own).
+    // The whole solve, 1 and 2 threads (the threads share the parts).
     SolverSettings settings;
     settings.tolerance = 1e-12;
     std::vector<double> x1(d.count(), 0.0), x2(d.count(), 0.0);
@@ -427,9 +522,6 @@ TEST_CASE("ssor-cg folds the CG's passes over its direction into the sweeps: the
     CHECK(std::memcmp(x1.data(), x2.data(), x1.size() * sizeof(double)) == 0);
     for (std::size_t i = 0; i < d.count(); ++i) CHECK(std::abs(x1[i] - truth[i]) <= 1e-7);
   }
-  // Sweep blocks that cut a reduction block cannot sum its partial: the
-  // CG then makes the passes itself (the test above, blocks of 64 rows).
-  CHECK_FALSE(SsorSystem(K, 1.3, 64).fuses_direction(sum_block));
   CHECK_FALSE(K.fuses_direction(sum_block));
 }
 
