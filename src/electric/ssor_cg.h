@@ -20,7 +20,7 @@
 //
 // One rank cuts its rows into parts and a separator, so that threads share
 // the sweeps without changing M: the base order (below: slabs across the
-// field, or the element order) is cut into ranges of equal length, each
+// field, or the element order) is cut into ranges of about equal length, each
 // ending at a change of level, and every row of a range coupled to an
 // earlier range moves into the separator, last, in the base order. No two
 // parts are then coupled, so forward the parts are swept side by side and
@@ -35,7 +35,7 @@
 // drop the couplings between them (block Jacobi: the scheme before, still
 // that of several ranks) took 144 in two blocks of 2^19 rows and 169 in
 // four; on the 95 511-element lattice 71 in two parts as in one (parts cut
-// along the curve instead: 79), on the 20 000 packing 64 against 62
+// along the curve instead: 79), on the 20 000 packing 66 against 62
 // (benchmarks/README.md, "Parts and their separator").
 //
 // Inside a block the rows are swept by increasing level where the caller
