@@ -245,7 +245,8 @@ struct SolveElectricSplit {
     settings.sweep_levels = &levels;
     chosen = ohm::ssor_setup(K, settings);
     split = std::make_unique<const ohm::SsorSystem>(K, chosen.relaxation, ohm::SsorSystem::default_block_rows,
-                                                     chosen.levels);
+                                                     chosen.levels, ohm::SsorSystem::Sweeps::wide,
+                                                     ohm::SsorSystem::Reuse::once, chosen.cut_levels);
   }
   SolveElectricSplit(const SolveElectricSplit&) = delete;  // settings point at levels
   SolveElectricSplit& operator=(const SolveElectricSplit&) = delete;
@@ -857,7 +858,8 @@ void ssor_parts(double max_elements, const std::string& cache) {
                 "setup ms", "solve ms", "total ms", "ratio");
     for (std::size_t k = 0; k < configs; ++k) {
       const ohm::SsorSetup chosen = ohm::ssor_setup(K, settings);
-      const ohm::SsorSystem A(K, chosen.relaxation, rows[k / 2], chosen.levels);
+      const ohm::SsorSystem A(K, chosen.relaxation, rows[k / 2], chosen.levels, ohm::SsorSystem::Sweeps::wide,
+                              ohm::SsorSystem::Reuse::once, chosen.cut_levels);
       const std::size_t separator = A.separated() ? n - A.block_start(A.blocks() - 1) : 0;
       const std::size_t parts = A.blocks() - (A.separated() ? 1 : 0);
       const std::string label = rows[k / 2] == ohm::SsorSystem::default_block_rows

@@ -77,17 +77,18 @@ SolveReport ssor_family(const NetworkLaplacian& K, const std::vector<double>& rh
     constexpr std::size_t rows = SsorSystem::default_block_rows;
     if (s.kept && !K.halo()) {  // the caller's, made again in place where only the values changed
       std::unique_ptr<SsorSystem>& kept = s.kept->ssor;
-      if (kept && kept->refill(K, chosen.relaxation, rows, chosen.levels)) {
+      if (kept && kept->refill(K, chosen.relaxation, rows, chosen.levels, chosen.cut_levels)) {
         ++s.kept->reused;
       } else {
         kept.reset();  // its memory back before the new one takes its own
         kept = std::make_unique<SsorSystem>(K, chosen.relaxation, rows, chosen.levels, SsorSystem::Sweeps::wide,
-                                            SsorSystem::Reuse::refillable);
+                                            SsorSystem::Reuse::refillable, chosen.cut_levels);
         ++s.kept->built;
       }
       p.ssor = kept.get();
     } else {
-      p.own_ssor = std::make_unique<SsorSystem>(K, chosen.relaxation, rows, chosen.levels);
+      p.own_ssor = std::make_unique<SsorSystem>(K, chosen.relaxation, rows, chosen.levels, SsorSystem::Sweeps::wide,
+                                                SsorSystem::Reuse::once, chosen.cut_levels);
       p.ssor = p.own_ssor.get();
     }
     // (a refilled split was deflated again if it had been, with its own rows)

@@ -391,39 +391,40 @@ std::size_t SsorSystem::parts_for(std::size_t rows, std::size_t block_rows) {
   return std::max<std::size_t>(1, std::min(parts, rows));
 }
 
-// The base order cut into `parts` ranges of about equal length (each
-// ending at a change of level), and the rows of each range coupled to an
-// earlier range taken out of it into the separator, the last block, in
-// the base order. No two parts are then
-// coupled: forward, the parts are swept side by side and the separator
-// after them; backward, the separator first. The order is the base
-// order's with the separator moved to the end, so M is SSOR's on that
-// order, not block Jacobi's (ssor_cg.h).
+// The rows cut into `parts` ranges of about equal length of the cut
+// levels' order (each ending at a change of level; without cut levels the
+// base order), each part's rows in the base order, and the rows of each
+// part coupled to an earlier part taken out of it into the separator, the
+// last block, in the base order. No two parts are then coupled: forward,
+// the parts are swept side by side and the separator after them;
+// backward, the separator first. M is SSOR's on that order, not block
+// Jacobi's (ssor_cg.h).
 void SsorSystem::cut_into_parts(const NetworkLaplacian& K, std::size_t g0, std::size_t parts,
-                                const std::vector<std::int32_t>* levels, std::vector<index_t>& base_row) {
+                                const std::vector<std::int32_t>* cut_levels, std::vector<index_t>& base_row) {
   separator_ = false;
   if (parts < 2) return;
   const BondGraph& g = K.graph();
   const std::vector<double>& c = K.conductance();
   const std::vector<char>& free = K.free();
-  // Part q starts at base position q n / parts, or with levels at the next
-  // change of level, so that no level (a slab across the field) is cut:
-  // cutting one made the separator ragged (95 511-element lattice, 75
-  // iterations against 71).
+  // The order the parts are ranges of. Part q starts at q n / parts, or
+  // with levels at the next change of level, so that no level (a slab
+  // across the field) is cut: cutting one made the separator ragged
+  // (95 511-element lattice, 75 iterations against 71).
+  const std::vector<index_t> cut_order = cut_levels ? level_order(*cut_levels, g0, {0, n_}) : base_row;
   std::vector<std::size_t> part_first(parts + 1, n_);
   part_first[0] = 0;
   for (std::size_t q = 1; q < parts; ++q) {
     std::size_t k = std::max(part_first[q - 1], static_cast<std::size_t>(static_cast<std::uint64_t>(n_) * q / parts));
-    if (levels)
-      while (k > 0 && k < n_ && (*levels)[g0 + static_cast<std::size_t>(base_row[k])] ==
-                                    (*levels)[g0 + static_cast<std::size_t>(base_row[k - 1])])
+    if (cut_levels)
+      while (k > 0 && k < n_ && (*cut_levels)[g0 + static_cast<std::size_t>(cut_order[k])] ==
+                                    (*cut_levels)[g0 + static_cast<std::size_t>(cut_order[k - 1])])
         ++k;
     part_first[q] = k;
   }
   std::vector<std::uint32_t> part(n_);  // by local row
   for (std::size_t q = 0; q < parts; ++q)
     for (std::size_t k = part_first[q]; k < part_first[q + 1]; ++k)
-      part[static_cast<std::size_t>(base_row[k])] = static_cast<std::uint32_t>(q);
+      part[static_cast<std::size_t>(cut_order[k])] = static_cast<std::uint32_t>(q);
   std::vector<char> in_separator(n_, 0);
   for (std::size_t r = 0; r < n_; ++r) {
     const std::size_t i = g0 + r;
@@ -436,17 +437,22 @@ void SsorSystem::cut_into_parts(const NetworkLaplacian& K, std::size_t g0, std::
       }
     }
   }
-  std::vector<index_t> cut;
-  cut.reserve(n_);
+  // Each part's other rows in the base order (a stable counting sort by
+  // part), then the separator's.
+  std::vector<std::size_t> first_of(parts + 2, 0);
+  auto key = [&](index_t r) {
+    const auto row = static_cast<std::size_t>(r);
+    return in_separator[row] ? parts : static_cast<std::size_t>(part[row]);
+  };
+  for (index_t r : base_row) ++first_of[key(r) + 1];
+  for (std::size_t q = 1; q < first_of.size(); ++q) first_of[q] += first_of[q - 1];
+  std::vector<index_t> cut(n_);
+  std::vector<std::size_t> next(first_of.begin(), first_of.end() - 1);
+  for (index_t r : base_row) cut[next[key(r)]++] = r;
   block_first_.assign(1, 0);
-  for (std::size_t q = 0; q < parts; ++q) {
-    for (std::size_t k = part_first[q]; k < part_first[q + 1]; ++k)
-      if (!in_separator[static_cast<std::size_t>(base_row[k])]) cut.push_back(base_row[k]);
-    if (cut.size() > block_first_.back()) block_first_.push_back(cut.size());  // (a part left empty is none)
-  }
-  for (std::size_t k = 0; k < n_; ++k)
-    if (in_separator[static_cast<std::size_t>(base_row[k])]) cut.push_back(base_row[k]);
-  separator_ = cut.size() > block_first_.back();
+  for (std::size_t q = 1; q <= parts; ++q)  // (a part left empty is none)
+    if (first_of[q] > block_first_.back()) block_first_.push_back(first_of[q]);
+  separator_ = n_ > block_first_.back();
   if (separator_) block_first_.push_back(n_);
   base_row = std::move(cut);
 }
@@ -703,10 +709,11 @@ void check_relaxation(double omega) {
 
 // What fixes the split besides K's free elements and zero couplings: this
 // rank's rows of K's graph (each row's bonds, their neighbours and bond
-// numbers), the block size and the levels. A hash in eight running lanes
+// numbers), the block size and the levels (both). A hash in eight running lanes
 // (one would wait on each multiply); two different structures collide with
 // probability ~2^-64.
-std::uint64_t structure_sum(const NetworkLaplacian& K, std::size_t block_rows, const std::vector<std::int32_t>* levels) {
+std::uint64_t structure_sum(const NetworkLaplacian& K, std::size_t block_rows, const std::vector<std::int32_t>* levels,
+                            const std::vector<std::int32_t>* cut_levels) {
   const BondGraph& g = K.graph();
   const std::size_t g0 = K.row_element(0), n = K.size();
   constexpr std::size_t lanes = 8;
@@ -714,10 +721,12 @@ std::uint64_t structure_sum(const NetworkLaplacian& K, std::size_t block_rows, c
   lane[0].mix(n);
   lane[1].mix(block_rows);
   lane[2].mix(levels != nullptr);
+  lane[3].mix(cut_levels != levels);
   for (std::size_t r = 0; r < n; ++r) {
     const std::size_t i = g0 + r;
     lane[r % lanes].mix(static_cast<std::uint64_t>(g.offset[i + 1] - g.offset[i]));
     if (levels) lane[(r + 1) % lanes].mix(static_cast<std::uint32_t>((*levels)[i]));
+    if (cut_levels != levels) lane[(r + 2) % lanes].mix(static_cast<std::uint32_t>((*cut_levels)[i]));
   }
   for (std::int64_t e = g.offset[g0]; e < g.offset[g0 + n]; ++e)
     lane[static_cast<std::size_t>(e) % lanes].mix((static_cast<std::uint64_t>(static_cast<std::uint32_t>(g.neighbor[e])) << 32) |
@@ -743,7 +752,8 @@ std::vector<index_t> idle_bonds(const NetworkLaplacian& K) {
 }  // namespace
 
 SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t block_rows,
-                       const std::vector<std::int32_t>* levels, Sweeps sweeps, Reuse reuse)
+                       const std::vector<std::int32_t>* levels, Sweeps sweeps, Reuse reuse,
+                       const std::vector<std::int32_t>* cut_levels)
     : n_(K.size()), omega_(omega), wide_(sweeps == Sweeps::wide && cpu_has_wide_lanes()), halo_(K.halo()),
       refillable_(reuse == Reuse::refillable && !K.halo() && !K.on_share()) {
   check_relaxation(omega);
@@ -751,9 +761,11 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
   const std::size_t first = K.first_row();  // global index of local row 0
   const std::size_t g0 = K.row_element(0);  // its element in K's graph (first, except on a share)
   on_share_ = K.on_share();
-  if (levels && levels->size() != free.size())
-    throw std::logic_error("SsorSystem: " + std::to_string(levels->size()) + " sweep levels for " +
-                           std::to_string(free.size()) + " elements");
+  for (const std::vector<std::int32_t>* given : {levels, cut_levels})
+    if (given && given->size() != free.size())
+      throw std::logic_error("SsorSystem: " + std::to_string(given->size()) + " sweep levels for " +
+                             std::to_string(free.size()) + " elements");
+  if (!cut_levels) cut_levels = levels;
   // One rank: one block, cut below into parts and their separator.
   // Several ranks: this rank's rows cut at the global multiples of
   // block_rows (block Jacobi).
@@ -773,14 +785,14 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
     base_row = level_order(*levels, g0, block_first_);
   else
     std::iota(base_row.begin(), base_row.end(), index_t{0});
-  if (one_rank) cut_into_parts(K, g0, parts_for(n_, block_rows), levels, base_row);
+  if (one_rank) cut_into_parts(K, g0, parts_for(n_, block_rows), cut_levels, base_row);
   split_couplings(K, g0, base_row);
   // What refill checks before it reuses the split.
   if (refillable_) {
     free_ = free;
     first_row_ = first;
     graph_first_ = g0;
-    structure_ = structure_sum(K, block_rows, levels);
+    structure_ = structure_sum(K, block_rows, levels, cut_levels);
     idle_ = idle_bonds(K);
   }
   // On several ranks the couplings between blocks read t in K's numbering
@@ -795,10 +807,11 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
 }
 
 bool SsorSystem::refill(const NetworkLaplacian& K, double omega, std::size_t block_rows,
-                        const std::vector<std::int32_t>* levels) {
+                        const std::vector<std::int32_t>* levels, const std::vector<std::int32_t>* cut_levels) {
   check_relaxation(omega);
+  if (!cut_levels) cut_levels = levels;
   if (!refillable_ || K.halo() || K.on_share() || K.size() != n_ || K.first_row() != first_row_ ||
-      K.row_element(0) != graph_first_ || K.free() != free_ || structure_sum(K, block_rows, levels) != structure_)
+      K.row_element(0) != graph_first_ || K.free() != free_ || structure_sum(K, block_rows, levels, cut_levels) != structure_)
     return false;
   // The same couplings: each kept one still conducts, each left out still does not.
   const std::vector<double>& c = K.conductance();
@@ -1084,7 +1097,8 @@ SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, s
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   const SsorSetup chosen = ssor_setup(K, settings);
-  const SsorSystem A(K, chosen.relaxation, block_rows, chosen.levels);
+  const SsorSystem A(K, chosen.relaxation, block_rows, chosen.levels, SsorSystem::Sweeps::wide, SsorSystem::Reuse::once,
+                     chosen.cut_levels);
   const double setup = std::chrono::duration<double>(Clock::now() - start).count();
   SolveReport report = ssor_cg(A, K, rhs, x, settings);
   report.setup_seconds += setup;
@@ -1098,15 +1112,15 @@ SsorSetup ssor_setup(const NetworkLaplacian& K, const SolverSettings& settings) 
   const RowSplit split = row_split(K, settings.sweep_levels);
   double imbalance = split.imbalance;
   // Clearly more even (packings: 0.019 against 0.040); on a lattice the two
-  // are the same bits, and round-off in the levels must not tip it. Where
-  // one rank cuts its rows into parts, the levels are taken whatever v:
-  // parts across the field take fewer iterations than parts along the
-  // curve (95 511-element lattice: 71 against 79, as without parts).
-  const bool cut = !K.halo() && !K.on_share() && SsorSystem::parts_for(K.size(), SsorSystem::default_block_rows) > 1;
-  if (settings.sweep_levels && (cut || split.leveled_imbalance < 0.75 * split.imbalance)) {
+  // are the same bits, and round-off in the levels must not tip it.
+  if (settings.sweep_levels && split.leveled_imbalance < 0.75 * split.imbalance) {
     chosen.levels = settings.sweep_levels;
     imbalance = split.leveled_imbalance;
   }
+  // Where one rank cuts its rows into parts, they are cut across the field
+  // whichever order the sweeps keep inside them.
+  if (!K.halo() && !K.on_share() && SsorSystem::parts_for(K.size(), SsorSystem::default_block_rows) > 1)
+    chosen.cut_levels = settings.sweep_levels;
   if (chosen.relaxation == 0.0) chosen.relaxation = automatic_relaxation(split.unknowns, split.shift, imbalance);
   return chosen;
 }

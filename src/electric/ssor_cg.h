@@ -19,10 +19,12 @@
 // r = b - K x = (D~ + L) r^.
 //
 // One rank cuts its rows into parts and a separator, so that threads share
-// the sweeps without changing M: the base order (below: slabs across the
-// field, or the element order) is cut into ranges of about equal length, each
-// ending at a change of level, and every row of a range coupled to an
-// earlier range moves into the separator, last, in the base order. No two
+// the sweeps without changing M: the order of the slabs across the field
+// (cut_levels; without them the base order, below) is cut into ranges of
+// about equal length, each ending at a change of level, each part keeps
+// its rows in the base order (the slabs, or on a lattice the element
+// order, the same matrix there), and every row of a part coupled to an
+// earlier part moves into the separator, last, in the base order. No two
 // parts are then coupled, so forward the parts are swept side by side and
 // the separator after them (its couplings to the parts are lower ones),
 // backward the separator first (the parts' couplings to it are upper
@@ -177,9 +179,14 @@ class SsorSystem final : public LinearOperator {
   // rank, the whole domain; on several ranks or a share refill declines).
   // Building it so takes 1.15 of the time (5000 and 20 000 packed elements).
   enum class Reuse { once, refillable };
+  // cut_levels: one per element of K's graph, the levels one rank's parts
+  // are cut along (each part a range of them), or null: levels (or, without
+  // them, the element order). Given apart from levels where the sweeps keep
+  // the element order inside each part (ssor_setup: a lattice, whose curve
+  // is the slabs' matrix) while the parts are cut across the field.
   SsorSystem(const NetworkLaplacian& K, double omega, std::size_t block_rows = default_block_rows,
              const std::vector<std::int32_t>* levels = nullptr, Sweeps sweeps = Sweeps::wide,
-             Reuse reuse = Reuse::once);
+             Reuse reuse = Reuse::once, const std::vector<std::int32_t>* cut_levels = nullptr);
   ~SsorSystem();
   SsorSystem(const SsorSystem&) = delete;  // original_residual_ refers to this object
   SsorSystem& operator=(const SsorSystem&) = delete;
@@ -193,7 +200,7 @@ class SsorSystem final : public LinearOperator {
   // elements, which couplings conduct, K on several ranks or a share (not
   // kept there yet), or a system not built refillable.
   bool refill(const NetworkLaplacian& K, double omega, std::size_t block_rows = default_block_rows,
-              const std::vector<std::int32_t>* levels = nullptr);
+              const std::vector<std::int32_t>* levels = nullptr, const std::vector<std::int32_t>* cut_levels = nullptr);
   std::size_t size() const override { return n_; }
   // y = A^ v.
   void apply(const std::vector<double>& v, std::vector<double>& y) const override;
@@ -274,7 +281,7 @@ class SsorSystem final : public LinearOperator {
   void split_couplings(const NetworkLaplacian& K, std::size_t g0, const std::vector<index_t>& base_row);
   // One rank: base_row cut into `parts` and their separator (block_first_, separator_).
   void cut_into_parts(const NetworkLaplacian& K, std::size_t g0, std::size_t parts,
-                      const std::vector<std::int32_t>* levels, std::vector<index_t>& base_row);
+                      const std::vector<std::int32_t>* cut_levels, std::vector<index_t>& base_row);
   // The partials of p . q over the reduction blocks that an edge of a
   // sweep block cuts (the sweeps sum only those inside one).
   void sum_cut_partials(const double* p, const double* q, const DirectionPasses& passes) const;
@@ -370,6 +377,11 @@ SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, s
 struct SsorSetup {
   double relaxation = 0.0;
   const std::vector<std::int32_t>* levels = nullptr;
+  // Where one rank cuts its rows into parts: settings.sweep_levels, which
+  // the parts are cut along even where the sweeps keep the element order
+  // (levels null): parts along the curve took 79 iterations on the 95 511
+  // lattice against 71 across the field.
+  const std::vector<std::int32_t>* cut_levels = nullptr;
 };
 SsorSetup ssor_setup(const NetworkLaplacian& K, const SolverSettings& settings);
 // ssor_setup(K, settings).relaxation.

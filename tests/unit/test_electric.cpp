@@ -365,9 +365,12 @@ TEST_CASE("ssor-cg's parts and their separator: SSOR's matrix in that order, row
   const std::size_t n = d.count();
   std::vector<double> w(n);  // in element order
   for (std::size_t i = 0; i < n; ++i) w[i] = free[i] ? std::sin(0.37 * static_cast<double>(i)) + 0.1 : 0.0;
-  for (const std::vector<std::int32_t>* levels : {static_cast<const std::vector<std::int32_t>*>(nullptr), &slabs}) {
-    INFO("levels: " << (levels ? "slabs across the field" : "none (element order)"));
-    const SsorSystem parts(K, 1.3, 64, levels);
+  // Swept in element order, in slabs, and in element order inside parts cut across the slabs.
+  using Levels = const std::vector<std::int32_t>*;
+  for (const auto& [levels, cut_levels] : {std::pair<Levels, Levels>{nullptr, nullptr}, {&slabs, nullptr}, {nullptr, &slabs}}) {
+    INFO("levels: " << (levels ? "slabs across the field" : "none (element order)") << ", cut along "
+                    << (cut_levels ? "the slabs" : "them"));
+    const SsorSystem parts(K, 1.3, 64, levels, SsorSystem::Sweeps::wide, SsorSystem::Reuse::once, cut_levels);
     REQUIRE(parts.separated());
     CHECK(parts.blocks() == SsorSystem::parts_for(n, 64) + 1);
     std::vector<std::size_t> block_of(n);
@@ -391,7 +394,7 @@ TEST_CASE("ssor-cg's parts and their separator: SSOR's matrix in that order, row
     CHECK(separator_rows > 0);
     CHECK(separator_rows < n / 2);
     // With levels, no level is cut: each part's levels lie above the part's before.
-    if (levels)
+    if (levels || cut_levels)
       for (std::size_t b = 0; b + 1 < separator; ++b) {
         std::int32_t highest = std::numeric_limits<std::int32_t>::min(), lowest_next = std::numeric_limits<std::int32_t>::max();
         for (std::size_t i = 0; i < n; ++i) {
@@ -434,9 +437,9 @@ TEST_CASE("ssor-cg's parts and their separator: SSOR's matrix in that order, row
     std::vector<double> conductance = net.conductance;
     for (std::size_t e = 0; e < conductance.size(); ++e) conductance[e] *= 1.0 + 0.3 * std::sin(0.7 * static_cast<double>(e));
     const NetworkLaplacian K2(d.bonds, conductance, free);
-    SsorSystem kept(K, 1.3, 64, levels, SsorSystem::Sweeps::wide, SsorSystem::Reuse::refillable);
-    REQUIRE(kept.refill(K2, 1.3, 64, levels));
-    const SsorSystem anew(K2, 1.3, 64, levels);
+    SsorSystem kept(K, 1.3, 64, levels, SsorSystem::Sweeps::wide, SsorSystem::Reuse::refillable, cut_levels);
+    REQUIRE(kept.refill(K2, 1.3, 64, levels, cut_levels));
+    const SsorSystem anew(K2, 1.3, 64, levels, SsorSystem::Sweeps::wide, SsorSystem::Reuse::once, cut_levels);
     std::vector<double> y_kept, y_anew;
     kept.apply(in_sweep_order(anew), y_kept);
     anew.apply(in_sweep_order(anew), y_anew);
@@ -444,7 +447,7 @@ TEST_CASE("ssor-cg's parts and their separator: SSOR's matrix in that order, row
     std::size_t cut = 0;
     while (!(free[d.bonds.first[cut]] && free[d.bonds.second[cut]])) ++cut;
     conductance[cut] = 0.0;
-    CHECK_FALSE(kept.refill(NetworkLaplacian(d.bonds, conductance, free), 1.3, 64, levels));
+    CHECK_FALSE(kept.refill(NetworkLaplacian(d.bonds, conductance, free), 1.3, 64, levels, cut_levels));
   }
 }
 
