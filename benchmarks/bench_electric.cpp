@@ -856,20 +856,22 @@ void ssor_parts(double max_elements, const std::string& cache) {
     std::printf("\n%s: %zu elements\n", c.name, n);
     std::printf("%10s %7s %10s %7s %6s %10s %10s %10s %8s\n", "parts", "blocks", "separator", "threads", "iter",
                 "setup ms", "solve ms", "total ms", "ratio");
-    for (std::size_t k = 0; k < configs; ++k) {
-      const ohm::SsorSetup chosen = ohm::ssor_setup(K, settings);
-      const ohm::SsorSystem A(K, chosen.relaxation, rows[k / 2], chosen.levels, ohm::SsorSystem::Sweeps::wide,
+    const ohm::SsorSetup chosen = ohm::ssor_setup(K, settings);
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      // The split each configuration made, for its parts and separator.
+      const ohm::SsorSystem A(K, chosen.relaxation, rows[r], chosen.levels, ohm::SsorSystem::Sweeps::wide,
                               ohm::SsorSystem::Reuse::once, chosen.cut_levels);
       const std::size_t separator = A.separated() ? n - A.block_start(A.blocks() - 1) : 0;
       const std::size_t parts = A.blocks() - (A.separated() ? 1 : 0);
-      const std::string label = rows[k / 2] == ohm::SsorSystem::default_block_rows
-                                    ? "auto (" + std::to_string(parts) + ")"
-                                    : std::to_string(parts);
-      std::printf("%10s %7zu %10zu %7zu %6d %10.3f %10.3f %10.3f %8.2f\n", label.c_str(), A.blocks(), separator,
-                  k % 2 + 1, iterations[k], 1e3 * setup[k], 1e3 * solve[k], 1e3 * total[k], total[k] / total[0]);
-      csv << c.name << "," << n << "," << label << "," << A.blocks() << "," << separator << "," << k % 2 + 1 << ","
-          << iterations[k] << "," << 1e3 * setup[k] << "," << 1e3 * solve[k] << "," << 1e3 * total[k] << ","
-          << total[k] / total[0] << "\n";
+      const std::string label =
+          rows[r] == ohm::SsorSystem::default_block_rows ? "auto (" + std::to_string(parts) + ")" : std::to_string(parts);
+      for (std::size_t k = 2 * r; k < 2 * r + 2; ++k) {
+        std::printf("%10s %7zu %10zu %7zu %6d %10.3f %10.3f %10.3f %8.2f\n", label.c_str(), A.blocks(), separator,
+                    k % 2 + 1, iterations[k], 1e3 * setup[k], 1e3 * solve[k], 1e3 * total[k], total[k] / total[0]);
+        csv << c.name << "," << n << "," << label << "," << A.blocks() << "," << separator << "," << k % 2 + 1 << ","
+            << iterations[k] << "," << 1e3 * setup[k] << "," << 1e3 * solve[k] << "," << 1e3 * total[k] << ","
+            << total[k] / total[0] << "\n";
+      }
     }
   }
   omp_set_num_threads(threads);

@@ -400,7 +400,8 @@ std::size_t SsorSystem::parts_for(std::size_t rows, std::size_t block_rows) {
 // backward, the separator first. M is SSOR's on that order, not block
 // Jacobi's (ssor_cg.h).
 void SsorSystem::cut_into_parts(const NetworkLaplacian& K, std::size_t g0, std::size_t parts,
-                                const std::vector<std::int32_t>* cut_levels, std::vector<index_t>& base_row) {
+                                const std::vector<std::int32_t>* levels, const std::vector<std::int32_t>* cut_levels,
+                                std::vector<index_t>& base_row) {
   separator_ = false;
   if (parts < 2) return;
   const BondGraph& g = K.graph();
@@ -410,7 +411,9 @@ void SsorSystem::cut_into_parts(const NetworkLaplacian& K, std::size_t g0, std::
   // with levels at the next change of level, so that no level (a slab
   // across the field) is cut: cutting one made the separator ragged
   // (95 511-element lattice, 75 iterations against 71).
-  const std::vector<index_t> cut_order = cut_levels ? level_order(*cut_levels, g0, {0, n_}) : base_row;
+  std::vector<index_t> by_cut_levels;
+  if (cut_levels != levels) by_cut_levels = level_order(*cut_levels, g0, {0, n_});
+  const std::vector<index_t>& cut_order = cut_levels != levels ? by_cut_levels : base_row;
   std::vector<std::size_t> part_first(parts + 1, n_);
   part_first[0] = 0;
   for (std::size_t q = 1; q < parts; ++q) {
@@ -514,8 +517,7 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
     const auto own_block = static_cast<std::uint32_t>(block);
     // Couplings to the other side of the separator are the sweeps' own: a
     // separator row's to a part are lower, a part row's to it upper.
-    const bool is_separator = separator_ && block + 1 == blocks();
-    const std::uint32_t separator_block = separator_ ? static_cast<std::uint32_t>(blocks() - 1) : ~std::uint32_t{0};
+    const bool row_in_separator = is_separator(block);
     for (std::size_t k = block_first_[block]; k < block_first_[block + 1]; ++k) {
       const std::size_t i = g0 + static_cast<std::size_t>(rows[k]);
       const bool row_free = is_free[i];
@@ -531,7 +533,7 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
         // j's base position where j is a row of this block, else row i's own
         const auto at_j = static_cast<std::size_t>(position[same ? own_j : i - g0]);
         int part = same ? (at_j > k ? 1 : 0) : 2;
-        if (!same & on_rank & separator_) part = is_separator ? 0 : (block_j == separator_block ? 1 : 2);
+        if (!same & on_rank & separator_) part = row_in_separator ? 0 : (is_separator(block_j) ? 1 : 2);
         const int p = coupled ? part : 3;
         kinds[e] = static_cast<std::uint8_t>(p);
         packed += std::uint64_t{1} << (16 * p);
@@ -638,10 +640,9 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
     // sweep writes first, which have no coupling of that kind); across a
     // separator, whose first rows have couplings to the other side, the
     // first part's first row forward and the separator's first row back.
-    const bool is_separator = separator_ && block + 1 == blocks();
     const index_t pad_column[2] = {
-        static_cast<index_t>(is_separator ? 0 : block_first_[block]),
-        static_cast<index_t>(separator_ && !is_separator ? block_first_[blocks() - 1] : block_first_[block + 1] - 1)};
+        static_cast<index_t>(is_separator(block) ? 0 : block_first_[block]),
+        static_cast<index_t>(separator_ && !is_separator(block) ? block_first_[blocks() - 1] : block_first_[block + 1] - 1)};
     Lanes* parts[2] = {&lower_, &upper_};
     for (int p = 0; p < 2; ++p) {  // every slot padding first, the couplings then written over it
       const std::int64_t from = parts[p]->start[block_chunk_[block]], to = parts[p]->start[block_chunk_[block + 1]];
@@ -785,7 +786,7 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
     base_row = level_order(*levels, g0, block_first_);
   else
     std::iota(base_row.begin(), base_row.end(), index_t{0});
-  if (one_rank) cut_into_parts(K, g0, parts_for(n_, block_rows), cut_levels, base_row);
+  if (one_rank) cut_into_parts(K, g0, parts_for(n_, block_rows), levels, cut_levels, base_row);
   split_couplings(K, g0, base_row);
   // What refill checks before it reuses the split.
   if (refillable_) {

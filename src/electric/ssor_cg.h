@@ -243,6 +243,8 @@ class SsorSystem final : public LinearOperator {
   std::size_t blocks() const { return block_first_.size() - 1; }
   std::size_t block_start(std::size_t b) const { return block_first_[b]; }
   bool separated() const { return separator_; }
+  // Whether block b is the separator.
+  bool is_separator(std::size_t b) const { return separator_ && b + 1 == blocks(); }
   // Whether the sweeps run in 256-bit vectors.
   bool wide() const { return wide_; }
   // Groups of rows swept together, and the lower and upper couplings they
@@ -280,8 +282,10 @@ class SsorSystem final : public LinearOperator {
   void triangle_product(bool lower, const std::vector<double>& x, std::vector<double>& out) const;
   void split_couplings(const NetworkLaplacian& K, std::size_t g0, const std::vector<index_t>& base_row);
   // One rank: base_row cut into `parts` and their separator (block_first_, separator_).
+  // (cut_levels == levels: base_row is already in their order.)
   void cut_into_parts(const NetworkLaplacian& K, std::size_t g0, std::size_t parts,
-                      const std::vector<std::int32_t>* cut_levels, std::vector<index_t>& base_row);
+                      const std::vector<std::int32_t>* levels, const std::vector<std::int32_t>* cut_levels,
+                      std::vector<index_t>& base_row);
   // The partials of p . q over the reduction blocks that an edge of a
   // sweep block cuts (the sweeps sum only those inside one).
   void sum_cut_partials(const double* p, const double* q, const DirectionPasses& passes) const;
@@ -365,7 +369,7 @@ double automatic_relaxation(std::size_t unknowns, double shift = 0.0, double imb
 // exit (gathered to every rank); report.residual is that of K u = rhs.
 SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                     const SolverSettings& settings);
-// The same with blocks of block_rows rows.
+// The same with parts (one rank) or blocks (several) of block_rows rows.
 SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                     const SolverSettings& settings, std::size_t block_rows);
 // What ssor_cg sets up on K: the relaxation factor, settings.relaxation or
