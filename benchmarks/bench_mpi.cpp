@@ -32,8 +32,15 @@
 //         shares of the same domain against the 6 m^(2/3) of a cube.
 //         deflated: deflated-ssor-cg against ssor-cg on one rank and on
 //         both ranks' shares, whole solves, the ratio on the same ranks.
+//         parts: ssor-cg on both ranks, one thread each, each rank's rows
+//         cut into parts and their separator as ssor_cg cuts them
+//         (automatic) against one part per rank, on the lattices of ~10^5,
+//         ~10^6 and ~2.4 x 10^6 elements (more than 2^20 rows per rank):
+//         parts and separator rows per rank, iterations, whole ssor_cg
+//         calls, the ratio, and how far the potentials differ.
+// Also:   mpirun -np 2 ./build/benchmarks/bench_mpi parts [max_elements]   (default 2.5e6)
 // CSV:    benchmarks/results/mpi_scaling.csv, benchmarks/results/mpi_shares.csv,
-//         benchmarks/results/mpi_deflated.csv
+//         benchmarks/results/mpi_deflated.csv, benchmarks/results/mpi_parts.csv
 #include <mpi.h>
 #include <omp.h>
 #include <unistd.h>
@@ -51,6 +58,8 @@
 
 #include "electric/electric_solve.h"
 #include "electric/network_laplacian.h"
+#include "electric/ssor_cg.h"
+#include "electric/sweep_order.h"
 #include "geometry/cylinder.h"
 #include "packing/lattice.h"
 #include "parallel/communicator.h"
@@ -169,6 +178,20 @@ ohm::ElectricalConditions end_faces(const ohm::Domain& d) {
   return bc;
 }
 
+// The free elements' system of end_faces: which are free, and K u = rhs.
+struct EndFaceSystem {
+  std::vector<char> free;
+  std::vector<double> rhs;
+  EndFaceSystem(const ohm::Domain& d, const ohm::ElectricalNetwork& net) : free(d.count(), 1), rhs(d.count(), 0.0) {
+    std::vector<double> imposed(d.count(), 0.0);
+    for (ohm::index_t i : ohm::face_elements(d, ohm::Face::zmin).elements) free[i] = 0, imposed[i] = 1.0;
+    for (ohm::index_t i : ohm::face_elements(d, ohm::Face::zmax).elements) free[i] = 0;
+    for (std::size_t i = 0; i < d.count(); ++i)  // 1 V across: the fixed neighbours' share
+      for (std::int64_t k = d.bonds.offset[i]; free[i] && k < d.bonds.offset[i + 1]; ++k)
+        rhs[i] += net.conductance[d.bonds.bond[k]] * imposed[d.bonds.neighbor[k]];
+  }
+};
+
 ohm::Domain cylinder_lattice(double spacing) {
   ohm::LatticeParameters p;
   p.shape = std::make_shared<ohm::Cylinder>(ohm::Vec3::Zero(), 2, 1e-3, 5e-3);
@@ -211,13 +234,9 @@ void shares(double max_elements) {
     const ohm::Domain d = cylinder_lattice(spacing);
     const std::size_t n = d.count();
     const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
-    std::vector<char> free(n, 1);
-    std::vector<double> rhs(n, 0.0), imposed(n, 0.0);
-    for (ohm::index_t i : ohm::face_elements(d, ohm::Face::zmin).elements) free[i] = 0, imposed[i] = 1.0;
-    for (ohm::index_t i : ohm::face_elements(d, ohm::Face::zmax).elements) free[i] = 0;
-    for (std::size_t i = 0; i < n; ++i)  // 1 V across: the fixed neighbours' share
-      for (std::int64_t k = d.bonds.offset[i]; free[i] && k < d.bonds.offset[i + 1]; ++k)
-        rhs[i] += net.conductance[d.bonds.bond[k]] * imposed[d.bonds.neighbor[k]];
+    const EndFaceSystem system(d, net);
+    const std::vector<char>& free = system.free;
+    const std::vector<double>& rhs = system.rhs;
     const auto t0 = Clock::now();
     const ohm::Subdomain share = ohm::extract_subdomain(d, world.partition(n), rank);
     const ohm::ElectricalNetwork local = ohm::build_network(share.domain, surfaces);
@@ -386,6 +405,82 @@ void deflated(double max_elements) {
   }
 }
 
+// ssor-cg on both ranks (the whole domain's rows, which give the shares'
+// bits), one thread each: each rank's rows in the parts ssor_cg cuts
+// (automatic) against one part per rank (what a rank of fewer than 2^19
+// rows swept before parts came to several ranks), whole ssor_cg calls
+// from zero to 1e-10, taking turns over three rounds, each keeping its best.
+void parts(double max_elements) {
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  omp_set_num_threads(1);
+  const ohm::Communicator& world = ohm::Communicator::world();
+  const ohm::TableSurfaces surfaces(ohm::terreros_table());
+  std::ofstream csv = results_csv(rank, "mpi_parts.csv",
+                                  "elements,rows_per_rank,cut,parts,separator_rows,iterations,seconds,ratio_to_one_part,"
+                                  "potential_difference");
+  if (rank == 0)
+    std::printf("ssor-cg on 2 ranks x 1 thread, each rank's rows in parts and a separator or in one part, whole "
+                "ssor_cg calls from zero, tolerance 1e-10\n");
+  for (double spacing : {5e-3 / 93, 5e-3 / 200, 5e-3 / 270}) {
+    if (std::numbers::pi * 1e-6 * 5e-3 / std::pow(spacing, 3) > max_elements * 1.2) continue;
+    const ohm::Domain d = cylinder_lattice(spacing);
+    const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
+    const ohm::ElectricalConditions bc = end_faces(d);
+    const EndFaceSystem system(d, net);
+    const std::vector<double>& rhs = system.rhs;
+    const ohm::NetworkLaplacian K(d.bonds, net.conductance, system.free, {}, world);
+    const std::vector<std::int32_t> levels = ohm::field_sweep_levels(d, bc, world);
+    ohm::SolverSettings settings;
+    settings.name = "ssor-cg";
+    settings.tolerance = 1e-10;
+    settings.communicator = &world;
+    settings.sweep_levels = &levels;
+    const ohm::SsorSetup chosen = ohm::ssor_setup(K, settings);
+    struct Cut {
+      const char* name;
+      std::size_t block_rows;
+      double seconds = 1e300;
+      int iterations = 0;
+      std::vector<double> x;
+    };
+    Cut cuts[] = {{"automatic", ohm::SsorSystem::default_block_rows, 1e300, 0, {}}, {"one part", d.count(), 1e300, 0, {}}};
+    for (int round = 0; round < 3; ++round)
+      for (Cut& c : cuts) {
+        std::vector<double> x(d.count(), 0.0);
+        MPI_Barrier(MPI_COMM_WORLD);
+        const auto t0 = Clock::now();
+        const ohm::SolveReport r = ohm::ssor_cg(K, rhs, x, settings, c.block_rows);
+        double seconds = since(t0);
+        MPI_Allreduce(MPI_IN_PLACE, &seconds, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+        if (!r.converged) throw std::runtime_error("bench_mpi parts: ssor-cg did not converge");
+        c.seconds = std::min(c.seconds, seconds);
+        c.iterations = r.iterations;
+        c.x = std::move(x);
+      }
+    double difference = 0.0;  // largest over the elements, of potentials of order 1 V
+    for (std::size_t i = 0; i < d.count(); ++i) difference = std::max(difference, std::abs(cuts[0].x[i] - cuts[1].x[i]));
+    for (const Cut& c : cuts) {
+      const ohm::SsorSystem A(K, chosen.relaxation, c.block_rows, chosen.levels, ohm::SsorSystem::Sweeps::wide,
+                              ohm::SsorSystem::Reuse::once, chosen.cut_levels);
+      const std::size_t cut_parts = A.blocks() - (A.separated() ? 1 : 0);
+      const std::size_t separator = A.separated() ? A.size() - A.block_start(A.blocks() - 1) : 0;
+      // Rank 0's figures (the ranks' shares are of one size to a row).
+      if (rank == 0) {
+        if (c.block_rows == ohm::SsorSystem::default_block_rows)
+          std::printf("\ncubic lattice: %zu elements, %zu rows on rank 0\n%12s %6s %14s %6s %10s %8s\n", d.count(),
+                      A.size(), "cut", "parts", "separator rows", "iter", "ms", "ratio");
+        const double ratio = c.seconds / cuts[1].seconds;
+        std::printf("%12s %6zu %14zu %6d %10.1f %8.2f\n", c.name, cut_parts, separator, c.iterations, 1e3 * c.seconds,
+                    ratio);
+        csv << d.count() << "," << A.size() << "," << c.name << "," << cut_parts << "," << separator << ","
+            << c.iterations << "," << c.seconds << "," << ratio << "," << difference << "\n";
+      }
+    }
+    if (rank == 0) std::printf("  largest difference of the potentials between the two: %.2e V\n", difference);
+  }
+}
+
 int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
   int rank = 0, size = 1;
@@ -398,6 +493,11 @@ int main(int argc, char** argv) {
   }
   if (argc > 1 && std::string(argv[1]) == "shares") {
     shares(argc > 2 ? std::atof(argv[2]) : 1.1e6);
+    MPI_Finalize();
+    return 0;
+  }
+  if (argc > 1 && std::string(argv[1]) == "parts") {
+    parts(argc > 2 ? std::atof(argv[2]) : 2.5e6);
     MPI_Finalize();
     return 0;
   }

@@ -387,7 +387,7 @@ std::size_t SsorSystem::parts_for(std::size_t rows, std::size_t block_rows) {
   if (block_rows != default_block_rows)
     parts = (rows + block_rows - 1) / block_rows;
   else if (rows >= fewest_rows_cut)
-    parts = std::max<std::size_t>(2, (rows + rank_block_rows - 1) / rank_block_rows);
+    parts = std::max<std::size_t>(2, (rows + part_rows - 1) / part_rows);
   return std::max<std::size_t>(1, std::min(parts, rows));
 }
 
@@ -481,7 +481,7 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
   // over each block's rows in the base order (a lower coupling's row is
   // earlier, so its depth is known). The kind of coupling e of row i, in
   // the block of global rows [begin, end): 0 lower, 1 upper (before or
-  // after row i in the base order), 2 between blocks (or ranks), 3 not a
+  // after row i in the base order), 2 to another rank's row (E), 3 not a
   // coupling of the system. Without branches: j before i is a coin toss,
   // and mispredicting it made this set-up as slow as five iterations.
   struct Counts {
@@ -580,8 +580,8 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
     sweep_position[static_cast<std::size_t>(sweep_row_[at])] = static_cast<index_t>(at);
   }
   // Each chunk's slots (its rows' most couplings of the kind), and each
-  // row's first coupling between blocks, kept only where blocks or ranks
-  // are coupled at all (one block on one rank has none).
+  // row's first coupling to other ranks' rows, kept only where ranks are
+  // coupled at all (one rank has none).
   std::size_t betweens = 0;
   for (const Counts& r : counts) betweens += r.between;
   lower_.start.assign(chunks() + 1, 0);
@@ -616,7 +616,7 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
   between_.conductance.resize(betweens);
   if (refillable_) between_.bond.resize(betweens);
   // Columns are local: sweep positions of this rank's rows for the sweeps'
-  // own couplings, and on several ranks for those between blocks the slot
+  // own couplings, and for those to other ranks' rows the slot
   // in exchanged_t_ (this rank's rows, then ghosts; on a share, its element
   // in the share).
   auto slot = [&](index_t j) { return static_cast<index_t>(halo_ ? halo_->local(j) : j); };
@@ -634,7 +634,6 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
     const double* bond_conductance = c.data();
     const index_t* swept_at = sweep_position.data();
     const index_t* row_swept = sweep_row_.data();
-    const bool ranks = halo_ != nullptr;
     // Padding reads a row written before it in each sweep, and finite: the
     // block's first row going forward, its last going back (the rows each
     // sweep writes first, which have no coupling of that kind); across a
@@ -670,10 +669,9 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
           const int p = kinds[e];
           const index_t j = neighbor_of[e];
           const double c_e = bond_conductance[bond_of[e]];
-          // A row of this rank (p < 2, or p = 2 on one rank) by its sweep
-          // position; kind 3 reads row i's, whose position exists.
-          // (Without branches, as above.)
-          const std::size_t by_j = (p < 2) | ((p == 2) & !ranks);
+          // A row of this rank (p < 2) by its sweep position; kinds 2 and 3
+          // read row i's, whose position exists. (Without branches, as above.)
+          const std::size_t by_j = p < 2;
           const index_t own = swept_at[i - g0 + by_j * (static_cast<std::size_t>(j) - i)];
           const bool upper = p == 1, kept = p < 2;
           const std::int64_t slot_at = upper ? next_upper : next_lower;
@@ -682,8 +680,8 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
           if (refillable_) source[upper][slot_at] = kept ? bond_of[e] : -1;
           next_lower += p == 0 ? static_cast<std::int64_t>(lanes) : 0;
           next_upper += upper ? static_cast<std::int64_t>(lanes) : 0;
-          if (p == 2) {  // rows on a block's or rank's edge only
-            between_.column[static_cast<std::size_t>(between)] = ranks ? (on_share_ ? j : slot(j)) : own;
+          if (p == 2) {  // rows on a rank's edge only
+            between_.column[static_cast<std::size_t>(between)] = on_share_ ? j : slot(j);
             between_.conductance[static_cast<std::size_t>(between)] = c_e;
             if (refillable_) between_.bond[static_cast<std::size_t>(between)] = bond_of[e];
             ++between;
@@ -767,26 +765,18 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
       throw std::logic_error("SsorSystem: " + std::to_string(given->size()) + " sweep levels for " +
                              std::to_string(free.size()) + " elements");
   if (!cut_levels) cut_levels = levels;
-  // One rank: one block, cut below into parts and their separator.
-  // Several ranks: this rank's rows cut at the global multiples of
-  // block_rows (block Jacobi).
-  const bool one_rank = !halo_ && !on_share_;
+  // This rank's rows: one block, cut below into parts and their separator
+  // (on several ranks the couplings to other ranks' rows are E).
   block_first_.assign(1, 0);
-  if (!one_rank) {
-    if (block_rows == default_block_rows) block_rows = rank_block_rows;
-    for (std::size_t i = (first / block_rows + 1) * block_rows; i < first + n_; i += block_rows)
-      block_first_.push_back(i - first);
-  }
-  block_first_.push_back(n_);
-  if (n_ == 0) block_first_.assign(1, 0);  // a rank with no rows has no block
-  // The base order inside each block (which fixes L and U): by level where
-  // levels are given, else the rows' own.
+  if (n_ > 0) block_first_.push_back(n_);  // a rank with no rows has no block
+  // The base order (which fixes L and U): by level where levels are
+  // given, else the rows' own.
   std::vector<index_t> base_row(n_);
   if (levels)
     base_row = level_order(*levels, g0, block_first_);
   else
     std::iota(base_row.begin(), base_row.end(), index_t{0});
-  if (one_rank) cut_into_parts(K, g0, parts_for(n_, block_rows), levels, cut_levels, base_row);
+  cut_into_parts(K, g0, parts_for(n_, block_rows), levels, cut_levels, base_row);
   split_couplings(K, g0, base_row);
   // What refill checks before it reuses the split.
   if (refillable_) {
@@ -796,7 +786,7 @@ SsorSystem::SsorSystem(const NetworkLaplacian& K, double omega, std::size_t bloc
     structure_ = structure_sum(K, block_rows, levels, cut_levels);
     idle_ = idle_bonds(K);
   }
-  // On several ranks the couplings between blocks read t in K's numbering
+  // On several ranks the couplings to other ranks' rows read t in K's numbering
   // (this rank's rows from exchange_slot_, then its ghosts), where the halo
   // exchanges it.
   if (halo_) {
@@ -1118,9 +1108,9 @@ SsorSetup ssor_setup(const NetworkLaplacian& K, const SolverSettings& settings) 
     chosen.levels = settings.sweep_levels;
     imbalance = split.leveled_imbalance;
   }
-  // Where one rank cuts its rows into parts, they are cut across the field
+  // Where a rank cuts its rows into parts, they are cut across the field
   // whichever order the sweeps keep inside them.
-  if (!K.halo() && !K.on_share() && SsorSystem::parts_for(K.size(), SsorSystem::default_block_rows) > 1)
+  if (SsorSystem::parts_for(K.size(), SsorSystem::default_block_rows) > 1)
     chosen.cut_levels = settings.sweep_levels;
   if (chosen.relaxation == 0.0) chosen.relaxation = automatic_relaxation(split.unknowns, split.shift, imbalance);
   return chosen;

@@ -5,8 +5,8 @@
 // that an iteration costs about one product with K instead of two.
 //
 // Split K's free rows as K = D + L + U + E: D the diagonal, L and U the
-// couplings to rows swept earlier and later, E those between blocks that
-// are swept apart (several ranks; on one rank E = 0, below). With
+// couplings to rows swept earlier and later, E those to other ranks' rows,
+// which are swept apart (on one rank E = 0, below). With
 // D~ = D / omega the preconditioner is
 //   M = (D~ + L) D~^-1 (D~ + U)                     (SSOR; block SSOR with E)
 // and CG runs on the transformed system, preconditioned by the diagonal D~:
@@ -18,7 +18,7 @@
 // tolerance applies to the residual of the original system,
 // r = b - K x = (D~ + L) r^.
 //
-// One rank cuts its rows into parts and a separator, so that threads share
+// A rank cuts its rows into parts and a separator, so that threads share
 // the sweeps without changing M: the order of the slabs across the field
 // (cut_levels; without them the base order, below) is cut into ranges of
 // about equal length, each ending at a change of level, each part keeps
@@ -35,7 +35,7 @@
 // 2^19))). Iterations on the 974 400-element lattice (tolerance 1e-10): 119
 // as one part, 123 in two, 136 in four, 154 in eight, where blocks that
 // drop the couplings between them (block Jacobi: the scheme before, still
-// that of several ranks) took 144 in two blocks of 2^19 rows and 169 in
+// that between ranks) took 144 in two blocks of 2^19 rows and 169 in
 // four; on the 95 511-element lattice 71 in two parts as in one (parts cut
 // along the curve instead: 79), on the 20 000 packing 66 against 62
 // (benchmarks/README.md, "Parts and their separator").
@@ -123,16 +123,18 @@
 // ssor-cg become 57 on the 974 400-element lattice on two ranks, as on
 // one (benchmarks/README.md, "Deflation on two ranks").
 //
-// On several ranks each rank sweeps its own rows in blocks: the global
-// multiples of block_rows (2^19 unless given) and the rank boundaries cut
-// them, each block is swept by one thread, and the couplings between
-// blocks (E: between ranks, through t's ghosts exchanged by K's halo, and
-// between blocks of a rank) are applied after the backward sweep, as block
-// Jacobi. The blocks then follow the ranks, so the answer agrees with one
-// rank's to the tolerance, not to the bit (as for amg-cg). On the ranks'
-// shares of the domain (parallel/subdomain.h) the blocks and sums are the
-// same, and so are the bits of a solve on the whole domain's rows on the
-// same ranks.
+// On several ranks each rank sweeps its own rows as one rank does, cut
+// into parts and their separator by the same rule (parts_for on its row
+// count), so that its threads share its sweeps; the couplings to other
+// ranks' rows (E, through t's ghosts exchanged by K's halo) are applied
+// after the backward sweep, as block Jacobi between the ranks. Before,
+// each rank cut its rows into blocks of 2^19 rows with block Jacobi
+// between them too, and swept a rank of fewer rows on one thread. The
+// blocks follow the ranks, so the answer agrees with one rank's to the
+// tolerance, not to the bit (as for amg-cg); on a rank's thread count it
+// does not depend. On the ranks' shares of the domain (parallel/subdomain.h)
+// the parts and sums are the same, and so are the bits of a solve on the
+// whole domain's rows on the same ranks.
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -148,23 +150,22 @@ struct SweepView;
 
 class SsorSystem final : public LinearOperator {
  public:
-  // block_rows: the automatic choice (parts_for; on several ranks blocks
-  // of rank_block_rows).
+  // block_rows: the automatic choice (parts_for).
   static constexpr std::size_t default_block_rows = 0;
-  static constexpr std::size_t rank_block_rows = 524288;
-  // One rank cuts its rows into two parts or more from this many rows.
+  // Rows per part above 2^20 rows.
+  static constexpr std::size_t part_rows = 524288;
+  // A rank cuts its rows into two parts or more from this many rows.
   static constexpr std::size_t fewest_rows_cut = 32768;
-  // The parts one rank's `rows` are cut into: as many as block_rows asks
-  // (ceil(rows / block_rows)), or automatically one below fewest_rows_cut,
-  // else max(2, ceil(rows / rank_block_rows)).
+  // The parts a rank's `rows` are cut into (one rank or several): as many
+  // as block_rows asks (ceil(rows / block_rows)), or automatically one
+  // below fewest_rows_cut, else max(2, ceil(rows / part_rows)).
   static std::size_t parts_for(std::size_t rows, std::size_t block_rows);
   // Rows swept together: up to this many consecutive rows of one depth.
   static constexpr std::size_t lanes = 4;
 
   // omega in (0, 2): the relaxation factor (1: symmetric Gauss-Seidel);
-  // block_rows: rows per part on one rank, per block on several (smaller
-  // only to test or measure them; default_block_rows: parts_for's choice,
-  // rank_block_rows on several ranks);
+  // block_rows: rows per part (smaller only to test or measure them;
+  // default_block_rows: parts_for's choice);
   // levels: null, or one per element of K's graph: each block's rows
   // ordered by increasing level (ties in row order), which fixes L and U,
   // then swept by depth in that order (above);
@@ -179,7 +180,7 @@ class SsorSystem final : public LinearOperator {
   // rank, the whole domain; on several ranks or a share refill declines).
   // Building it so takes 1.15 of the time (5000 and 20 000 packed elements).
   enum class Reuse { once, refillable };
-  // cut_levels: one per element of K's graph, the levels one rank's parts
+  // cut_levels: one per element of K's graph, the levels a rank's parts
   // are cut along (each part a range of them), or null: levels (or, without
   // them, the element order). Given apart from levels where the sweeps keep
   // the element order inside each part (ssor_setup: a lattice, whose curve
@@ -239,7 +240,7 @@ class SsorSystem final : public LinearOperator {
   const std::vector<double>& scaled_diagonal() const { return scaled_diagonal_; }
   // Blocks of this rank's rows (0 on a rank with none), and the first
   // sweep position of block b (b = blocks(): the end). With a separator
-  // (one rank cut into parts), the last block is it.
+  // (rows cut into parts), the last block is it.
   std::size_t blocks() const { return block_first_.size() - 1; }
   std::size_t block_start(std::size_t b) const { return block_first_[b]; }
   bool separated() const { return separator_; }
@@ -327,8 +328,8 @@ class SsorSystem final : public LinearOperator {
   bool wide_ = false;
   std::vector<index_t> sweep_row_;        // the local row swept at-th
   const Halo* halo_ = nullptr;            // several ranks: K's ghosts
-  // First base position of each block, then n_ (on several ranks also its
-  // first local row); with a separator, the last block is it.
+  // First base position of each block, then n_; with a separator, the
+  // last block is it.
   std::vector<std::size_t> block_first_;
   bool separator_ = false;
   std::vector<std::size_t> block_chunk_;  // first chunk of each block, then chunks()
@@ -369,7 +370,7 @@ double automatic_relaxation(std::size_t unknowns, double shift = 0.0, double imb
 // exit (gathered to every rank); report.residual is that of K u = rhs.
 SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                     const SolverSettings& settings);
-// The same with parts (one rank) or blocks (several) of block_rows rows.
+// The same with parts of block_rows rows.
 SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                     const SolverSettings& settings, std::size_t block_rows);
 // What ssor_cg sets up on K: the relaxation factor, settings.relaxation or
@@ -381,7 +382,7 @@ SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, s
 struct SsorSetup {
   double relaxation = 0.0;
   const std::vector<std::int32_t>* levels = nullptr;
-  // Where one rank cuts its rows into parts: settings.sweep_levels, which
+  // Where a rank cuts its rows into parts: settings.sweep_levels, which
   // the parts are cut along even where the sweeps keep the element order
   // (levels null): parts along the curve took 79 iterations on the 95 511
   // lattice against 71 across the field.

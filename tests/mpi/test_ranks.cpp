@@ -21,6 +21,9 @@
 //     potentials, ghosts included, bit for bit, and ssor-cg, amg-cg and
 //     deflated-ssor-cg (on the whole domain's cells, made on the shares)
 //     the bits they give on the whole domain's rows on the same ranks;
+//     ssor-cg with each rank's rows cut into parts of 64 rows and their
+//     separator gives on the shares the bits of the whole domain's rows,
+//     on one thread or two, and cg's potentials to the tolerance;
 //     deflated-ssor-cg on all ranks (cells or aggregates grown from the
 //     graph) has one rank's aggregates and agrees with one rank to the
 //     tolerance, in few more iterations than one rank's, also where a
@@ -35,6 +38,7 @@
 //     and the step limit) gives the one-rank temperatures bit for bit.
 // Exit 0 when every rank passed; rank 0 prints the summary.
 #include <mpi.h>
+#include <omp.h>
 
 #include <bit>
 #include <cmath>
@@ -48,6 +52,7 @@
 #include "electric/electric_solve.h"
 #include "electric/deflation.h"
 #include "electric/face_electrode.h"
+#include "electric/ssor_cg.h"
 #include "geometry/box.h"
 #include "geometry/cylinder.h"
 #include "packing/compaction.h"
@@ -204,6 +209,36 @@ void check_share_cg(const Domain& d, const std::string& name) {
     check(r.converged && same_bits_at(on_shares, on_rows, s.element) && r.iterations == w.iterations,
           name + ": " + solver + " on the shares gives the bits it gives on the whole domain's rows (" +
               std::to_string(r.iterations) + " iterations)");
+  }
+  // ssor-cg's parts on each rank (ssor_cg.h; parts of 64 rows here, where
+  // the automatic count cuts from 2^15): each rank's rows in parts and
+  // their separator, the couplings to other ranks' rows applied after the
+  // backward sweep (E). The shares give the bits of the whole domain's
+  // rows, on one thread or two, and x agrees with cg's.
+  {
+    SolverSettings ssor = cg;
+    ssor.name = "ssor-cg";
+    const double omega = relaxation_for(together, ssor);
+    const SsorSystem parts_on_rows(together, omega, 64), parts_on_share(shared, omega, 64);
+    const std::size_t rows = together.size();
+    check(parts_on_rows.blocks() == parts_on_share.blocks() && parts_on_rows.blocks() == SsorSystem::parts_for(rows, 64) + 1 &&
+              parts_on_rows.separated() && rows >= 128,
+          name + ": each rank's rows cut into " + std::to_string(parts_on_rows.blocks() - 1) +
+              " parts of 64 rows and a separator, on the shares as on the whole domain's rows");
+    std::vector<double> x_rows(d.count(), 0.0), x_share(s.element.size(), 0.0), x_two(s.element.size(), 0.0);
+    const SolveReport w = ssor_cg(parts_on_rows, together, system.rhs, x_rows, ssor);
+    const SolveReport r = ssor_cg(parts_on_share, shared, rhs, x_share, ssor);
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(2);
+    const SolveReport r2 = ssor_cg(parts_on_share, shared, rhs, x_two, ssor);
+    omp_set_num_threads(threads);
+    check(w.converged && r.converged && r2.converged && same_bits_at(x_share, x_rows, s.element) &&
+              same_bits(x_two, x_share) && r.iterations == w.iterations && r2.iterations == w.iterations,
+          name + ": ssor-cg in parts on each rank: the shares give the bits of the whole domain's rows, on one "
+                 "thread or two (" + std::to_string(w.iterations) + " iterations)");
+    check(relative_difference(x_rows, x) <= 1e-8,
+          name + ": ssor-cg in parts on each rank agrees with cg to the tolerance (" +
+              std::to_string(relative_difference(x_rows, x)) + ")");
   }
   // Without cells the aggregates grow from the graph, over the whole
   // domain on every rank as on one: the same ones, and x to the tolerance.
