@@ -34,7 +34,7 @@
 //         both ranks' shares, whole solves, the ratio on the same ranks.
 //         parts: ssor-cg on both ranks, one thread each, each rank's rows
 //         cut into parts and their separator as ssor_cg cuts them
-//         (automatic) against one part per rank, on the lattices of ~10^5,
+//         (automatic) against one part per rank (sweep_parts = 1), on the lattices of ~10^5,
 //         ~10^6 and ~2.4 x 10^6 elements (more than 2^20 rows per rank):
 //         parts and separator rows per rank, iterations, whole ssor_cg
 //         calls, the ratio, and how far the potentials differ.
@@ -436,21 +436,21 @@ void parts(double max_elements) {
     settings.tolerance = 1e-10;
     settings.communicator = &world;
     settings.sweep_levels = &levels;
-    const ohm::SsorSetup chosen = ohm::ssor_setup(K, settings);
     struct Cut {
       const char* name;
-      std::size_t block_rows;
+      std::size_t parts;  // SolverSettings::sweep_parts (0: automatic)
       double seconds = 1e300;
       int iterations = 0;
       std::vector<double> x;
     };
-    Cut cuts[] = {{"automatic", ohm::SsorSystem::default_block_rows, 1e300, 0, {}}, {"one part", d.count(), 1e300, 0, {}}};
+    Cut cuts[] = {{"automatic", 0, 1e300, 0, {}}, {"one part", 1, 1e300, 0, {}}};
     for (int round = 0; round < 3; ++round)
       for (Cut& c : cuts) {
         std::vector<double> x(d.count(), 0.0);
         MPI_Barrier(MPI_COMM_WORLD);
         const auto t0 = Clock::now();
-        const ohm::SolveReport r = ohm::ssor_cg(K, rhs, x, settings, c.block_rows);
+        settings.sweep_parts = c.parts;
+        const ohm::SolveReport r = ohm::ssor_cg(K, rhs, x, settings);
         double seconds = since(t0);
         MPI_Allreduce(MPI_IN_PLACE, &seconds, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
         if (!r.converged) throw std::runtime_error("bench_mpi parts: ssor-cg did not converge");
@@ -461,13 +461,15 @@ void parts(double max_elements) {
     double difference = 0.0;  // largest over the elements, of potentials of order 1 V
     for (std::size_t i = 0; i < d.count(); ++i) difference = std::max(difference, std::abs(cuts[0].x[i] - cuts[1].x[i]));
     for (const Cut& c : cuts) {
-      const ohm::SsorSystem A(K, chosen.relaxation, c.block_rows, chosen.levels, ohm::SsorSystem::Sweeps::wide,
-                              ohm::SsorSystem::Reuse::once, chosen.cut_levels);
-      const std::size_t cut_parts = A.blocks() - (A.separated() ? 1 : 0);
+      settings.sweep_parts = c.parts;
+      const ohm::SsorSetup chosen = ohm::ssor_setup(K, settings);
+      const ohm::SsorSystem A(K, chosen.relaxation, ohm::SsorSystem::rows_per_part(K.size(), c.parts), chosen.levels,
+                              ohm::SsorSystem::Sweeps::wide, ohm::SsorSystem::Reuse::once, chosen.cut_levels);
+      const std::size_t cut_parts = A.parts();
       const std::size_t separator = A.separated() ? A.size() - A.block_start(A.blocks() - 1) : 0;
       // Rank 0's figures (the ranks' shares are of one size to a row).
       if (rank == 0) {
-        if (c.block_rows == ohm::SsorSystem::default_block_rows)
+        if (c.parts == 0)
           std::printf("\ncubic lattice: %zu elements, %zu rows on rank 0\n%12s %6s %14s %6s %10s %8s\n", d.count(),
                       A.size(), "cut", "parts", "separator rows", "iter", "ms", "ratio");
         const double ratio = c.seconds / cuts[1].seconds;

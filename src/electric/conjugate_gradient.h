@@ -35,6 +35,7 @@ struct SolveReport {
   std::string failure;    // why it did not converge, empty otherwise
   double relaxation = 0.0;  // ssor-cg: the relaxation factor it used (0 for the other solvers)
   std::size_t aggregates = 0;  // deflated-ssor-cg: the coarse unknowns (deflation.h)
+  std::size_t sweep_parts = 0;  // ssor-cg: the parts this rank's sweeps were cut into (ssor_cg.h)
 };
 
 struct CgSettings {

@@ -27,6 +27,7 @@ struct NetworkSolver::Prepared {
   SsorSystem* ssor = nullptr;  // own_ssor's, or the caller's kept one
   double requested_relaxation = 0.0;  // the setting ssor was built for (0: automatic)
   const std::vector<std::int32_t>* requested_levels = nullptr;  // and its sweep levels
+  std::size_t requested_parts = 0;                               // and parts (0: automatic)
 };
 
 namespace {
@@ -72,9 +73,9 @@ SolveReport ssor_family(const NetworkLaplacian& K, const std::vector<double>& rh
   // K is this solver's for good, so the automatic omega (a pass over K) is
   // read once, with the split; a new setting builds the split again.
   if (!p.ssor || p.requested_relaxation != s.relaxation || p.requested_levels != s.sweep_levels ||
-      p.ssor->deflation_rows() != aggregate_rows) {
+      p.requested_parts != s.sweep_parts || p.ssor->deflation_rows() != aggregate_rows) {
     const SsorSetup chosen = ssor_setup(K, s);
-    constexpr std::size_t rows = SsorSystem::default_block_rows;
+    const std::size_t rows = SsorSystem::rows_per_part(K.size(), s.sweep_parts);
     if (s.kept && !K.halo()) {  // the caller's, made again in place where only the values changed
       std::unique_ptr<SsorSystem>& kept = s.kept->ssor;
       if (kept && kept->refill(K, chosen.relaxation, rows, chosen.levels, chosen.cut_levels)) {
@@ -95,6 +96,7 @@ SolveReport ssor_family(const NetworkLaplacian& K, const std::vector<double>& rh
     if (p.ssor->deflation_rows() != aggregate_rows) p.ssor->deflate(K, aggregate_rows, s.coarse_cells);
     p.requested_relaxation = s.relaxation;
     p.requested_levels = s.sweep_levels;
+    p.requested_parts = s.sweep_parts;
   }
   const double setup = std::chrono::duration<double>(Clock::now() - start).count();
   SolveReport report = ssor_cg(*p.ssor, K, rhs, x, s);

@@ -65,6 +65,11 @@ struct SolverSettings {
   // (sweep_order.h); each block's rows are swept by increasing level, ties
   // in element order. Null: in element order.
   const std::vector<std::int32_t>* sweep_levels = nullptr;
+  // "ssor-cg" and "deflated-ssor-cg": how many parts each rank's sweeps are
+  // cut into (at most; their separator apart), so that threads share them
+  // (ssor_cg.h); 0: chosen from the rank's rows (SsorSystem::parts_for).
+  // One part suits a rank of one thread: parts cost iterations.
+  std::size_t sweep_parts = 0;
   // The ranks that share the solve (the operator is built over them); null:
   // this process alone. "cg", "ssor-cg" and "amg-cg" run on several ranks.
   const Communicator* communicator = nullptr;

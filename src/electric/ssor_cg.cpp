@@ -391,6 +391,11 @@ std::size_t SsorSystem::parts_for(std::size_t rows, std::size_t block_rows) {
   return std::max<std::size_t>(1, std::min(parts, rows));
 }
 
+std::size_t SsorSystem::rows_per_part(std::size_t rows, std::size_t parts) {
+  if (parts == 0) return default_block_rows;
+  return std::max<std::size_t>(1, (rows + parts - 1) / parts);
+}
+
 // The rows cut into `parts` ranges of about equal length of the cut
 // levels' order (each ending at a change of level; without cut levels the
 // base order), each part's rows in the base order, and the rows of each
@@ -1080,7 +1085,7 @@ RowSplit row_split(const NetworkLaplacian& K, const std::vector<std::int32_t>* l
 
 SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                     const SolverSettings& settings) {
-  return ssor_cg(K, rhs, x, settings, SsorSystem::default_block_rows);
+  return ssor_cg(K, rhs, x, settings, SsorSystem::rows_per_part(K.size(), settings.sweep_parts));
 }
 
 SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
@@ -1110,7 +1115,7 @@ SsorSetup ssor_setup(const NetworkLaplacian& K, const SolverSettings& settings) 
   }
   // Where a rank cuts its rows into parts, they are cut across the field
   // whichever order the sweeps keep inside them.
-  if (SsorSystem::parts_for(K.size(), SsorSystem::default_block_rows) > 1)
+  if (SsorSystem::parts_for(K.size(), SsorSystem::rows_per_part(K.size(), settings.sweep_parts)) > 1)
     chosen.cut_levels = settings.sweep_levels;
   if (chosen.relaxation == 0.0) chosen.relaxation = automatic_relaxation(split.unknowns, split.shift, imbalance);
   return chosen;
@@ -1176,6 +1181,7 @@ SolveReport ssor_cg(const SsorSystem& A, const NetworkLaplacian& K, const std::v
   report.solver = A.deflation() ? "deflated-ssor-cg" : "ssor-cg";
   report.relaxation = A.relaxation();
   report.aggregates = A.deflation() ? A.deflation()->aggregates() : 0;
+  report.sweep_parts = A.parts();
   report.setup_seconds = setup;
   report.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return report;

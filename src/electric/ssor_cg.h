@@ -160,6 +160,11 @@ class SsorSystem final : public LinearOperator {
   // as block_rows asks (ceil(rows / block_rows)), or automatically one
   // below fewest_rows_cut, else max(2, ceil(rows / part_rows)).
   static std::size_t parts_for(std::size_t rows, std::size_t block_rows);
+  // The block_rows that cut `rows` into at most `parts` parts (0: the
+  // automatic choice, default_block_rows).
+  static std::size_t rows_per_part(std::size_t rows, std::size_t parts);
+  // The parts this rank's rows are cut into (1 where they are not).
+  std::size_t parts() const { return blocks() - (separator_ ? 1 : 0); }
   // Rows swept together: up to this many consecutive rows of one depth.
   static constexpr std::size_t lanes = 4;
 
@@ -367,7 +372,8 @@ double automatic_relaxation(std::size_t unknowns, double shift = 0.0, double imb
 
 // The "ssor-cg" row of the solver registry: rhs and x whole vectors (every
 // element) on every rank, x the warm start on entry and the solution on
-// exit (gathered to every rank); report.residual is that of K u = rhs.
+// exit (gathered to every rank); report.residual is that of K u = rhs; the
+// parts of settings.sweep_parts.
 SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, std::vector<double>& x,
                     const SolverSettings& settings);
 // The same with parts of block_rows rows.

@@ -94,20 +94,34 @@ double read_relaxation(TableReader& t, const std::string& solver) {
   return omega;
 }
 
-// aggregate_rows = rows per aggregate of "deflated-ssor-cg" (deflation.h;
-// electric and thermal tables); refused with any other solver.
-std::size_t read_aggregate_rows(lua_State* L, TableReader& t, const std::string& solver) {
-  if (!t.has("aggregate_rows")) return 0;
-  if (!uses_coarse_cells(solver))
-    throw InputError(t.context("aggregate_rows") + " applies to solver = \"deflated-ssor-cg\" only (solver is \"" +
-                     solver + "\")");
-  t.push("aggregate_rows");
-  const auto rows = static_cast<std::size_t>(check_integer(L, -1, t.context("aggregate_rows"), 1, 1'000'000'000));
+// A count of at least 1 under `key` for the solvers it applies to (named
+// by `which`), refused with any other solver; 0 where absent.
+std::size_t read_solver_count(lua_State* L, TableReader& t, const char* key, const std::string& solver, bool applies,
+                              const char* which) {
+  if (!t.has(key)) return 0;
+  if (!applies)
+    throw InputError(t.context(key) + " applies to solver = " + which + " only (solver is \"" + solver + "\")");
+  t.push(key);
+  const auto count = static_cast<std::size_t>(check_integer(L, -1, t.context(key), 1, 1'000'000'000));
   lua_pop(L, 1);
-  return rows;
+  return count;
 }
 
-// electric = { solver =, tolerance =, relaxation =, aggregate_rows =, max_iterations =, floating =, surfaces =,
+// aggregate_rows = rows per aggregate of "deflated-ssor-cg" (deflation.h;
+// electric and thermal tables).
+std::size_t read_aggregate_rows(lua_State* L, TableReader& t, const std::string& solver) {
+  return read_solver_count(L, t, "aggregate_rows", solver, uses_coarse_cells(solver), "\"deflated-ssor-cg\"");
+}
+
+// sweep_parts = the most parts each rank's sweeps of "ssor-cg" and
+// "deflated-ssor-cg" are cut into (ssor_cg.h; electric and thermal
+// tables). Absent: chosen from the rows.
+std::size_t read_sweep_parts(lua_State* L, TableReader& t, const std::string& solver) {
+  return read_solver_count(L, t, "sweep_parts", solver, uses_sweep_levels(solver),
+                           "\"ssor-cg\" or \"deflated-ssor-cg\"");
+}
+
+// electric = { solver =, tolerance =, relaxation =, aggregate_rows =, sweep_parts =, max_iterations =, floating =, surfaces =,
 //              resolve_tolerance =,
 //              contact_resistance = "none" | "holm" }
 ElectricModel read_electric(lua_State* L, int index, DistributedDomain& d, LaguerreScene& voronoi) {
@@ -117,6 +131,7 @@ ElectricModel read_electric(lua_State* L, int index, DistributedDomain& d, Lague
   e.settings.solver.tolerance = t.positive("tolerance", 1e-10);
   e.settings.solver.relaxation = read_relaxation(t, e.settings.solver.name);
   e.settings.solver.aggregate_rows = read_aggregate_rows(L, t, e.settings.solver.name);
+  e.settings.solver.sweep_parts = read_sweep_parts(L, t, e.settings.solver.name);
   t.push("max_iterations");
   if (!lua_isnil(L, -1))
     e.settings.solver.max_iterations =
@@ -138,7 +153,8 @@ ElectricModel read_electric(lua_State* L, int index, DistributedDomain& d, Lague
   return e;
 }
 
-// thermal = { initial =, eta =, stepping =, solver =, tolerance =, relaxation =, aggregate_rows =, surfaces = }
+// thermal = { initial =, eta =, stepping =, solver =, tolerance =, relaxation =, aggregate_rows =, sweep_parts =,
+//             surfaces = }
 ThermalModel read_thermal(lua_State* L, int index, DistributedDomain& d, LaguerreScene& voronoi) {
   TableReader t(L, index, "ohm.scene: thermal");
   ThermalModel m;
@@ -151,6 +167,7 @@ ThermalModel read_thermal(lua_State* L, int index, DistributedDomain& d, Laguerr
   m.settings.solver.tolerance = t.positive("tolerance", 1e-12);
   m.settings.solver.relaxation = read_relaxation(t, m.settings.solver.name);
   m.settings.solver.aggregate_rows = read_aggregate_rows(L, t, m.settings.solver.name);
+  m.settings.solver.sweep_parts = read_sweep_parts(L, t, m.settings.solver.name);
   m.surfaces = read_surfaces(L, t, d, voronoi);
   t.finish();
   try {
@@ -594,6 +611,7 @@ int scene_solve(lua_State* L) {
   set_boolean(L, "converged", r.report.converged);
   if (r.report.relaxation > 0) set_number(L, "relaxation", r.report.relaxation);  // ssor-cg's omega
   if (r.report.aggregates > 0) set_integer(L, "aggregates", static_cast<long long>(r.report.aggregates));
+  if (r.report.sweep_parts > 0) set_integer(L, "sweep_parts", static_cast<long long>(r.report.sweep_parts));  // this rank's
   set_integer(L, "floating_elements", r.floating_elements);
   set_integer(L, "floating_components", r.floating_components);
   set_integer(L, "contacts", static_cast<long long>(s.electric->contacts));

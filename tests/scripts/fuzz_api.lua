@@ -20,7 +20,7 @@ local keys = { "radius", "length", "center", "min", "max", "axis", "major", "min
   "max_iterations", "floating", "surfaces", "elements", "value", "bonds", "initial", "eta", "stepping",
   "tolerance", "region", "path", "keep", "n", "alpha", "fv", "resolve_tolerance", "radius_ratio", "strain",
   "micro_poisson", "young", "strength", "damping", "length_tolerance", "mechanics", "record_every",
-  "thermal_every", "contacts", "contact_resistance", "relaxation", "aggregate_rows", "bogus", "" }
+  "thermal_every", "contacts", "contact_resistance", "relaxation", "aggregate_rows", "sweep_parts", "bogus", "" }
 local strings = { "", "zmin", "zmax", "xmin", "x", "z", "cg", "amg-cg", "ssor-cg", "deflated-ssor-cg", "lu", "ldlt",
   "cholesky", "eigen-cg",
   "explicit", "implicit", "drop", "error", "table", "fcc", "cubic", "steel", "holm", "none", "\0", string.rep("a", 300),

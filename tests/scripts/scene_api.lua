@@ -31,12 +31,27 @@ do  -- deflated-ssor-cg on cubes of 8 elements: the same R, and its coarse unkno
   assert(r.aggregates >= 4 and r.residual <= 1e-12, "deflated-ssor-cg: " .. tostring(r.aggregates) .. " aggregates")
 end
 
+do  -- ssor-cg's sweeps cut into at most sweep_parts parts (one by default at this size): the same R, the parts
+  -- reported (4 asked make 3 here: the second part, one layer of the block, is all coupled to the first and joins
+  -- the separator)
+  for _, parts in ipairs{ 1, 4 } do
+    local sim = ohm.scene{ domain = d, electric = { solver = "ssor-cg", tolerance = 1e-12, sweep_parts = parts } }
+    sim:potential{ elements = d:face("zmin"), value = 2.0 }
+    sim:potential{ elements = d:face("zmax"), value = 0.0 }
+    local r = sim:solve()
+    assert(r.converged and math.abs(r.resistance / expected - 1) < 1e-9 and r.sweep_parts <= parts and
+      r.sweep_parts >= math.min(parts, 2),
+      "sweep_parts = " .. parts .. ": R = " .. tostring(r.resistance) .. ", " .. tostring(r.sweep_parts) .. " parts")
+  end
+end
+
 do  -- ssor-cg, the default, reports its automatic relaxation factor too
   local sim = ohm.scene{ domain = d, electric = {} }
   sim:potential{ elements = d:face("zmin"), value = 1.0 }
   sim:potential{ elements = d:face("zmax"), value = 0.0 }
   local r = sim:solve()
-  assert(r.solver == "ssor-cg", "the default solver is " .. tostring(r.solver))
+  assert(r.solver == "ssor-cg" and r.sweep_parts == 1, "the default solver is " .. tostring(r.solver) .. ", in " ..
+    tostring(r.sweep_parts) .. " parts")
   assert(r.relaxation > 0 and r.relaxation < 2, "automatic relaxation " .. tostring(r.relaxation))
   assert(math.abs(r.resistance / expected - 1) < 1e-9, "default solver: R = " .. tostring(r.resistance))
 end
@@ -90,6 +105,12 @@ ok, err = pcall(ohm.scene, { domain = d, electric = { solver = "ssor-cg", aggreg
 assert(not ok and err:match("key 'aggregate_rows' applies to solver = \"deflated%-ssor%-cg\" only"), err)
 ok, err = pcall(ohm.scene, { domain = d, thermal = { solver = "deflated-ssor-cg", aggregate_rows = 0 } })
 assert(not ok and err:match("thermal: key 'aggregate_rows'"), err)
+ok, err = pcall(ohm.scene, { domain = d, electric = { sweep_parts = 0 } })
+assert(not ok and err:match("electric: key 'sweep_parts'"), err)
+ok, err = pcall(ohm.scene, { domain = d, thermal = { solver = "ssor-cg", sweep_parts = 2.5 } })
+assert(not ok and err:match("thermal: key 'sweep_parts'"), err)
+ok, err = pcall(ohm.scene, { domain = d, electric = { solver = "cg", sweep_parts = 2 } })
+assert(not ok and err:match("key 'sweep_parts' applies to solver = \"ssor%-cg\" or \"deflated%-ssor%-cg\" only"), err)
 ok, err = pcall(ohm.scene, { domain = d, mechanics = {} })
 assert(not ok and err:match("mechanics: give young = .* or calibrate them"), err)
 local bare = ohm.scene{ domain = d }

@@ -528,6 +528,64 @@ TEST_CASE("ssor-cg folds the CG's passes over its direction into the sweeps: the
   CHECK_FALSE(K.fuses_direction(sum_block));
 }
 
+TEST_CASE("ssor-cg's sweep_parts setting: the registry's solve cuts at most that many parts, reports them, and gives their bits") {
+  const PackedLaplacian packed;
+  const Domain& d = packed.d;
+  const NetworkLaplacian& K = packed.K;
+  std::vector<double> truth(d.count(), 0.0), rhs;
+  for (std::size_t i = 0; i < d.count(); ++i) truth[i] = packed.free[i] ? 1.0 + std::sin(0.07 * static_cast<double>(i)) : 0.0;
+  K.apply(truth, rhs);
+  for (const std::size_t parts : {std::size_t{0}, std::size_t{1}, std::size_t{3}, std::size_t{7}}) {
+    INFO(parts << " parts asked (0: automatic, one at this size)");
+    SolverSettings settings;
+    settings.name = "ssor-cg";
+    settings.tolerance = 1e-12;
+    settings.sweep_parts = parts;
+    std::vector<double> by_setting(d.count(), 0.0), by_rows(d.count(), 0.0);
+    const SolveReport s = solve_network(K, rhs, by_setting, settings);
+    // The same cut by its rows per part, worked out here: ceil(n / parts).
+    const std::size_t rows = parts == 0 ? SsorSystem::default_block_rows : (d.count() + parts - 1) / parts;
+    const SolveReport r = ssor_cg(K, rhs, by_rows, settings, rows);
+    CHECK(s.converged);
+    CHECK(s.sweep_parts == std::max<std::size_t>(parts, 1));
+    CHECK(r.sweep_parts == s.sweep_parts);
+    CHECK(s.iterations == r.iterations);
+    CHECK(std::memcmp(by_setting.data(), by_rows.data(), by_rows.size() * sizeof(double)) == 0);
+    for (std::size_t i = 0; i < d.count(); ++i) CHECK(std::abs(by_setting[i] - truth[i]) <= 1e-7);
+  }
+  // From 2^15 rows the automatic count is two; sweep_parts = 1 keeps one.
+  // A 34 x 34 x 34 simple-cubic block (39 304 rows), its x faces imposed.
+  LatticeParameters p;
+  const double h = 1e-4;
+  p.shape = std::make_shared<Box>(Vec3::Zero(), Vec3(34 * h, 34 * h, 34 * h));
+  p.spacing = h;
+  p.material.resistivity = 1e-6;
+  const Domain lattice = make_lattice(p);
+  REQUIRE(lattice.count() >= SsorSystem::fewest_rows_cut);
+  std::vector<char> free(lattice.count(), 1);
+  for (Face f : {Face::xmin, Face::xmax})
+    for (index_t i : face_elements(lattice, f).elements) free[i] = 0;
+  const ElectricalNetwork net = build_network(lattice, terreros);
+  const NetworkLaplacian L(lattice.bonds, net.conductance, free);
+  std::vector<double> exact(lattice.count(), 0.0), b;
+  for (std::size_t i = 0; i < lattice.count(); ++i) exact[i] = free[i] ? std::cos(0.01 * static_cast<double>(i)) : 0.0;
+  L.apply(exact, b);
+  for (const std::size_t parts : {std::size_t{0}, std::size_t{1}}) {
+    INFO(parts << " parts asked (0: automatic)");
+    SolverSettings settings;
+    settings.name = "ssor-cg";
+    settings.tolerance = 1e-12;
+    settings.sweep_parts = parts;
+    std::vector<double> x(lattice.count(), 0.0);
+    const SolveReport r = solve_network(L, b, x, settings);
+    CHECK(r.converged);
+    CHECK(r.sweep_parts == (parts == 0 ? 2 : 1));
+    double error = 0.0;
+    for (std::size_t i = 0; i < lattice.count(); ++i) error = std::max(error, std::abs(x[i] - exact[i]));
+    CHECK(error <= 1e-7);
+  }
+}
+
 namespace {
 // Whether levels never decrease along coordinate x.
 bool levels_follow(const std::vector<std::int32_t>& levels, const std::vector<double>& x) {
