@@ -23,7 +23,8 @@
 //     the bits they give on the whole domain's rows on the same ranks;
 //     ssor-cg with each rank's rows cut into parts of 64 rows and their
 //     separator gives on the shares the bits of the whole domain's rows,
-//     on one thread or two, and cg's potentials to the tolerance;
+//     on one thread or two, and cg's potentials to the tolerance, and so
+//     does deflated-ssor-cg on those parts;
 //     deflated-ssor-cg on all ranks (cells or aggregates grown from the
 //     graph) has one rank's aggregates and agrees with one rank to the
 //     tolerance, in few more iterations than one rank's, also where a
@@ -239,6 +240,19 @@ void check_share_cg(const Domain& d, const std::string& name) {
     check(relative_difference(x_rows, x) <= 1e-8,
           name + ": ssor-cg in parts on each rank agrees with cg to the tolerance (" +
               std::to_string(relative_difference(x_rows, x)) + ")");
+    // deflated-ssor-cg on the same parts, with the whole domain's cells.
+    SsorSystem deflated_on_rows(together, omega, 64), deflated_on_share(shared, omega, 64);
+    deflated_on_rows.deflate(together, 64, &cells);
+    deflated_on_share.deflate(shared, 64, &share_cells);
+    std::vector<double> f_rows(d.count(), 0.0), f_share(s.element.size(), 0.0);
+    const SolveReport fw = ssor_cg(deflated_on_rows, together, system.rhs, f_rows, ssor);
+    const SolveReport fr = ssor_cg(deflated_on_share, shared, rhs, f_share, ssor);
+    check(fw.converged && fr.converged && fw.aggregates > 1 && same_bits_at(f_share, f_rows, s.element) &&
+              fr.iterations == fw.iterations &&
+              relative_difference(f_rows, x) <= 1e-8,
+          name + ": deflated-ssor-cg in parts on each rank: the shares give the bits of the whole domain's rows, and cg's "
+                 "potentials to the tolerance (" + std::to_string(fw.iterations) + " iterations against " +
+              std::to_string(w.iterations) + ")");
   }
   // Without cells the aggregates grow from the graph, over the whole
   // domain on every rank as on one: the same ones, and x to the tolerance.
