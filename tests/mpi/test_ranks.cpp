@@ -23,7 +23,7 @@
 //     the bits they give on the whole domain's rows on the same ranks;
 //     ssor-cg with each rank's rows cut into parts of 64 rows and their
 //     separator gives on the shares the bits of the whole domain's rows,
-//     on one thread or two, and cg's potentials to the tolerance, and so
+//     on one thread or two (sharing even these short loops), and cg's potentials to the tolerance, and so
 //     does deflated-ssor-cg on those parts;
 //     deflated-ssor-cg on all ranks (cells or aggregates grown from the
 //     graph) has one rank's aggregates and agrees with one rank to the
@@ -49,6 +49,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/parallel_for.h"
 #include "electric/components.h"
 #include "electric/electric_solve.h"
 #include "electric/deflation.h"
@@ -231,7 +232,11 @@ void check_share_cg(const Domain& d, const std::string& name) {
     const SolveReport r = ssor_cg(parts_on_share, shared, rhs, x_share, ssor);
     const int threads = omp_get_max_threads();
     omp_set_num_threads(2);
-    const SolveReport r2 = ssor_cg(parts_on_share, shared, rhs, x_two, ssor);
+    SolveReport r2;
+    {
+      const ShareEveryLoop shared_loops;  // the parts on two threads, short as they are here
+      r2 = ssor_cg(parts_on_share, shared, rhs, x_two, ssor);
+    }
     omp_set_num_threads(threads);
     check(w.converged && r.converged && r2.converged && same_bits_at(x_share, x_rows, s.element) &&
               same_bits(x_two, x_share) && r.iterations == w.iterations && r2.iterations == w.iterations,
