@@ -81,6 +81,7 @@
 #include <vector>
 
 #include "core/parallel_for.h"
+#include "free_system.h"
 #include "results_csv.h"
 #include "electric/deflation.h"
 #include "electric/electric_solve.h"
@@ -206,31 +207,6 @@ double best_of(int repeats, F&& f) {
   }
   return best;
 }
-
-// The system solve_electric solves, built here for the solvers that are
-// called on K directly: free = neither imposed nor floating (the packed
-// domain has a few rattlers: NaN potentials), rhs = the electrodes' share
-// of K u.
-struct FreeSystem {
-  std::vector<char> free;
-  std::vector<double> rhs;
-  FreeSystem(const ohm::Domain& d, const ohm::ElectricalNetwork& net, const ohm::ElectricalConditions& bc) {
-    const std::size_t n = d.count();
-    free.assign(n, 1);
-    std::vector<double> imposed(n, 0.0);
-    for (const auto& p : bc.potentials)
-      for (ohm::index_t i : p.elements) free[i] = 0, imposed[i] = p.value;
-    const auto run = ohm::solve_electric(d, net, bc, ohm::ElectricSettings{});
-    for (std::size_t i = 0; i < n; ++i)
-      if (std::isnan(run.potential[i])) free[i] = 0;
-    rhs.assign(n, 0.0);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!free[i]) continue;
-      for (std::int64_t k = d.bonds.offset[i]; k < d.bonds.offset[i + 1]; ++k)
-        if (!free[d.bonds.neighbor[k]]) rhs[i] += net.conductance[d.bonds.bond[k]] * imposed[d.bonds.neighbor[k]];
-    }
-  }
-};
 
 // ssor-cg's split as solve_electric makes it on K: the sweep levels in
 // slabs across the field, the relaxation and levels ssor_setup chooses.

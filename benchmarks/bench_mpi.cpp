@@ -64,6 +64,7 @@
 #include "packing/lattice.h"
 #include "parallel/communicator.h"
 #include "parallel/subdomain.h"
+#include "free_system.h"
 #include "results_csv.h"
 #include "thermal/heat_conduction.h"
 
@@ -178,20 +179,6 @@ ohm::ElectricalConditions end_faces(const ohm::Domain& d) {
   return bc;
 }
 
-// The free elements' system of end_faces: which are free, and K u = rhs.
-struct EndFaceSystem {
-  std::vector<char> free;
-  std::vector<double> rhs;
-  EndFaceSystem(const ohm::Domain& d, const ohm::ElectricalNetwork& net) : free(d.count(), 1), rhs(d.count(), 0.0) {
-    std::vector<double> imposed(d.count(), 0.0);
-    for (ohm::index_t i : ohm::face_elements(d, ohm::Face::zmin).elements) free[i] = 0, imposed[i] = 1.0;
-    for (ohm::index_t i : ohm::face_elements(d, ohm::Face::zmax).elements) free[i] = 0;
-    for (std::size_t i = 0; i < d.count(); ++i)  // 1 V across: the fixed neighbours' share
-      for (std::int64_t k = d.bonds.offset[i]; free[i] && k < d.bonds.offset[i + 1]; ++k)
-        rhs[i] += net.conductance[d.bonds.bond[k]] * imposed[d.bonds.neighbor[k]];
-  }
-};
-
 ohm::Domain cylinder_lattice(double spacing) {
   ohm::LatticeParameters p;
   p.shape = std::make_shared<ohm::Cylinder>(ohm::Vec3::Zero(), 2, 1e-3, 5e-3);
@@ -234,7 +221,7 @@ void shares(double max_elements) {
     const ohm::Domain d = cylinder_lattice(spacing);
     const std::size_t n = d.count();
     const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
-    const EndFaceSystem system(d, net);
+    const FreeSystem system(d, net, end_faces(d));
     const std::vector<char>& free = system.free;
     const std::vector<double>& rhs = system.rhs;
     const auto t0 = Clock::now();
@@ -427,7 +414,7 @@ void parts(double max_elements) {
     const ohm::Domain d = cylinder_lattice(spacing);
     const ohm::ElectricalNetwork net = ohm::build_network(d, surfaces);
     const ohm::ElectricalConditions bc = end_faces(d);
-    const EndFaceSystem system(d, net);
+    const FreeSystem system(d, net, bc);
     const std::vector<double>& rhs = system.rhs;
     const ohm::NetworkLaplacian K(d.bonds, net.conductance, system.free, {}, world);
     const std::vector<std::int32_t> levels = ohm::field_sweep_levels(d, bc, world);

@@ -376,10 +376,9 @@ constexpr auto forward_wide = forward_plain;
 // parts side by side, the separator after them forward, before them back.
 template <class Body>
 void SsorSystem::in_sweep_order(bool backward, Body&& body) const {
-  const std::size_t parts = blocks() - (separator_ ? 1 : 0);
-  if (separator_ && backward) body(parts);
-  parallel_for(parts, n_, body);
-  if (separator_ && !backward) body(parts);
+  if (separator_ && backward) body(parts());
+  parallel_for(parts(), n_, body);
+  if (separator_ && !backward) body(parts());
 }
 
 std::size_t SsorSystem::parts_for(std::size_t rows, std::size_t block_rows) {
@@ -537,8 +536,9 @@ void SsorSystem::split_couplings(const NetworkLaplacian& K, std::size_t g0, cons
         const bool same = on_rank & (block_j == own_block);
         // j's base position where j is a row of this block, else row i's own
         const auto at_j = static_cast<std::size_t>(position[same ? own_j : i - g0]);
-        int part = same ? (at_j > k ? 1 : 0) : 2;
-        if (!same & on_rank & separator_) part = row_in_separator ? 0 : (is_separator(block_j) ? 1 : 2);
+        // Another block of this rank is the other side of the separator (two
+        // parts are not coupled): lower from a separator row, else upper.
+        const int part = same ? (at_j > k ? 1 : 0) : (on_rank ? (row_in_separator ? 0 : 1) : 2);
         const int p = coupled ? part : 3;
         kinds[e] = static_cast<std::uint8_t>(p);
         packed += std::uint64_t{1} << (16 * p);
@@ -1113,10 +1113,9 @@ SsorSetup ssor_setup(const NetworkLaplacian& K, const SolverSettings& settings) 
     chosen.levels = settings.sweep_levels;
     imbalance = split.leveled_imbalance;
   }
-  // Where a rank cuts its rows into parts, they are cut across the field
-  // whichever order the sweeps keep inside them.
-  if (SsorSystem::parts_for(K.size(), SsorSystem::rows_per_part(K.size(), settings.sweep_parts)) > 1)
-    chosen.cut_levels = settings.sweep_levels;
+  // Where a rank cuts its rows into parts (SsorSystem decides), they are
+  // cut across the field whichever order the sweeps keep inside them.
+  chosen.cut_levels = settings.sweep_levels;
   if (chosen.relaxation == 0.0) chosen.relaxation = automatic_relaxation(split.unknowns, split.shift, imbalance);
   return chosen;
 }

@@ -388,10 +388,10 @@ SolveReport ssor_cg(const NetworkLaplacian& K, const std::vector<double>& rhs, s
 struct SsorSetup {
   double relaxation = 0.0;
   const std::vector<std::int32_t>* levels = nullptr;
-  // Where a rank cuts its rows into parts: settings.sweep_levels, which
-  // the parts are cut along even where the sweeps keep the element order
-  // (levels null): parts along the curve took 79 iterations on the 95 511
-  // lattice against 71 across the field.
+  // settings.sweep_levels: where a rank cuts its rows into parts, they are
+  // cut along these even where the sweeps keep the element order (levels
+  // null): parts along the curve took 79 iterations on the 95 511 lattice
+  // against 71 across the field.
   const std::vector<std::int32_t>* cut_levels = nullptr;
 };
 SsorSetup ssor_setup(const NetworkLaplacian& K, const SolverSettings& settings);
