@@ -17,14 +17,17 @@
 //         relative residual 1e-10, plus our CGs with 2 threads; time, iterations, ratio to our cg on 1 thread, and
 //         cg's and ssor-cg's (the default) time per iteration against the
 //         memory-bandwidth bound (bytes one iteration moves / measured triad
-//         bandwidth).
-//         CSV: benchmarks/results/electric_solvers.csv.
+//         bandwidth); then the floor of a CG at ssor-cg's iterations (one
+//         product with K each, plus the part of the call every solver
+//         shares) and, at 5000 elements, the target read on this machine
+//         (eigen-cg-d, the paper's method, / 20).
+//         CSV: benchmarks/results/electric_solvers.csv, electric_floor.csv.
 //         ./build/benchmarks/bench_electric solvers_packed [count=1e5] [domain.h5]:
 //         the same on a packed cylinder of count elements only (the packing
 //         takes ~10 ms per element on 2 threads; with domain.h5 it is loaded
 //         from that state file when the file holds count elements, else
 //         packed and saved there for the next run); CSV
-//         electric_solvers_packed.csv.
+//         electric_solvers_packed.csv, electric_floor_packed.csv.
 //         ./build/benchmarks/bench_electric ssor [max_elements=1e6] [packing.h5]:
 //         ssor-cg's relaxation factor and block size on the same domains
 //         (iterations, time on 1 and 2 threads), and on the packing saved in
@@ -307,6 +310,23 @@ void operator_layouts(const ohm::Domain& d, const ohm::ElectricalNetwork& net) {
               1e6 * csr_s / repeats, csr_s / sigma_s, difference);
 }
 
+// One product y = K x on 1 thread, the best of 15 turns of products (each
+// turn about 2 x 10^7 stored entries): what the cheapest CG iteration,
+// one whose preconditioner costs nothing, cannot do without.
+double product_seconds(const ohm::NetworkLaplacian& K) {
+  omp_set_num_threads(1);
+  std::vector<double> x(K.size()), y;
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = std::sin(0.1 * static_cast<double>(i));
+  const int repeats = std::max(1, static_cast<int>(2e7 / static_cast<double>(K.stored_entries() + 1)));
+  double best = 1e300;
+  for (int turn = 0; turn < 15; ++turn) {
+    const auto t0 = Clock::now();
+    for (int r = 0; r < repeats; ++r) K.apply(x, y);
+    best = std::min(best, since(t0) / repeats);
+  }
+  return best;
+}
+
 // The domains of Table 1: a packed cylinder (spacing 0) and cubic lattices
 // of ~10^5 and ~10^6 elements filling the same cylinder.
 struct Table1Case {
@@ -350,6 +370,10 @@ void solvers(double max_elements, std::size_t packed_count = 0, const std::strin
   std::ofstream csv = results_csv(packed_count ? "electric_solvers_packed.csv" : "electric_solvers.csv",
                                   "domain,elements,bonds,solver,threads,setup_seconds,solve_seconds,total_seconds,"
                                   "iterations,ratio_to_cg");
+  std::ofstream floor_csv = results_csv(packed_count ? "electric_floor_packed.csv" : "electric_floor.csv",
+                                        "domain,elements,iterations,product_seconds,iterations_floor_seconds,"
+                                        "shared_seconds,ssor_solve_seconds,ssor_total_seconds,"
+                                        "eigen_cg_defaults_seconds,target_seconds");
   std::printf("Table 1 on this machine: triad bandwidth %.1f GB/s (1 thread), relative residual 1e-10\n", bandwidth);
   const std::size_t cases = packed_count ? 1 : std::size(table1_cases);
   for (std::size_t k = 0; k < cases; ++k) {
@@ -481,6 +505,33 @@ void solvers(double max_elements, std::size_t packed_count = 0, const std::strin
     std::printf("  ssor-cg (1 thread) against Eigen's CG at its defaults: %.1f times faster (whole call), %.1f (solve "
                 "alone)\n",
                 paper_total / ssor1, paper_solve / ssor1_solve);
+    // The floor of a CG at ssor-cg's iterations: each iteration one product
+    // with K (Eisenstat's sweeps visit each coupling once, as a product does,
+    // so no preconditioner of the SSOR family costs less), nothing else, plus
+    // the part of the call that every solver shares (cg's set-up and
+    // results: roles, components, right-hand side, K, currents, Kirchhoff).
+    const double product = product_seconds(K);
+    const double iterations_floor = ssor1_iterations * product;
+    const double shared = cg1 - cg1_solve;
+    std::printf("  floor at ssor-cg's %d iterations: one product each, %.1f us (1 thread) -> %.3f ms; with the part "
+                "every solver shares (%.3f ms) %.3f ms; ssor-cg's whole call %.2f times that, its iterations %.2f "
+                "times theirs\n",
+                ssor1_iterations, 1e6 * product, 1e3 * iterations_floor, 1e3 * shared, 1e3 * (iterations_floor + shared),
+                ssor1 / (iterations_floor + shared), ssor1_solve / iterations_floor);
+    // The target, 20 times the paper's 24 ms, read on this machine through
+    // the paper's method timed here (eigen-cg-d against the paper's 24 ms).
+    const bool target_case = c.spacing == 0 && packed_count == 0;
+    const double target = paper_total / 20;
+    if (target_case)
+      std::printf("  target (20 times the paper's CG, read here as eigen-cg-d / 20): %.3f ms; ssor-cg's whole call is "
+                  "%.2f times it, its solve alone %.2f, the floor's iterations alone %.2f; it has room for %.1f "
+                  "products after the shared part, %.1f without it\n",
+                  1e3 * target, ssor1 / target, ssor1_solve / target, iterations_floor / target,
+                  (target - shared) / product, target / product);
+    floor_csv << c.name << "," << n << "," << ssor1_iterations << "," << product << "," << iterations_floor << ","
+              << shared << "," << ssor1_solve << "," << ssor1 << "," << paper_total << ",";
+    if (target_case) floor_csv << target;
+    floor_csv << "\n";
   }
   std::printf("\npaper (5000 elements, i7-4980HQ, 1 core): CG 24 ms, Cholesky 33 ms, LU 114 ms\n");
 }
