@@ -888,8 +888,7 @@ void ssor_parts(double max_elements, const std::string& cache) {
       // The split each configuration made, for its parts and separator.
       const ohm::SsorSystem A(K, chosen.relaxation, rows[r], chosen.levels, ohm::SsorSystem::Sweeps::wide,
                               ohm::SsorSystem::Reuse::once, chosen.cut_levels);
-      const std::size_t separator = A.separated() ? n - A.block_start(A.blocks() - 1) : 0;
-      const std::size_t parts = A.blocks() - (A.separated() ? 1 : 0);
+      const std::size_t separator = A.separator_rows(), parts = A.parts();
       const std::string label =
           rows[r] == ohm::SsorSystem::default_block_rows ? "auto (" + std::to_string(parts) + ")" : std::to_string(parts);
       for (std::size_t k = 2 * r; k < 2 * r + 2; ++k) {

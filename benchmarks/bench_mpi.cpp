@@ -452,8 +452,7 @@ void parts(double max_elements) {
       const ohm::SsorSetup chosen = ohm::ssor_setup(K, settings);
       const ohm::SsorSystem A(K, chosen.relaxation, ohm::SsorSystem::rows_per_part(K.size(), c.parts), chosen.levels,
                               ohm::SsorSystem::Sweeps::wide, ohm::SsorSystem::Reuse::once, chosen.cut_levels);
-      const std::size_t cut_parts = A.parts();
-      const std::size_t separator = A.separated() ? A.size() - A.block_start(A.blocks() - 1) : 0;
+      const std::size_t cut_parts = A.parts(), separator = A.separator_rows();
       // Rank 0's figures (the ranks' shares are of one size to a row).
       if (rank == 0) {
         if (c.parts == 0)

@@ -249,8 +249,9 @@ class SsorSystem final : public LinearOperator {
   std::size_t blocks() const { return block_first_.size() - 1; }
   std::size_t block_start(std::size_t b) const { return block_first_[b]; }
   bool separated() const { return separator_; }
-  // Whether block b is the separator.
+  // Whether block b is the separator, and its rows (0 without one).
   bool is_separator(std::size_t b) const { return separator_ && b + 1 == blocks(); }
+  std::size_t separator_rows() const { return separator_ ? n_ - block_first_[blocks() - 1] : 0; }
   // Whether the sweeps run in 256-bit vectors.
   bool wide() const { return wide_; }
   // Groups of rows swept together, and the lower and upper couplings they
@@ -287,7 +288,7 @@ class SsorSystem final : public LinearOperator {
   // out = (D~ + L) x (lower) or (D~ + U) x.
   void triangle_product(bool lower, const std::vector<double>& x, std::vector<double>& out) const;
   void split_couplings(const NetworkLaplacian& K, std::size_t g0, const std::vector<index_t>& base_row);
-  // One rank: base_row cut into `parts` and their separator (block_first_, separator_).
+  // This rank's base_row cut into `parts` and their separator (block_first_, separator_).
   // (cut_levels == levels: base_row is already in their order.)
   void cut_into_parts(const NetworkLaplacian& K, std::size_t g0, std::size_t parts,
                       const std::vector<std::int32_t>* levels, const std::vector<std::int32_t>* cut_levels,
